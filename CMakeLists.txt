@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(mcdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(MCDEM_NATIVE "Compile for this machine's instruction set (-march=native)" OFF)
+option(MCDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MCDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MCDEM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(mcdem_warnings INTERFACE)
+target_compile_options(mcdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# Both sides of a pair must round identically; contraction into FMA may differ between call sites.
+target_compile_options(mcdem_warnings INTERFACE -ffp-contract=off)
+if(MCDEM_NATIVE)
+  target_compile_options(mcdem_warnings INTERFACE -march=native)
+endif()
+if(MCDEM_SANITIZE)
+  target_compile_options(mcdem_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                  -fno-sanitize-recover=undefined)
+  target_link_options(mcdem_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(kernel)
+add_subdirectory(integrator)
+add_subdirectory(io)
+
+if(MCDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MCDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,83 @@
+#pragma once
+// One run of the engine: owns the state, decides when to rebuild the neighbour list and reorder
+// the grains, and advances time with velocity Verlet around the contact loop chosen once for the
+// run's effects.
+#include "kernel/contact_forces.hpp"
+#include "kernel/contact_state.hpp"
+#include "kernel/effect_registry.hpp"
+#include "kernel/materials.hpp"
+#include "kernel/neighbor_list.hpp"
+#include "kernel/particles.hpp"
+#include "kernel/walls.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mcdem {
+
+struct SimulationSetup {
+  Particles particles;
+  std::vector<Wall> walls;
+  MaterialTable materials;
+  Vec3 gravity;
+  EffectFlags effects;
+  MultiContactSettings multi_contact; // used when effects.multi_contact
+  double dt = 0.0;
+  double skin = 0.0; // [m]; the list is rebuilt when anything has moved half of it
+};
+
+struct MemoryUse {
+  std::size_t particles = 0, neighbor_list = 0, contact_state = 0, cell_grid = 0;
+  std::size_t total() const { return particles + neighbor_list + contact_state + cell_grid; }
+};
+
+class Simulation {
+public:
+  explicit Simulation(SimulationSetup setup);
+
+  void step();
+  void run(std::uint64_t steps);
+
+  const Particles& particles() const { return particles_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const MaterialTable& materials() const { return materials_; }
+  const NeighborList& neighbor_list() const { return list_; }
+  const ContactState& contact_state() const { return state_; }
+  const ContactReport& last_report() const { return report_; }
+  const EffectFlags& effects() const { return effects_; }
+  const MultiContactSettings& multi_contact() const { return force_settings_.multi_contact; }
+  double time() const { return time_; }
+  double dt() const { return force_settings_.dt; }
+  double skin() const { return skin_; }
+  std::uint64_t step_count() const { return step_; }
+  std::uint64_t rebuild_count() const { return rebuilds_; }
+  MemoryUse memory() const;
+
+  // Contacts that carry force now: touching pairs (counted once) plus grain–wall contacts.
+  std::uint64_t contact_count() const;
+
+private:
+  void evaluate_forces();
+  bool needs_rebuild() const;
+  void rebuild();
+  void check_stability() const;
+
+  Particles particles_;
+  std::vector<Wall> walls_;
+  MaterialTable materials_;
+  EffectFlags effects_;
+  ForceSettings force_settings_;
+  AnyContactForces contact_forces_;
+  double skin_;
+  double time_ = 0.0;
+  std::uint64_t step_ = 0;
+  std::uint64_t rebuilds_ = 0;
+  CellGrid grid_;
+  NeighborList list_;
+  ContactState state_;
+  ContactReport report_;
+  AlignedVector<double> x_at_rebuild_, y_at_rebuild_, z_at_rebuild_;
+  std::vector<Vec3> wall_points_at_rebuild_;
+};
+
+} // namespace mcdem

@@ -1,0 +1,186 @@
+#pragma once
+// Stage two of the contact loop: every grain, in parallel, sums the forces and torques of its
+// own contacts in the fixed order of its row (grains by index, then walls) and writes only its
+// own force, torque, springs and counts. With the multiple-contact model the overlaps come from
+// the induced-displacement stage (kernel/multi_contact); otherwise they are computed here from
+// the positions, so the classical model reads nothing it does not use.
+#include "contact_law.hpp"
+#include "contact_lever.hpp"
+#include "contact_state.hpp"
+#include "effects.hpp"
+#include "materials.hpp"
+#include "multi_contact.hpp"
+#include "neighbor_list.hpp"
+#include "pair_geometry.hpp"
+#include "parallel.hpp"
+#include "particles.hpp"
+#include "walls.hpp"
+
+#include <vector>
+
+namespace mcdem {
+
+struct ForceSettings {
+  Vec3 gravity;
+  double dt = 0.0;
+  MultiContactSettings multi_contact;
+};
+
+struct ContactReport {
+  std::uint64_t coincident_centres = 0;
+  MultiContactReport multi; // zero without the multiple-contact model
+};
+
+template <class Effects> class ContactForces {
+public:
+  static ContactReport evaluate(Particles& p, std::vector<Wall>& walls,
+                                const MaterialTable& materials, const NeighborList& list,
+                                ContactState& state, const ForceSettings& settings) {
+    ContactReport report;
+    if constexpr (Effects::multi_contact) {
+      const MultiContactInputs in{p, walls, materials, list};
+      multi_contact_geometry(in, state.multi, report.multi);
+      multi_contact_overlaps(in, settings.multi_contact, state.multi, report.multi);
+    }
+    const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
+      t.counts[0] += grain_forces(i, p, walls, materials, list, state, settings);
+    });
+    report.coincident_centres = tally.counts[0];
+    total_wall_loads(p, walls, list, state);
+    return report;
+  }
+
+private:
+  static BodyMotion motion_of(const Particles& p, std::size_t i) {
+    BodyMotion m;
+    if constexpr (Effects::reads_velocity) m.velocity = p.velocity(i);
+    if constexpr (Effects::reads_spin) m.spin = p.spin(i);
+    return m;
+  }
+
+  static void forget(Vec3& spring) {
+    if constexpr (Effects::friction) spring = Vec3{};
+  }
+
+  // Returns the number of pairs of this row whose centres coincide.
+  static std::uint64_t grain_forces(std::size_t i, Particles& p, const std::vector<Wall>& walls,
+                                    const MaterialTable& materials, const NeighborList& list,
+                                    ContactState& state, const ForceSettings& settings) {
+    Vec3 unused_spring;
+    const auto spring_at = [&](AlignedVector<Vec3>& springs, std::uint32_t entry) -> Vec3& {
+      if constexpr (Effects::friction) return springs[entry];
+      return unused_spring;
+    };
+    const Vec3 xi = p.position(i);
+    const double ri = p.radius[i];
+    const BodyMotion motion_i = motion_of(p, i);
+    Vec3 force{}, torque{};
+    std::uint32_t touching_grains = 0, touching_walls = 0;
+    std::uint64_t coincident = 0;
+
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      const std::uint32_t j = list.partners[s];
+      const bool i_is_a = i < j;
+      const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
+      const double ra = p.radius[a], rb = p.radius[b];
+      Vec3& spring = spring_at(state.grain_springs, s);
+      ContactGeometry g;
+      if constexpr (Effects::multi_contact) {
+        const double overlap = state.multi.effective_overlap[s];
+        if (!(overlap > 0.0)) {
+          forget(spring);
+          continue;
+        }
+        const double geometric = state.multi.overlap[s];
+        const Vec3& normal_from_i = state.multi.normal[s];
+        g = {i_is_a ? normal_from_i : -normal_from_i, overlap, contact_lever(ra, geometric),
+             contact_lever(rb, geometric)};
+      } else {
+        const Vec3 separation = p.position(b) - p.position(a);
+        const double radius_sum = ra + rb;
+        if (!pair_within(separation, radius_sum)) {
+          forget(spring);
+          continue;
+        }
+        const PairGeometry pg = pair_geometry(separation, radius_sum);
+        if (!(pg.overlap > 0.0)) {
+          forget(spring);
+          continue;
+        }
+        coincident += pg.coincident_centres;
+        g = {pg.normal, pg.overlap, contact_lever(ra, pg.overlap), contact_lever(rb, pg.overlap)};
+      }
+      const BodyMotion motion_j = motion_of(p, j);
+      const double r_star = ra * rb / (ra + rb);
+      const double m_star = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
+      const ContactForce cf = contact_force<Effects>(
+          g, i_is_a ? motion_i : motion_j, i_is_a ? motion_j : motion_i, r_star, m_star,
+          materials.pair(p.material[a], p.material[b]), spring, settings.dt);
+      if (i_is_a) {
+        force += cf.force_on_a;
+        torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
+        if constexpr (Effects::rolling) torque += cf.rolling_torque_on_a;
+      } else {
+        force -= cf.force_on_a;
+        torque += cross(g.lever_b * g.normal, cf.tangential_on_a);
+        if constexpr (Effects::rolling) torque -= cf.rolling_torque_on_a;
+      }
+      ++touching_grains;
+    }
+
+    for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
+      const Wall& wall = walls[list.walls[w]];
+      Vec3& spring = spring_at(state.wall_springs, w);
+      double geometric, overlap;
+      if constexpr (Effects::multi_contact) {
+        geometric = state.multi.wall_overlap[w];
+        overlap = state.multi.wall_effective_overlap[w];
+      } else {
+        geometric = overlap = ri - wall.signed_distance(xi);
+      }
+      if (!(overlap > 0.0)) {
+        forget(spring);
+        state.wall_forces[w] = Vec3{};
+        continue;
+      }
+      const ContactGeometry g{-wall.normal, overlap, contact_lever(ri, geometric), 0.0};
+      const BodyMotion wall_motion{wall.velocity, Vec3{}};
+      const ContactForce cf =
+          contact_force<Effects>(g, motion_i, wall_motion, ri, 1.0 / p.inv_mass[i],
+                                 materials.pair(p.material[i], wall.material), spring, settings.dt);
+      force += cf.force_on_a;
+      torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
+      if constexpr (Effects::rolling) torque += cf.rolling_torque_on_a;
+      state.wall_forces[w] = cf.force_on_a;
+      ++touching_walls;
+    }
+
+    const double mass = 1.0 / p.inv_mass[i];
+    p.fx[i] = force.x + mass * settings.gravity.x;
+    p.fy[i] = force.y + mass * settings.gravity.y;
+    p.fz[i] = force.z + mass * settings.gravity.z;
+    p.tx[i] = torque.x, p.ty[i] = torque.y, p.tz[i] = torque.z;
+    state.grain_contacts[i] = touching_grains;
+    state.wall_contacts[i] = touching_walls;
+    return coincident;
+  }
+
+  // Serial, in grain order, so the totals are the same for any thread count.
+  static void total_wall_loads(const Particles& p, std::vector<Wall>& walls,
+                               const NeighborList& list, const ContactState& state) {
+    for (Wall& wall : walls) wall.force = wall.torque = Vec3{};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (state.wall_contacts[i] == 0) continue;
+      for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
+        Wall& wall = walls[list.walls[w]];
+        const Vec3 on_wall = -state.wall_forces[w];
+        const double h = wall.signed_distance(p.position(i));
+        const Vec3 contact_point = p.position(i) - 0.5 * (p.radius[i] + h) * wall.normal;
+        wall.force += on_wall;
+        wall.torque += cross(contact_point - wall.point, on_wall);
+      }
+    }
+  }
+};
+
+} // namespace mcdem

@@ -1,0 +1,89 @@
+#include "contact_state.hpp"
+
+#include "parallel.hpp"
+
+#include <algorithm>
+
+namespace mcdem {
+
+namespace {
+// Where old grain q's row holds old partner p, or none.
+std::int64_t find_entry(const AlignedVector<std::uint32_t>& offsets,
+                        const AlignedVector<std::uint32_t>& entries, std::uint32_t q,
+                        std::uint32_t p, bool sorted) {
+  if (offsets.empty() || q + 1 >= offsets.size()) return -1;
+  const auto first = entries.begin() + offsets[q];
+  const auto last = entries.begin() + offsets[q + 1];
+  const auto it = sorted ? std::lower_bound(first, last, p) : std::find(first, last, p);
+  if (it == last || *it != p) return -1;
+  return it - entries.begin();
+}
+
+template <class T>
+void carry(AlignedVector<T>& values, const std::vector<std::int64_t>& old_entry, bool wanted) {
+  if (!wanted) {
+    AlignedVector<T>().swap(values);
+    return;
+  }
+  AlignedVector<T> carried(old_entry.size(), T{});
+  const bool have_old = !values.empty();
+  if (have_old)
+    parallel_for(old_entry.size(), [&](std::size_t s) {
+      if (old_entry[s] >= 0) carried[s] = values[static_cast<std::size_t>(old_entry[s])];
+    });
+  values.swap(carried);
+}
+} // namespace
+
+void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new_list,
+                           const std::vector<std::uint32_t>& new_to_old,
+                           const EffectFlags& effects) {
+  const std::size_t n = new_list.size();
+  std::vector<std::int64_t> old_grain_entry(new_list.partners.size(), -1);
+  std::vector<std::int64_t> old_wall_entry(new_list.walls.size(), -1);
+  parallel_for(n, [&](std::size_t p) {
+    const std::uint32_t q = new_to_old[p];
+    for (std::uint32_t s = new_list.offsets[p]; s < new_list.offsets[p + 1]; ++s)
+      old_grain_entry[s] =
+          find_entry(old_list.offsets, old_list.partners, q, new_to_old[new_list.partners[s]], true);
+    for (std::uint32_t s = new_list.wall_offsets[p]; s < new_list.wall_offsets[p + 1]; ++s)
+      old_wall_entry[s] =
+          find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
+  });
+
+  carry(grain_springs, old_grain_entry, effects.friction);
+  carry(wall_springs, old_wall_entry, effects.friction);
+  wall_forces.assign(new_list.walls.size(), Vec3{});
+  grain_contacts.assign(n, 0);
+  wall_contacts.assign(n, 0);
+
+  const bool mc = effects.multi_contact;
+  // The forces and effective overlaps seed the next step's sums (lagged) or sweeps (iterated).
+  carry(multi.effective_overlap, old_grain_entry, mc);
+  carry(multi.elastic_force, old_grain_entry, mc);
+  carry(multi.wall_effective_overlap, old_wall_entry, mc);
+  carry(multi.wall_elastic_force, old_wall_entry, mc);
+  if (mc) {
+    multi.mirror = mirror_entries(new_list);
+    multi.normal.assign(new_list.partners.size(), Vec3{});
+    multi.overlap.assign(new_list.partners.size(), 0.0);
+    multi.induced_sum.assign(new_list.partners.size(), 0.0);
+    multi.wall_overlap.assign(new_list.walls.size(), 0.0);
+    multi.wall_induced_sum.assign(new_list.walls.size(), 0.0);
+  } else {
+    multi = MultiContactRows{};
+  }
+}
+
+std::size_t ContactState::bytes() const {
+  return capacity_bytes(grain_springs) + capacity_bytes(wall_springs) +
+         capacity_bytes(wall_forces) + capacity_bytes(grain_contacts) +
+         capacity_bytes(wall_contacts) + capacity_bytes(multi.mirror) +
+         capacity_bytes(multi.normal) + capacity_bytes(multi.overlap) +
+         capacity_bytes(multi.induced_sum) + capacity_bytes(multi.effective_overlap) +
+         capacity_bytes(multi.elastic_force) + capacity_bytes(multi.wall_overlap) +
+         capacity_bytes(multi.wall_induced_sum) + capacity_bytes(multi.wall_effective_overlap) +
+         capacity_bytes(multi.wall_elastic_force);
+}
+
+} // namespace mcdem

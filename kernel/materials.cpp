@@ -1,0 +1,48 @@
+#include "materials.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace mcdem {
+
+double effective_modulus(const Material& a, const Material& b) {
+  const auto compliance = [](const Material& m) {
+    return (1.0 - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus;
+  };
+  return 1.0 / (compliance(a) + compliance(b));
+}
+
+double effective_shear_modulus(const Material& a, const Material& b) {
+  const auto compliance = [](const Material& m) {
+    return 2.0 * (2.0 - m.poisson_ratio) * (1.0 + m.poisson_ratio) / m.youngs_modulus;
+  };
+  return 1.0 / (compliance(a) + compliance(b));
+}
+
+double damping_factor(double restitution) {
+  const double log_e = std::log(restitution);
+  const double beta = log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+  return -2.0 * std::sqrt(5.0 / 6.0) * beta;
+}
+
+MaterialTable::MaterialTable(std::vector<Material> materials,
+                             const std::vector<PairInteraction>& pairs)
+    : materials_(std::move(materials)), constants_(materials_.size() * materials_.size()) {
+  const std::size_t n = materials_.size();
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      auto& c = constants_[a * n + b];
+      c.effective_modulus = effective_modulus(materials_[a], materials_[b]);
+      c.effective_shear_modulus = effective_shear_modulus(materials_[a], materials_[b]);
+      c.damping_factor = damping_factor(1.0);
+    }
+  for (const auto& p : pairs)
+    for (auto [a, b] : {std::pair{p.first, p.second}, std::pair{p.second, p.first}}) {
+      auto& c = constants_[a * n + b];
+      c.damping_factor = damping_factor(p.restitution);
+      c.friction = p.friction;
+      c.rolling_friction = p.rolling_friction;
+    }
+}
+
+} // namespace mcdem

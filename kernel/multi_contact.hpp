@@ -1,0 +1,56 @@
+#pragma once
+// Stage two, first half, of the multiple-contact model (MODEL.md §4): per grain, the induced
+// overlap sums Σ_{k≠c} δ_{k→c} over its own candidate contacts, then the effective overlap of
+// each contact from both grains' sums and its Hertz force. Each grain writes only its own rows;
+// the twin of a pair reads the partner's sum through the mirror index only after the sums stage
+// has finished, and computes δ_eff in canonical order so both sides agree exactly.
+#include "contact_state.hpp"
+#include "materials.hpp"
+#include "neighbor_list.hpp"
+#include "particles.hpp"
+#include "walls.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mcdem {
+
+enum class Coupling { lagged, iterated };
+
+struct MultiContactSettings {
+  double geometric_factor = 1.125; // γ
+  Coupling coupling = Coupling::lagged;
+  double gap = 0.0;            // candidates have δ_L > −gap [m]
+  double tolerance = 1e-6;     // iterated: largest change of δ_eff / r in the last sweep
+  int max_sweeps = 50;         // iterated
+  double relaxation = 1.0;     // iterated: δ_eff ← δ_eff + ω (target − δ_eff)
+};
+
+std::string to_string(Coupling coupling);
+
+struct MultiContactReport {
+  int sweeps = 0;
+  double residual = 0.0;            // largest |Δδ_eff| / r in the last sweep
+  double largest_induced = 0.0;     // largest S_i + S_j over candidates [m], against the gap
+  std::uint64_t distance_floors = 0;    // d_kc raised to the source's contact radius
+  std::uint64_t denominator_floors = 0; // 1 + u·m_k raised to its floor
+  std::uint64_t coincident_centres = 0;
+};
+
+struct MultiContactInputs {
+  const Particles& particles;
+  const std::vector<Wall>& walls;
+  const MaterialTable& materials;
+  const NeighborList& list;
+};
+
+// Stage one for this model: the geometry of every neighbour entry, touching or not.
+void multi_contact_geometry(const MultiContactInputs& in, MultiContactRows& rows,
+                            MultiContactReport& report);
+
+// Closes the implicit coupling by the settings' mode and leaves δ_eff and F_el in the rows.
+void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
+                            MultiContactRows& rows, MultiContactReport& report);
+
+} // namespace mcdem

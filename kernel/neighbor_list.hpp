@@ -1,0 +1,32 @@
+#pragma once
+// Verlet lists in CSR form, built from the cell grid: for every grain the full row of grains
+// (both directions of each pair, sorted by index) and of walls that it can touch before the next
+// rebuild. Each row is written only by its grain (count, scan, fill), so the build needs no atomics.
+#include "aligned_vector.hpp"
+#include "cell_grid.hpp"
+#include "particles.hpp"
+#include "walls.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mcdem {
+
+struct NeighborList {
+  AlignedVector<std::uint32_t> offsets;  // grain i's partners are partners[offsets[i] .. offsets[i+1])
+  AlignedVector<std::uint32_t> partners;
+  AlignedVector<std::uint32_t> wall_offsets;
+  AlignedVector<std::uint32_t> walls;
+
+  std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  std::size_t bytes() const;
+};
+
+// Pairs are kept while r_i + r_j − |x_j − x_i| > −margin, walls while r_i − h > −margin.
+NeighborList build_neighbor_list(const Particles& particles, const std::vector<Wall>& walls,
+                                 double margin, CellGrid& grid);
+
+// For a grain row entry, the index of the twin entry in the partner's row.
+AlignedVector<std::uint32_t> mirror_entries(const NeighborList& list);
+
+} // namespace mcdem

@@ -1,0 +1,101 @@
+#pragma once
+// The one place that knows about OpenMP. Every parallel loop in the engine gives each index to
+// exactly one thread and lets it write only what that index owns, so results never depend on the
+// thread count or the schedule.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace mcdem {
+
+inline void set_thread_count(int threads) {
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+}
+
+inline int thread_count() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+template <class Body> void parallel_for(std::size_t count, Body&& body) {
+  const auto n = static_cast<long long>(count);
+#pragma omp parallel for schedule(static)
+  for (long long index = 0; index < n; ++index) body(static_cast<std::size_t>(index));
+}
+
+// The largest value of f(index): max is exact and order-free, so the reduction is deterministic.
+template <class Value> double parallel_max(std::size_t count, Value&& value) {
+  const auto n = static_cast<long long>(count);
+  double largest = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : largest)
+  for (long long index = 0; index < n; ++index) {
+    const double v = value(static_cast<std::size_t>(index));
+    if (v > largest) largest = v;
+  }
+  return largest;
+}
+
+// Σ f(index) summed in fixed blocks and then over the blocks in order: the same bits for any
+// thread count, unlike an OpenMP reduction whose grouping follows the threads.
+template <class Value> double deterministic_sum(std::size_t count, Value&& value) {
+  constexpr std::size_t block = 1024;
+  const std::size_t blocks = (count + block - 1) / block;
+  std::vector<double> partial(blocks, 0.0);
+  parallel_for(blocks, [&](std::size_t b) {
+    double sum = 0.0;
+    const std::size_t end = b * block + block < count ? b * block + block : count;
+    for (std::size_t index = b * block; index < end; ++index) sum += value(index);
+    partial[b] = sum;
+  });
+  double total = 0.0;
+  for (double v : partial) total += v;
+  return total;
+}
+
+// Counters and maxima gathered by a parallel loop. Each thread fills its own slot and the slots
+// are merged afterwards; integer sums and maxima do not depend on the order of merging.
+struct Tally {
+  std::array<std::uint64_t, 4> counts{};
+  std::array<double, 2> maxima{};
+
+  void merge(const Tally& other) {
+    for (std::size_t k = 0; k < counts.size(); ++k) counts[k] += other.counts[k];
+    for (std::size_t k = 0; k < maxima.size(); ++k)
+      if (other.maxima[k] > maxima[k]) maxima[k] = other.maxima[k];
+  }
+};
+
+template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
+  struct alignas(64) Slot {
+    Tally tally;
+  };
+  std::vector<Slot> slots(static_cast<std::size_t>(thread_count()));
+  const auto n = static_cast<long long>(count);
+#pragma omp parallel
+  {
+#ifdef _OPENMP
+    Tally& mine = slots[static_cast<std::size_t>(omp_get_thread_num())].tally;
+#else
+    Tally& mine = slots[0].tally;
+#endif
+#pragma omp for schedule(static)
+    for (long long index = 0; index < n; ++index) body(static_cast<std::size_t>(index), mine);
+  }
+  Tally total;
+  for (const auto& slot : slots) total.merge(slot.tally);
+  return total;
+}
+
+} // namespace mcdem

@@ -1,0 +1,49 @@
+#include "particles.hpp"
+
+#include <numbers>
+
+namespace mcdem {
+
+double sphere_mass(double radius, double density) {
+  return density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+}
+
+void Particles::add(const ParticleInit& init) {
+  const double mass = sphere_mass(init.radius, init.density);
+  x.push_back(init.position.x), y.push_back(init.position.y), z.push_back(init.position.z);
+  vx.push_back(init.velocity.x), vy.push_back(init.velocity.y), vz.push_back(init.velocity.z);
+  wx.push_back(init.spin.x), wy.push_back(init.spin.y), wz.push_back(init.spin.z);
+  for (auto* component : {&fx, &fy, &fz, &tx, &ty, &tz}) component->push_back(0.0);
+  radius.push_back(init.radius);
+  inv_mass.push_back(1.0 / mass);
+  inv_inertia.push_back(1.0 / (0.4 * mass * init.radius * init.radius));
+  material.push_back(init.material);
+  tag.push_back(init.tag);
+}
+
+namespace {
+template <class T>
+void permute_array(AlignedVector<T>& values, const std::vector<std::uint32_t>& new_to_old) {
+  AlignedVector<T> permuted(values.size());
+  for (std::size_t k = 0; k < new_to_old.size(); ++k) permuted[k] = values[new_to_old[k]];
+  values.swap(permuted);
+}
+} // namespace
+
+void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &inv_mass, &inv_inertia})
+    permute_array(*a, new_to_old);
+  permute_array(material, new_to_old);
+  permute_array(tag, new_to_old);
+}
+
+std::size_t Particles::bytes() const {
+  std::size_t total = 0;
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &inv_mass, &inv_inertia})
+    total += capacity_bytes(*a);
+  return total + capacity_bytes(material) + capacity_bytes(tag);
+}
+
+} // namespace mcdem

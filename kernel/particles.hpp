@@ -1,0 +1,50 @@
+#pragma once
+// Structure-of-arrays particle storage. One aligned array per component, so the contact and
+// integration loops stream exactly the components they use.
+#include "aligned_vector.hpp"
+#include "vec3.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mcdem {
+
+struct ParticleInit {
+  Vec3 position;
+  Vec3 velocity;
+  Vec3 spin;
+  double radius = 0.0;
+  double density = 0.0;
+  std::uint32_t material = 0;
+  std::uint32_t tag = 0; // the grain's id in the input; output is keyed by it
+};
+
+class Particles {
+public:
+  AlignedVector<double> x, y, z;
+  AlignedVector<double> vx, vy, vz;
+  AlignedVector<double> wx, wy, wz;
+  AlignedVector<double> fx, fy, fz;
+  AlignedVector<double> tx, ty, tz;
+  AlignedVector<double> radius, inv_mass, inv_inertia;
+  AlignedVector<std::uint32_t> material, tag;
+
+  std::size_t size() const { return x.size(); }
+  void add(const ParticleInit& init);
+
+  Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
+  Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
+  Vec3 spin(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
+  Vec3 force(std::size_t i) const { return {fx[i], fy[i], fz[i]}; }
+  Vec3 torque(std::size_t i) const { return {tx[i], ty[i], tz[i]}; }
+  double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
+  double inertia(std::size_t i) const { return 1.0 / inv_inertia[i]; }
+
+  // new_to_old[k] is the index that becomes index k.
+  void permute(const std::vector<std::uint32_t>& new_to_old);
+  std::size_t bytes() const;
+};
+
+double sphere_mass(double radius, double density);
+
+} // namespace mcdem

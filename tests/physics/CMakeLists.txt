@@ -1,0 +1,1 @@
+mcdem_add_test_suite(physics_tests smoke_test.cpp)
