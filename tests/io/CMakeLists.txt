@@ -1,0 +1,1 @@
+# tests of io/ (scene files, readers, command line, probes)

@@ -1,0 +1,1 @@
+# the seeded packing generator shared by tests and benchmarks
