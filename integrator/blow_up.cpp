@@ -8,7 +8,8 @@ std::string describe(std::uint64_t step, double time, std::uint32_t grain,
   std::string s = "unstable at step " + std::to_string(step) + " (t = " + std::to_string(time) +
                   " s): grain " + std::to_string(grain) + " " + what + "; its neighbours:";
   if (neighbours.empty()) s += " none";
-  for (auto n : neighbours) s += " " + std::to_string(n);
+  for (auto n : neighbours)
+    s += " " + std::to_string(n);
   return s;
 }
 } // namespace

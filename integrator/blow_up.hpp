@@ -11,11 +11,11 @@ namespace mcdem {
 
 class BlowUp : public std::runtime_error {
 public:
-  BlowUp(std::uint64_t step, double time, std::uint32_t grain, std::vector<std::uint32_t> neighbours,
-         const std::string& what);
+  BlowUp(std::uint64_t step, double time, std::uint32_t grain,
+         std::vector<std::uint32_t> neighbours, const std::string& what);
   std::uint64_t step;
   double time;
-  std::uint32_t grain; // tag
+  std::uint32_t grain;                   // tag
   std::vector<std::uint32_t> neighbours; // tags
 };
 

@@ -13,11 +13,12 @@ namespace mcdem {
 
 Simulation::Simulation(SimulationSetup setup)
     : particles_(std::move(setup.particles)), walls_(std::move(setup.walls)),
-      materials_(std::move(setup.materials)), effects_(setup.effects),
-      force_settings_{setup.gravity, setup.dt, setup.multi_contact},
+      materials_(std::move(setup.materials)),
+      effects_(setup.effects), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
       contact_forces_(select_contact_forces(setup.effects)), skin_(setup.skin) {
   if (!effects_.multi_contact) force_settings_.multi_contact.gap = 0.0;
-  for (Wall& w : walls_) w.move_to(0.0);
+  for (Wall& w : walls_)
+    w.move_to(0.0);
   rebuild();
   evaluate_forces();
 }
@@ -36,7 +37,8 @@ void Simulation::step() {
   drift(particles_, dt);
   ++step_;
   time_ = static_cast<double>(step_) * dt;
-  for (Wall& w : walls_) w.move_to(time_);
+  for (Wall& w : walls_)
+    w.move_to(time_);
   check_stability();
   if (needs_rebuild()) rebuild();
   evaluate_forces();
@@ -44,7 +46,8 @@ void Simulation::step() {
 }
 
 void Simulation::run(std::uint64_t steps) {
-  for (std::uint64_t k = 0; k < steps; ++k) step();
+  for (std::uint64_t k = 0; k < steps; ++k)
+    step();
 }
 
 bool Simulation::needs_rebuild() const {
@@ -67,8 +70,8 @@ void Simulation::check_stability() const {
   // stopped it; non-finite values score infinity.
   const double worst = parallel_max(p.size(), [&](std::size_t i) {
     const double travel = dt * norm(p.velocity(i)) / p.radius[i];
-    const bool finite = std::isfinite(p.x[i] + p.y[i] + p.z[i] + travel + p.wx[i] + p.wy[i] +
-                                      p.wz[i]);
+    const bool finite =
+        std::isfinite(p.x[i] + p.y[i] + p.z[i] + travel + p.wx[i] + p.wy[i] + p.wz[i]);
     return finite ? travel : HUGE_VAL;
   });
   if (worst <= 0.5) return;
@@ -95,14 +98,17 @@ void Simulation::rebuild() {
   list_ = std::move(fresh);
   x_at_rebuild_ = particles_.x, y_at_rebuild_ = particles_.y, z_at_rebuild_ = particles_.z;
   wall_points_at_rebuild_.clear();
-  for (const Wall& w : walls_) wall_points_at_rebuild_.push_back(w.point);
+  for (const Wall& w : walls_)
+    wall_points_at_rebuild_.push_back(w.point);
   ++rebuilds_;
 }
 
 std::uint64_t Simulation::contact_count() const {
   std::uint64_t grains = 0, walls = 0;
-  for (auto c : state_.grain_contacts) grains += c;
-  for (auto c : state_.wall_contacts) walls += c;
+  for (auto c : state_.grain_contacts)
+    grains += c;
+  for (auto c : state_.wall_contacts)
+    walls += c;
   return grains / 2 + walls;
 }
 

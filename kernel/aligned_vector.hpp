@@ -15,12 +15,14 @@ template <class T> struct CacheAlignedAllocator {
   template <class U> constexpr CacheAlignedAllocator(const CacheAlignedAllocator<U>&) noexcept {}
 
   T* allocate(std::size_t count) {
-    return static_cast<T*>(::operator new(count * sizeof(T), std::align_val_t{cache_line_bytes}));
+    return static_cast<T*>(::operator new (count * sizeof(T), std::align_val_t{cache_line_bytes}));
   }
   void deallocate(T* pointer, std::size_t) noexcept {
-    ::operator delete(pointer, std::align_val_t{cache_line_bytes});
+    ::operator delete (pointer, std::align_val_t{cache_line_bytes});
   }
-  template <class U> bool operator==(const CacheAlignedAllocator<U>&) const noexcept { return true; }
+  template <class U> bool operator==(const CacheAlignedAllocator<U>&) const noexcept {
+    return true;
+  }
 };
 
 template <class T> using AlignedVector = std::vector<T, CacheAlignedAllocator<T>>;

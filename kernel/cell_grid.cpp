@@ -50,10 +50,12 @@ void CellGrid::build(const Particles& particles, double min_cell_size) {
     cell_index[i] = static_cast<std::uint32_t>(linear(c[0], c[1], c[2]));
     ++cell_start_[cell_index[i] + 1];
   }
-  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  for (std::size_t c = 0; c < cells; ++c)
+    cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
   AlignedVector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    sorted_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 } // namespace mcdem

@@ -168,7 +168,8 @@ private:
   // Serial, in grain order, so the totals are the same for any thread count.
   static void total_wall_loads(const Particles& p, std::vector<Wall>& walls,
                                const NeighborList& list, const ContactState& state) {
-    for (Wall& wall : walls) wall.force = wall.torque = Vec3{};
+    for (Wall& wall : walls)
+      wall.force = wall.torque = Vec3{};
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (state.wall_contacts[i] == 0) continue;
       for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {

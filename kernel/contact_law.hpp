@@ -36,9 +36,10 @@ struct ContactForce {
 };
 
 template <class Effects>
-inline ContactForce contact_force(const ContactGeometry& g, const BodyMotion& a, const BodyMotion& b,
-                                  double effective_radius, double effective_mass,
-                                  const PairConstants& pair, Vec3& spring, double dt) {
+inline ContactForce contact_force(const ContactGeometry& g, const BodyMotion& a,
+                                  const BodyMotion& b, double effective_radius,
+                                  double effective_mass, const PairConstants& pair, Vec3& spring,
+                                  double dt) {
   const double sqrt_radius_overlap = std::sqrt(effective_radius * g.overlap);
   const double elastic =
       laws::Hertz::elastic_force(pair.effective_modulus, sqrt_radius_overlap, g.overlap);
@@ -60,8 +61,8 @@ inline ContactForce contact_force(const ContactGeometry& g, const BodyMotion& a,
   double normal_magnitude = elastic;
   double damping_coefficient = 0.0;
   if constexpr (Effects::damping) {
-    const double stiffness = laws::Hertz::normal_stiffness(pair.effective_modulus,
-                                                           sqrt_radius_overlap);
+    const double stiffness =
+        laws::Hertz::normal_stiffness(pair.effective_modulus, sqrt_radius_overlap);
     damping_coefficient =
         laws::ViscousDamping::coefficient(pair.damping_factor, stiffness, effective_mass);
     normal_magnitude += damping_coefficient * approach_speed;
@@ -77,9 +78,9 @@ inline ContactForce contact_force(const ContactGeometry& g, const BodyMotion& a,
     if constexpr (Effects::damping)
       tangential_damping =
           laws::ViscousDamping::coefficient(pair.damping_factor, stiffness, effective_mass);
-    const auto tangential = laws::Mindlin::force(spring, tangential_velocity, stiffness,
-                                                 tangential_damping, pair.friction,
-                                                 std::abs(normal_magnitude), dt);
+    const auto tangential =
+        laws::Mindlin::force(spring, tangential_velocity, stiffness, tangential_damping,
+                             pair.friction, std::abs(normal_magnitude), dt);
     out.tangential_on_a = tangential.force;
     out.force_on_a += tangential.force;
   } else {
@@ -88,9 +89,9 @@ inline ContactForce contact_force(const ContactGeometry& g, const BodyMotion& a,
   }
 
   if constexpr (Effects::rolling) {
-    out.rolling_torque_on_a = laws::RollingResistance::torque(
-        a.spin - b.spin, g.normal, pair.rolling_friction, effective_radius,
-        std::abs(normal_magnitude));
+    out.rolling_torque_on_a =
+        laws::RollingResistance::torque(a.spin - b.spin, g.normal, pair.rolling_friction,
+                                        effective_radius, std::abs(normal_magnitude));
   }
   return out;
 }

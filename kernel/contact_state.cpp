@@ -44,8 +44,8 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
   parallel_for(n, [&](std::size_t p) {
     const std::uint32_t q = new_to_old[p];
     for (std::uint32_t s = new_list.offsets[p]; s < new_list.offsets[p + 1]; ++s)
-      old_grain_entry[s] =
-          find_entry(old_list.offsets, old_list.partners, q, new_to_old[new_list.partners[s]], true);
+      old_grain_entry[s] = find_entry(old_list.offsets, old_list.partners, q,
+                                      new_to_old[new_list.partners[s]], true);
     for (std::uint32_t s = new_list.wall_offsets[p]; s < new_list.wall_offsets[p + 1]; ++s)
       old_wall_entry[s] =
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);

@@ -15,13 +15,13 @@
 namespace mcdem {
 
 struct MultiContactRows {
-  AlignedVector<std::uint32_t> mirror;       // twin entry in the partner's row
-  AlignedVector<Vec3> normal;                // from the row's grain towards its partner
-  AlignedVector<double> overlap;             // δ_L
-  AlignedVector<double> induced_sum;         // Σ_{k≠c} δ_{k→c} over the row's grain
-  AlignedVector<double> effective_overlap;   // δ_eff, last sweep
-  AlignedVector<double> elastic_force;       // F_el(δ_eff), last sweep
-  AlignedVector<double> wall_overlap;        // the same for wall entries
+  AlignedVector<std::uint32_t> mirror;     // twin entry in the partner's row
+  AlignedVector<Vec3> normal;              // from the row's grain towards its partner
+  AlignedVector<double> overlap;           // δ_L
+  AlignedVector<double> induced_sum;       // Σ_{k≠c} δ_{k→c} over the row's grain
+  AlignedVector<double> effective_overlap; // δ_eff, last sweep
+  AlignedVector<double> elastic_force;     // F_el(δ_eff), last sweep
+  AlignedVector<double> wall_overlap;      // the same for wall entries
   AlignedVector<double> wall_induced_sum;
   AlignedVector<double> wall_effective_overlap;
   AlignedVector<double> wall_elastic_force;

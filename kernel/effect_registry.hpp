@@ -15,19 +15,19 @@ template <class D, class F, class R, class M> using Loop = ContactForces<EffectS
 
 // Ordered as (multi-contact, friction kind, damping) digits; select_contact_forces relies on it.
 // Rolling resistance acts through the tangential contact, so it comes only with friction.
-using AnyLoop = std::variant<
-    Loop<NoDamping, NoFriction, NoRolling, NoMultiContact>,
-    Loop<ViscousDamping, NoFriction, NoRolling, NoMultiContact>,
-    Loop<NoDamping, MindlinFriction, NoRolling, NoMultiContact>,
-    Loop<ViscousDamping, MindlinFriction, NoRolling, NoMultiContact>,
-    Loop<NoDamping, MindlinFriction, ConstantTorqueRolling, NoMultiContact>,
-    Loop<ViscousDamping, MindlinFriction, ConstantTorqueRolling, NoMultiContact>,
-    Loop<NoDamping, NoFriction, NoRolling, MultiContact>,
-    Loop<ViscousDamping, NoFriction, NoRolling, MultiContact>,
-    Loop<NoDamping, MindlinFriction, NoRolling, MultiContact>,
-    Loop<ViscousDamping, MindlinFriction, NoRolling, MultiContact>,
-    Loop<NoDamping, MindlinFriction, ConstantTorqueRolling, MultiContact>,
-    Loop<ViscousDamping, MindlinFriction, ConstantTorqueRolling, MultiContact>>;
+using AnyLoop =
+    std::variant<Loop<NoDamping, NoFriction, NoRolling, NoMultiContact>,
+                 Loop<ViscousDamping, NoFriction, NoRolling, NoMultiContact>,
+                 Loop<NoDamping, MindlinFriction, NoRolling, NoMultiContact>,
+                 Loop<ViscousDamping, MindlinFriction, NoRolling, NoMultiContact>,
+                 Loop<NoDamping, MindlinFriction, ConstantTorqueRolling, NoMultiContact>,
+                 Loop<ViscousDamping, MindlinFriction, ConstantTorqueRolling, NoMultiContact>,
+                 Loop<NoDamping, NoFriction, NoRolling, MultiContact>,
+                 Loop<ViscousDamping, NoFriction, NoRolling, MultiContact>,
+                 Loop<NoDamping, MindlinFriction, NoRolling, MultiContact>,
+                 Loop<ViscousDamping, MindlinFriction, NoRolling, MultiContact>,
+                 Loop<NoDamping, MindlinFriction, ConstantTorqueRolling, MultiContact>,
+                 Loop<ViscousDamping, MindlinFriction, ConstantTorqueRolling, MultiContact>>;
 } // namespace registry
 
 using AnyContactForces = registry::AnyLoop;

@@ -28,7 +28,9 @@ struct SourceContact {
   std::uint32_t entry; // grain entry, or walls offset by the grain-entry count
 };
 
-double effective_radius(double a, double b) { return a * b / (a + b); }
+double effective_radius(double a, double b) {
+  return a * b / (a + b);
+}
 
 } // namespace
 
@@ -42,7 +44,8 @@ void multi_contact_geometry(const MultiContactInputs& in, MultiContactRows& rows
       const std::uint32_t j = list.partners[s];
       const bool i_is_a = i < j;
       const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
-      const PairGeometry g = pair_geometry(p.position(b) - p.position(a), p.radius[a] + p.radius[b]);
+      const PairGeometry g =
+          pair_geometry(p.position(b) - p.position(a), p.radius[a] + p.radius[b]);
       rows.normal[s] = i_is_a ? g.normal : -g.normal;
       rows.overlap[s] = g.overlap;
       t.counts[coincident] += g.coincident_centres;
@@ -104,9 +107,9 @@ void induced_sums(const MultiContactInputs& in, const MultiContactSettings& sett
     for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
       if (!(rows.wall_overlap[w] > -gap)) continue;
       const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
-      rows.wall_induced_sum[w] = sum_at(wall_entry_base + w,
-                                        contact_lever(ri, rows.wall_overlap[w]) * towards_wall,
-                                        -towards_wall);
+      rows.wall_induced_sum[w] =
+          sum_at(wall_entry_base + w, contact_lever(ri, rows.wall_overlap[w]) * towards_wall,
+                 -towards_wall);
     }
   });
   totals.counts[distance_floor] += tally.counts[distance_floor];
@@ -130,8 +133,8 @@ Tally effective_overlaps(const MultiContactInputs& in, const MultiContactSetting
       const double change = std::abs(effective - previous) / ri;
       if (!(change <= t.maxima[residual])) t.maxima[residual] = change; // NaN propagates
       if (induced > t.maxima[MaxSlot::induced]) t.maxima[MaxSlot::induced] = induced;
-      force = effective > 0.0 ? laws::Hertz::elastic_force(
-                                    effective_modulus, std::sqrt(r_star * effective), effective)
+      force = effective > 0.0 ? laws::Hertz::elastic_force(effective_modulus,
+                                                           std::sqrt(r_star * effective), effective)
                               : 0.0;
     };
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
@@ -143,8 +146,7 @@ Tally effective_overlaps(const MultiContactInputs& in, const MultiContactSetting
       const std::uint32_t j = list.partners[s];
       const double own = rows.induced_sum[s], partner = rows.induced_sum[rows.mirror[s]];
       const double induced = i < j ? own + partner : partner + own;
-      const double modulus =
-          in.materials.pair(p.material[i], p.material[j]).effective_modulus;
+      const double modulus = in.materials.pair(p.material[i], p.material[j]).effective_modulus;
       update(rows.effective_overlap[s], rows.elastic_force[s], rows.overlap[s] + induced, induced,
              modulus, effective_radius(ri, p.radius[j]));
     }

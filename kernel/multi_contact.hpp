@@ -21,18 +21,18 @@ enum class Coupling { lagged, iterated };
 struct MultiContactSettings {
   double geometric_factor = 1.125; // γ
   Coupling coupling = Coupling::lagged;
-  double gap = 0.0;            // candidates have δ_L > −gap [m]
-  double tolerance = 1e-6;     // iterated: largest change of δ_eff / r in the last sweep
-  int max_sweeps = 50;         // iterated
-  double relaxation = 1.0;     // iterated: δ_eff ← δ_eff + ω (target − δ_eff)
+  double gap = 0.0;        // candidates have δ_L > −gap [m]
+  double tolerance = 1e-6; // iterated: largest change of δ_eff / r in the last sweep
+  int max_sweeps = 50;     // iterated
+  double relaxation = 1.0; // iterated: δ_eff ← δ_eff + ω (target − δ_eff)
 };
 
 std::string to_string(Coupling coupling);
 
 struct MultiContactReport {
   int sweeps = 0;
-  double residual = 0.0;            // largest |Δδ_eff| / r in the last sweep
-  double largest_induced = 0.0;     // largest S_i + S_j over candidates [m], against the gap
+  double residual = 0.0;                // largest |Δδ_eff| / r in the last sweep
+  double largest_induced = 0.0;         // largest S_i + S_j over candidates [m], against the gap
   std::uint64_t distance_floors = 0;    // d_kc raised to the source's contact radius
   std::uint64_t denominator_floors = 0; // 1 + u·m_k raised to its floor
   std::uint64_t coincident_centres = 0;

@@ -14,7 +14,8 @@ std::size_t NeighborList::bytes() const {
 namespace {
 double largest_radius(const Particles& particles) {
   double r = 0.0;
-  for (double ri : particles.radius) r = std::max(r, ri);
+  for (double ri : particles.radius)
+    r = std::max(r, ri);
   return r;
 }
 
@@ -38,7 +39,8 @@ void visit_walls(const Particles& p, const std::vector<Wall>& walls, std::size_t
 }
 
 void scan(AlignedVector<std::uint32_t>& offsets) {
-  for (std::size_t k = 1; k < offsets.size(); ++k) offsets[k] += offsets[k - 1];
+  for (std::size_t k = 1; k < offsets.size(); ++k)
+    offsets[k] += offsets[k - 1];
 }
 } // namespace
 

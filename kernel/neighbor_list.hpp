@@ -1,7 +1,8 @@
 #pragma once
 // Verlet lists in CSR form, built from the cell grid: for every grain the full row of grains
 // (both directions of each pair, sorted by index) and of walls that it can touch before the next
-// rebuild. Each row is written only by its grain (count, scan, fill), so the build needs no atomics.
+// rebuild. Each row is written only by its grain (count, scan, fill), so the build needs no
+// atomics.
 #include "aligned_vector.hpp"
 #include "cell_grid.hpp"
 #include "particles.hpp"
@@ -13,7 +14,8 @@
 namespace mcdem {
 
 struct NeighborList {
-  AlignedVector<std::uint32_t> offsets;  // grain i's partners are partners[offsets[i] .. offsets[i+1])
+  AlignedVector<std::uint32_t>
+      offsets; // grain i's partners are partners[offsets[i] .. offsets[i+1])
   AlignedVector<std::uint32_t> partners;
   AlignedVector<std::uint32_t> wall_offsets;
   AlignedVector<std::uint32_t> walls;

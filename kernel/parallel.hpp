@@ -32,7 +32,8 @@ inline int thread_count() {
 template <class Body> void parallel_for(std::size_t count, Body&& body) {
   const auto n = static_cast<long long>(count);
 #pragma omp parallel for schedule(static)
-  for (long long index = 0; index < n; ++index) body(static_cast<std::size_t>(index));
+  for (long long index = 0; index < n; ++index)
+    body(static_cast<std::size_t>(index));
 }
 
 // The largest value of f(index): max is exact and order-free, so the reduction is deterministic.
@@ -56,11 +57,13 @@ template <class Value> double deterministic_sum(std::size_t count, Value&& value
   parallel_for(blocks, [&](std::size_t b) {
     double sum = 0.0;
     const std::size_t end = b * block + block < count ? b * block + block : count;
-    for (std::size_t index = b * block; index < end; ++index) sum += value(index);
+    for (std::size_t index = b * block; index < end; ++index)
+      sum += value(index);
     partial[b] = sum;
   });
   double total = 0.0;
-  for (double v : partial) total += v;
+  for (double v : partial)
+    total += v;
   return total;
 }
 
@@ -71,7 +74,8 @@ struct Tally {
   std::array<double, 2> maxima{};
 
   void merge(const Tally& other) {
-    for (std::size_t k = 0; k < counts.size(); ++k) counts[k] += other.counts[k];
+    for (std::size_t k = 0; k < counts.size(); ++k)
+      counts[k] += other.counts[k];
     for (std::size_t k = 0; k < maxima.size(); ++k)
       if (other.maxima[k] > maxima[k]) maxima[k] = other.maxima[k];
   }
@@ -91,10 +95,12 @@ template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
     Tally& mine = slots[0].tally;
 #endif
 #pragma omp for schedule(static)
-    for (long long index = 0; index < n; ++index) body(static_cast<std::size_t>(index), mine);
+    for (long long index = 0; index < n; ++index)
+      body(static_cast<std::size_t>(index), mine);
   }
   Tally total;
-  for (const auto& slot : slots) total.merge(slot.tally);
+  for (const auto& slot : slots)
+    total.merge(slot.tally);
   return total;
 }
 

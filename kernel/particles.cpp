@@ -13,7 +13,8 @@ void Particles::add(const ParticleInit& init) {
   x.push_back(init.position.x), y.push_back(init.position.y), z.push_back(init.position.z);
   vx.push_back(init.velocity.x), vy.push_back(init.velocity.y), vz.push_back(init.velocity.z);
   wx.push_back(init.spin.x), wy.push_back(init.spin.y), wz.push_back(init.spin.z);
-  for (auto* component : {&fx, &fy, &fz, &tx, &ty, &tz}) component->push_back(0.0);
+  for (auto* component : {&fx, &fy, &fz, &tx, &ty, &tz})
+    component->push_back(0.0);
   radius.push_back(init.radius);
   inv_mass.push_back(1.0 / mass);
   inv_inertia.push_back(1.0 / (0.4 * mass * init.radius * init.radius));
@@ -25,7 +26,8 @@ namespace {
 template <class T>
 void permute_array(AlignedVector<T>& values, const std::vector<std::uint32_t>& new_to_old) {
   AlignedVector<T> permuted(values.size());
-  for (std::size_t k = 0; k < new_to_old.size(); ++k) permuted[k] = values[new_to_old[k]];
+  for (std::size_t k = 0; k < new_to_old.size(); ++k)
+    permuted[k] = values[new_to_old[k]];
   values.swap(permuted);
 }
 } // namespace

@@ -24,7 +24,8 @@ std::vector<std::uint32_t> space_filling_order(const Particles& p) {
   double hi[3] = {-lo[0], -lo[1], -lo[2]};
   const AlignedVector<double>* coords[3] = {&p.x, &p.y, &p.z};
   for (int a = 0; a < 3; ++a)
-    for (double v : *coords[a]) lo[a] = std::min(lo[a], v), hi[a] = std::max(hi[a], v);
+    for (double v : *coords[a])
+      lo[a] = std::min(lo[a], v), hi[a] = std::max(hi[a], v);
   std::vector<std::uint64_t> keys(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t code = 0;
@@ -39,7 +40,8 @@ std::vector<std::uint32_t> space_filling_order(const Particles& p) {
   }
   std::sort(keys.begin(), keys.end());
   std::vector<std::uint32_t> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(keys[k] & 0xffffffffu);
+  for (std::size_t k = 0; k < n; ++k)
+    order[k] = static_cast<std::uint32_t>(keys[k] & 0xffffffffu);
   return order;
 }
 

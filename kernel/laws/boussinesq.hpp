@@ -67,8 +67,8 @@ struct Boussinesq {
 private:
   static Vec3 tangent_of(const Vec3& normal, const Vec3& hint) {
     Vec3 t = hint - dot(hint, normal) * normal;
-    if (squared_norm(t) < 1e-24) t = std::abs(normal.x) < 0.9 ? cross(normal, Vec3{1, 0, 0})
-                                                                : cross(normal, Vec3{0, 1, 0});
+    if (squared_norm(t) < 1e-24)
+      t = std::abs(normal.x) < 0.9 ? cross(normal, Vec3{1, 0, 0}) : cross(normal, Vec3{0, 1, 0});
     return (1.0 / norm(t)) * t;
   }
 };

@@ -11,7 +11,8 @@ namespace mcdem::laws {
 struct Hertz {
   // F_el = (4/3) E* √R* δ^{3/2}; given √(R*δ) (shared with the stiffnesses below) this is
   // (4/3) E* √(R*δ) δ.
-  static double elastic_force(double effective_modulus, double sqrt_radius_overlap, double overlap) {
+  static double elastic_force(double effective_modulus, double sqrt_radius_overlap,
+                              double overlap) {
     return 4.0 / 3.0 * effective_modulus * sqrt_radius_overlap * overlap;
   }
 
@@ -33,10 +34,10 @@ struct Hertz {
   // t_c = 2.87 (m*² / (R* E*² v₀))^{1/5} for an elastic impact at speed v₀ (Johnson eq. 11.24).
   static double contact_time(double effective_mass, double effective_radius,
                              double effective_modulus, double impact_speed) {
-    return 2.87 * std::pow(effective_mass * effective_mass /
-                               (effective_radius * effective_modulus * effective_modulus *
-                                impact_speed),
-                           0.2);
+    return 2.87 *
+           std::pow(effective_mass * effective_mass /
+                        (effective_radius * effective_modulus * effective_modulus * impact_speed),
+                    0.2);
   }
 };
 

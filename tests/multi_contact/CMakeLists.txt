@@ -1,0 +1,5 @@
+mcdem_add_test_suite(multi_contact_tests
+  boussinesq_test.cpp
+  plate_squeeze_test.cpp
+  coupling_test.cpp
+  degenerate_geometry_test.cpp)
