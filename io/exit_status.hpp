@@ -1,0 +1,11 @@
+#pragma once
+// The exit statuses of `mcdem`, part of its interface to scripts and CI.
+namespace mcdem::io {
+
+enum class ExitStatus : int {
+  done = 0,
+  refused = 2,  // malformed or inconsistent input, refused before the run started
+  unstable = 3, // the run blew up; the probes written until then are kept
+};
+
+} // namespace mcdem::io

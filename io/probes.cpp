@@ -1,0 +1,70 @@
+#include "probes.hpp"
+
+#include "input_error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace mcdem::io {
+
+double kinetic_energy(const Particles& p) {
+  double energy = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    energy +=
+        0.5 * (p.mass(i) * squared_norm(p.velocity(i)) + p.inertia(i) * squared_norm(p.spin(i)));
+  return energy;
+}
+
+std::string ProbeWriter::header(const ProbeSelection& selection, const std::vector<Wall>& walls) {
+  std::string line = "step,time";
+  if (selection.kinetic_energy) line += ",kinetic_energy";
+  if (selection.contacts) line += ",contacts";
+  if (selection.walls)
+    for (const Wall& w : walls)
+      for (const char* column : {"x", "y", "z", "fx", "fy", "fz"})
+        line += fmt::format(",wall.{}.{}", w.name, column);
+  if (selection.multi_contact)
+    line += ",mc.sweeps,mc.residual,mc.distance_floors,mc.denominator_floors,mc.largest_induced";
+  return line;
+}
+
+ProbeWriter::ProbeWriter(const std::filesystem::path& file, const ProbeSelection& selection,
+                         const std::vector<Wall>& walls)
+    : selection_(selection), file_(std::fopen(file.c_str(), "w")) {
+  if (!file_) throw InputError(fmt::format("{}: cannot create the probes file", file.string()));
+  fmt::print(file_, "{}\n", header(selection, walls));
+  std::fflush(file_);
+}
+
+ProbeWriter::~ProbeWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void ProbeWriter::accumulate(const ContactReport& report) {
+  const MultiContactReport& m = report.multi;
+  interval_.sweeps = std::max(interval_.sweeps, m.sweeps);
+  interval_.residual = std::max(interval_.residual, m.residual);
+  interval_.largest_induced = std::max(interval_.largest_induced, m.largest_induced);
+  interval_.distance_floors += m.distance_floors;
+  interval_.denominator_floors += m.denominator_floors;
+}
+
+void ProbeWriter::write_row(const Simulation& simulation) {
+  std::string row = fmt::format("{},{}", simulation.step_count(), simulation.time());
+  if (selection_.kinetic_energy) row += fmt::format(",{}", kinetic_energy(simulation.particles()));
+  if (selection_.contacts) row += fmt::format(",{}", simulation.contact_count());
+  if (selection_.walls)
+    for (const Wall& w : simulation.walls())
+      row += fmt::format(",{},{},{},{},{},{}", w.point.x, w.point.y, w.point.z, w.force.x,
+                         w.force.y, w.force.z);
+  if (selection_.multi_contact)
+    row += fmt::format(",{},{},{},{},{}", interval_.sweeps, interval_.residual,
+                       interval_.distance_floors, interval_.denominator_floors,
+                       interval_.largest_induced);
+  fmt::print(file_, "{}\n", row);
+  std::fflush(file_);
+  interval_ = {};
+}
+
+} // namespace mcdem::io

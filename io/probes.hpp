@@ -1,0 +1,41 @@
+#pragma once
+// Probe time series, one CSV row per output interval: step, time, kinetic energy, contact count,
+// each wall's current reference point and the force the grains exert on it, and with the
+// multiple-contact model its per-step report folded over the interval (sweeps, residual and
+// largest induced overlap: the maximum; floor counts: the sum), so no step's trouble is lost
+// between rows.
+#include "integrator/simulation.hpp"
+#include "scene.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace mcdem::io {
+
+class ProbeWriter {
+public:
+  // Throws InputError when the file cannot be created.
+  ProbeWriter(const std::filesystem::path& file, const ProbeSelection& selection,
+              const std::vector<Wall>& walls);
+  ~ProbeWriter();
+  ProbeWriter(const ProbeWriter&) = delete;
+  ProbeWriter& operator=(const ProbeWriter&) = delete;
+
+  // Folds one step's report into the current interval.
+  void accumulate(const ContactReport& report);
+  // Writes the row for the current state and starts a new interval; flushed, so a run that
+  // stops afterwards keeps it.
+  void write_row(const Simulation& simulation);
+
+  static std::string header(const ProbeSelection& selection, const std::vector<Wall>& walls);
+
+private:
+  ProbeSelection selection_;
+  std::FILE* file_ = nullptr;
+  MultiContactReport interval_;
+};
+
+double kinetic_energy(const Particles& particles);
+
+} // namespace mcdem::io

@@ -1,0 +1,42 @@
+#include "progress.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <unistd.h>
+
+namespace mcdem::io {
+
+namespace {
+// Redraws per second: smooth to the eye, negligible next to a step.
+constexpr auto redraw_period = std::chrono::milliseconds(250);
+} // namespace
+
+bool stderr_is_terminal() {
+  return isatty(fileno(stderr)) == 1;
+}
+
+ProgressLine::ProgressLine(std::uint64_t total_steps, bool enabled)
+    : total_steps_(total_steps), enabled_(enabled), start_(Clock::now()), last_draw_(start_) {}
+
+void ProgressLine::update(std::uint64_t step, double time) {
+  // Reading the clock every step would cost more than some small steps do.
+  if (!enabled_ || step % 64 != 0) return;
+  const auto now = Clock::now();
+  if (now - last_draw_ < redraw_period) return;
+  last_draw_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double rate = static_cast<double>(step) / elapsed;
+  const double left = static_cast<double>(total_steps_ - step) / rate;
+  fmt::print(stderr, "\rstep {}/{}  t = {:.4g} s  {:.0f} steps/s  ETA {:.0f} s   ", step,
+             total_steps_, time, rate, left);
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressLine::finish() {
+  if (drawn_) fmt::print(stderr, "\n");
+  drawn_ = false;
+}
+
+} // namespace mcdem::io

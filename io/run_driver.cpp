@@ -1,0 +1,166 @@
+#include "run_driver.hpp"
+
+#include "input_error.hpp"
+#include "integrator/blow_up.hpp"
+#include "kernel/parallel.hpp"
+#include "probes.hpp"
+#include "progress.hpp"
+#include "scene.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <system_error>
+
+namespace mcdem::io {
+
+namespace {
+
+std::filesystem::path output_directory(const Scene& scene, const RunOptions& options) {
+  if (options.output_directory) return *options.output_directory;
+  if (!scene.output.directory.empty()) return scene.output.directory;
+  return default_output_directory;
+}
+
+std::uint64_t row_count(const Scene& scene) {
+  // Step 0, every `every` steps, and the last step when it is not on the grid.
+  return 1 + scene.steps / scene.output.every + (scene.steps % scene.output.every != 0 ? 1 : 0);
+}
+
+std::string describe_bytes(std::size_t bytes) {
+  return fmt::format("{:.2f} MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+}
+
+void describe(const Scene& scene, const Simulation& simulation, const RunOptions& options,
+              std::ostream& out) {
+  const SimulationSetup& s = scene.setup;
+  const Particles& p = simulation.particles();
+  const auto [smallest, largest] = std::minmax_element(p.radius.begin(), p.radius.end());
+  double mean = 0.0;
+  for (double r : p.radius)
+    mean += r / static_cast<double>(p.size());
+  fmt::print(out, "scene          {}\n", scene.file.string());
+  fmt::print(out, "particles      {} from {}\n", p.size(),
+             scene.particle_source.empty() ? "a generated lattice"
+                                           : scene.particle_source.string());
+  fmt::print(out, "radius         {:.6g} to {:.6g} m (mean {:.6g} m)\n", *smallest, *largest, mean);
+  for (std::size_t m = 0; m < simulation.materials().size(); ++m) {
+    const Material& material = simulation.materials().material(static_cast<std::uint32_t>(m));
+    fmt::print(out, "material       {}: E = {:.6g} Pa, nu = {:.6g}\n", material.name,
+               material.youngs_modulus, material.poisson_ratio);
+  }
+  for (const Wall& w : simulation.walls())
+    fmt::print(out,
+               "wall           {}: point ({:.6g}, {:.6g}, {:.6g}), normal ({:.3g}, {:.3g}, "
+               "{:.3g}), {}\n",
+               w.name, w.point.x, w.point.y, w.point.z, w.normal.x, w.normal.y, w.normal.z,
+               w.motion.moves() ? "moving" : "fixed");
+  fmt::print(out, "gravity        ({:.6g}, {:.6g}, {:.6g}) m/s^2\n", s.gravity.x, s.gravity.y,
+             s.gravity.z);
+  const TimeStepBound& bound = scene.time_step_bound;
+  fmt::print(out,
+             "time step      {:.6g} s{} = {:.3g} of the safe bound {:.6g} s ({} x Rayleigh "
+             "time {:.6g} s of grain {})\n",
+             simulation.dt(), scene.automatic_dt ? " (auto)" : "", simulation.dt() / bound.safe_dt,
+             bound.safe_dt, safe_rayleigh_fraction, bound.rayleigh_time, bound.limiting_tag);
+  fmt::print(out, "steps          {} ({:.6g} s simulated)\n", scene.steps,
+             static_cast<double>(scene.steps) * simulation.dt());
+  fmt::print(out, "effects        {}\n", simulation.effects().describe());
+  if (simulation.effects().multi_contact) {
+    const MultiContactSettings& mc = simulation.multi_contact();
+    fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, gap {:.6g} m", mc.geometric_factor,
+               to_string(mc.coupling), mc.gap);
+    if (mc.coupling == Coupling::iterated)
+      fmt::print(out, ", tolerance {:.3g}, at most {} sweeps, relaxation {:.3g}", mc.tolerance,
+                 mc.max_sweeps, mc.relaxation);
+    fmt::print(out, "\n");
+  }
+  fmt::print(out, "skin           {:.6g} m\n", simulation.skin());
+  fmt::print(out, "probes         every {} steps, {} rows, to {}\n", scene.output.every,
+             row_count(scene), (output_directory(scene, options) / "probes.csv").string());
+  const MemoryUse memory = simulation.memory();
+  fmt::print(out,
+             "memory         {} (particles {}, neighbour list {}, contact state {}, cell grid "
+             "{})\n",
+             describe_bytes(memory.total()), describe_bytes(memory.particles),
+             describe_bytes(memory.neighbor_list), describe_bytes(memory.contact_state),
+             describe_bytes(memory.cell_grid));
+  fmt::print(out, "threads        {}\n", thread_count());
+}
+
+} // namespace
+
+ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOptions& options,
+                            std::ostream& out) {
+  set_thread_count(options.threads);
+  try {
+    Scene scene = read_scene(scene_file);
+    SimulationSetup setup = scene.setup;
+    const Simulation simulation(std::move(setup));
+    describe(scene, simulation, options, out);
+    fmt::print(out, "ok\n");
+    return ExitStatus::done;
+  } catch (const InputError& error) {
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
+  }
+}
+
+ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOptions& options) {
+  set_thread_count(options.threads);
+  Scene scene;
+  std::filesystem::path directory;
+  try {
+    scene = read_scene(scene_file);
+    directory = output_directory(scene, options);
+    std::error_code error;
+    std::filesystem::create_directories(directory, error);
+    if (error)
+      throw InputError(fmt::format("{}: cannot create the output directory: {}", directory.string(),
+                                   error.message()));
+  } catch (const InputError& error) {
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
+  }
+  const std::filesystem::path probes_file = directory / "probes.csv";
+  std::optional<ProbeWriter> probes;
+  try {
+    probes.emplace(probes_file, scene.output.probes, scene.setup.walls);
+  } catch (const InputError& error) {
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
+  }
+
+  const std::uint64_t steps = scene.steps, every = scene.output.every;
+  Simulation simulation(std::move(scene.setup));
+  probes->accumulate(simulation.last_report());
+  probes->write_row(simulation);
+  ProgressLine progress(steps, stderr_is_terminal());
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    for (std::uint64_t step = 1; step <= steps; ++step) {
+      simulation.step();
+      probes->accumulate(simulation.last_report());
+      if (step % every == 0 || step == steps) probes->write_row(simulation);
+      progress.update(step, simulation.time());
+    }
+  } catch (const BlowUp& blow_up) {
+    progress.finish();
+    fmt::print(stderr, "mcdem: {}\nmcdem: the probes up to the last interval are in {}\n",
+               blow_up.what(), probes_file.string());
+    return ExitStatus::unstable;
+  }
+  progress.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "
+             "probes in {}\n",
+             steps, simulation.time(), seconds, static_cast<double>(steps) / seconds,
+             thread_count(), probes_file.string());
+  return ExitStatus::done;
+}
+
+} // namespace mcdem::io

@@ -1,0 +1,42 @@
+#pragma once
+// A scene file (TOML, format in io/SCENE_FORMAT.md) read into the engine's SimulationSetup plus
+// what the run around it needs: how many steps, how the time step was chosen, what to write and
+// where. Reading also validates: anything malformed or inconsistent throws InputError before a
+// Simulation exists, with the file, line and key in the message.
+#include "integrator/simulation.hpp"
+#include "integrator/time_step.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <string_view>
+
+namespace mcdem::io {
+
+struct ProbeSelection {
+  bool kinetic_energy = true;
+  bool contacts = true;
+  bool walls = true;
+  bool multi_contact = false; // only with the multiple-contact model
+};
+
+struct OutputSettings {
+  std::filesystem::path directory; // resolved against the scene file; empty: the caller's default
+  std::uint64_t every = 1;         // steps between probe rows
+  ProbeSelection probes;
+};
+
+struct Scene {
+  std::filesystem::path file;
+  SimulationSetup setup;
+  std::uint64_t steps = 0;
+  bool automatic_dt = false;
+  TimeStepBound time_step_bound;
+  OutputSettings output;
+  std::filesystem::path particle_source; // empty for generated grains
+};
+
+Scene read_scene(const std::filesystem::path& file);
+// The same from text in memory; relative paths in it are taken from the folder of `file`.
+Scene parse_scene(std::string_view text, const std::filesystem::path& file);
+
+} // namespace mcdem::io
