@@ -1,1 +1,11 @@
 # tests of io/ (scene files, readers, command line, probes)
+mcdem_add_test_suite(io_tests
+  bad_input_test.cpp
+  case_files_test.cpp
+  command_line_test.cpp
+  particle_files_test.cpp
+  probes_test.cpp)
+target_link_libraries(io_tests PRIVATE mcdem::io)
+add_dependencies(io_tests mcdem)
+target_compile_definitions(io_tests PRIVATE MCDEM_EXECUTABLE="$<TARGET_FILE:mcdem>"
+                                            MCDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

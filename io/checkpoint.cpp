@@ -1,0 +1,201 @@
+#include "checkpoint.hpp"
+
+#include "hdf5_file.hpp"
+#include "input_error.hpp"
+
+#include <fmt/format.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <system_error>
+
+namespace mcdem::io {
+
+namespace {
+
+using hdf5::Handle;
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are written as n × 3 doubles");
+
+template <class T> void put(hid_t group, const std::string& name, const AlignedVector<T>& values) {
+  hdf5::write_fixed(group, name, hdf5::native_type<T>(), {values.size()}, values.data());
+}
+
+void put(hid_t group, const std::string& name, const AlignedVector<Vec3>& values) {
+  hdf5::write_fixed(group, name, H5T_NATIVE_DOUBLE, {values.size(), 3}, values.data());
+}
+
+void put(hid_t group, const std::string& name, const std::vector<Vec3>& values) {
+  hdf5::write_fixed(group, name, H5T_NATIVE_DOUBLE, {values.size(), 3}, values.data());
+}
+
+template <class T> void get(hid_t group, const std::string& name, AlignedVector<T>& values) {
+  const std::vector<T> stored = hdf5::read_all<T>(group, name);
+  values.assign(stored.begin(), stored.end());
+}
+
+template <class Vector> void get_vectors(hid_t group, const std::string& name, Vector& values) {
+  const std::vector<double> stored = hdf5::read_all<double>(group, name);
+  values.resize(stored.size() / 3);
+  for (std::size_t k = 0; k < values.size(); ++k)
+    values[k] = {stored[3 * k], stored[3 * k + 1], stored[3 * k + 2]};
+}
+
+void get(hid_t group, const std::string& name, AlignedVector<Vec3>& values) {
+  get_vectors(group, name, values);
+}
+void get(hid_t group, const std::string& name, std::vector<Vec3>& values) {
+  get_vectors(group, name, values);
+}
+
+// Every array of the state with its name in the file, visited the same way for writing and
+// reading so the two cannot drift apart.
+template <class State, class Visit> void for_each_array(State& s, Visit&& visit) {
+  auto& p = s.particles;
+  visit("particles", "x", p.x), visit("particles", "y", p.y), visit("particles", "z", p.z);
+  visit("particles", "vx", p.vx), visit("particles", "vy", p.vy), visit("particles", "vz", p.vz);
+  visit("particles", "wx", p.wx), visit("particles", "wy", p.wy), visit("particles", "wz", p.wz);
+  visit("particles", "fx", p.fx), visit("particles", "fy", p.fy), visit("particles", "fz", p.fz);
+  visit("particles", "tx", p.tx), visit("particles", "ty", p.ty), visit("particles", "tz", p.tz);
+  visit("particles", "radius", p.radius), visit("particles", "inv_mass", p.inv_mass);
+  visit("particles", "inv_inertia", p.inv_inertia), visit("particles", "material", p.material);
+  visit("particles", "tag", p.tag);
+  visit("rebuild", "x", s.x_at_rebuild), visit("rebuild", "y", s.y_at_rebuild);
+  visit("rebuild", "z", s.z_at_rebuild);
+  visit("rebuild", "wall_points", s.wall_points_at_rebuild);
+  auto& l = s.neighbor_list;
+  visit("neighbor_list", "offsets", l.offsets), visit("neighbor_list", "partners", l.partners);
+  visit("neighbor_list", "wall_offsets", l.wall_offsets), visit("neighbor_list", "walls", l.walls);
+  auto& c = s.contacts;
+  visit("contacts", "grain_springs", c.grain_springs);
+  visit("contacts", "wall_springs", c.wall_springs);
+  visit("contacts", "wall_forces", c.wall_forces);
+  visit("contacts", "grain_contacts", c.grain_contacts);
+  visit("contacts", "wall_contacts", c.wall_contacts);
+  auto& m = c.multi;
+  visit("multi_contact", "mirror", m.mirror), visit("multi_contact", "normal", m.normal);
+  visit("multi_contact", "overlap", m.overlap);
+  visit("multi_contact", "induced_sum", m.induced_sum);
+  visit("multi_contact", "effective_overlap", m.effective_overlap);
+  visit("multi_contact", "elastic_force", m.elastic_force);
+  visit("multi_contact", "wall_overlap", m.wall_overlap);
+  visit("multi_contact", "wall_induced_sum", m.wall_induced_sum);
+  visit("multi_contact", "wall_effective_overlap", m.wall_effective_overlap);
+  visit("multi_contact", "wall_elastic_force", m.wall_elastic_force);
+}
+
+constexpr const char* groups[] = {"particles", "rebuild",       "neighbor_list",
+                                  "contacts",  "multi_contact", "walls"};
+
+std::string wall_names(const std::vector<Wall>& walls) {
+  std::string names;
+  for (const Wall& w : walls)
+    names += w.name + "\n";
+  return names;
+}
+
+[[noreturn]] void refuse(const std::filesystem::path& file, const std::string& why) {
+  throw InputError(fmt::format("{}: {}", file.string(), why));
+}
+
+void sync_file(const std::filesystem::path& file) {
+  const int descriptor = ::open(file.c_str(), O_RDONLY);
+  if (descriptor < 0) throw hdf5::Hdf5Error("cannot open " + file.string() + " to sync it");
+  const int status = ::fsync(descriptor);
+  ::close(descriptor);
+  if (status != 0) throw hdf5::Hdf5Error("cannot sync " + file.string());
+}
+
+} // namespace
+
+void write_checkpoint(const std::filesystem::path& file, const Simulation& simulation) {
+  const std::filesystem::path temporary = file.string() + ".tmp";
+  {
+    const SimulationState state = simulation.state();
+    const Handle out = hdf5::create_file(temporary);
+    const hid_t root = out.get();
+    hdf5::write_string_attribute(root, "format", "mcdem checkpoint");
+    hdf5::write_attribute<std::uint32_t>(root, "version", checkpoint_format_version);
+    hdf5::write_attribute<double>(root, "time", state.time);
+    hdf5::write_attribute<std::uint64_t>(root, "step", state.step);
+    hdf5::write_attribute<std::uint64_t>(root, "rebuilds", state.rebuilds);
+    hdf5::write_attribute<double>(root, "dt", simulation.dt());
+    hdf5::write_string_attribute(root, "effects", simulation.effects().describe());
+    hdf5::write_string_attribute(root, "wall_names", wall_names(simulation.walls()));
+    const ContactReport& r = state.report;
+    hdf5::write_attribute<std::uint64_t>(root, "report.coincident_centres", r.coincident_centres);
+    hdf5::write_attribute<std::int32_t>(root, "report.multi.sweeps", r.multi.sweeps);
+    hdf5::write_attribute<double>(root, "report.multi.residual", r.multi.residual);
+    hdf5::write_attribute<double>(root, "report.multi.largest_induced", r.multi.largest_induced);
+    hdf5::write_attribute<std::uint64_t>(root, "report.multi.distance_floors",
+                                         r.multi.distance_floors);
+    hdf5::write_attribute<std::uint64_t>(root, "report.multi.denominator_floors",
+                                         r.multi.denominator_floors);
+    hdf5::write_attribute<std::uint64_t>(root, "report.multi.coincident_centres",
+                                         r.multi.coincident_centres);
+    for (const char* group : groups)
+      hdf5::create_group(root, group);
+    for_each_array(state, [&](const char* group, const char* name, const auto& values) {
+      put(hdf5::open_group(root, group).get(), name, values);
+    });
+    std::vector<Vec3> points, velocities, forces, torques;
+    for (const WallState& w : state.walls)
+      points.push_back(w.point), velocities.push_back(w.velocity), forces.push_back(w.force),
+          torques.push_back(w.torque);
+    const Handle walls = hdf5::open_group(root, "walls");
+    put(walls.get(), "point", points), put(walls.get(), "velocity", velocities);
+    put(walls.get(), "force", forces), put(walls.get(), "torque", torques);
+  }
+  sync_file(temporary);
+  std::error_code error;
+  std::filesystem::rename(temporary, file, error);
+  if (error) throw hdf5::Hdf5Error("cannot rename " + temporary.string() + ": " + error.message());
+}
+
+SimulationState read_checkpoint(const std::filesystem::path& file, const SimulationSetup& setup) {
+  try {
+    const Handle in = hdf5::open_file(file, false);
+    const hid_t root = in.get();
+    if (hdf5::read_string_attribute(root, "format") != "mcdem checkpoint" ||
+        hdf5::read_attribute<std::uint32_t>(root, "version") != checkpoint_format_version)
+      refuse(file, "not an mcdem checkpoint of this version");
+    if (hdf5::read_attribute<double>(root, "dt") != setup.dt)
+      refuse(file, "written with another time step than the scene's");
+    if (hdf5::read_string_attribute(root, "effects") != setup.effects.describe())
+      refuse(file,
+             fmt::format("written with effects '{}', the scene has '{}'",
+                         hdf5::read_string_attribute(root, "effects"), setup.effects.describe()));
+    if (hdf5::read_string_attribute(root, "wall_names") != wall_names(setup.walls))
+      refuse(file, "written for other walls than the scene's");
+    SimulationState state;
+    state.time = hdf5::read_attribute<double>(root, "time");
+    state.step = hdf5::read_attribute<std::uint64_t>(root, "step");
+    state.rebuilds = hdf5::read_attribute<std::uint64_t>(root, "rebuilds");
+    ContactReport& r = state.report;
+    r.coincident_centres = hdf5::read_attribute<std::uint64_t>(root, "report.coincident_centres");
+    r.multi.sweeps = hdf5::read_attribute<std::int32_t>(root, "report.multi.sweeps");
+    r.multi.residual = hdf5::read_attribute<double>(root, "report.multi.residual");
+    r.multi.largest_induced = hdf5::read_attribute<double>(root, "report.multi.largest_induced");
+    r.multi.distance_floors =
+        hdf5::read_attribute<std::uint64_t>(root, "report.multi.distance_floors");
+    r.multi.denominator_floors =
+        hdf5::read_attribute<std::uint64_t>(root, "report.multi.denominator_floors");
+    r.multi.coincident_centres =
+        hdf5::read_attribute<std::uint64_t>(root, "report.multi.coincident_centres");
+    for_each_array(state, [&](const char* group, const char* name, auto& values) {
+      get(hdf5::open_group(root, group).get(), name, values);
+    });
+    std::vector<Vec3> points, velocities, forces, torques;
+    const Handle walls = hdf5::open_group(root, "walls");
+    get(walls.get(), "point", points), get(walls.get(), "velocity", velocities);
+    get(walls.get(), "force", forces), get(walls.get(), "torque", torques);
+    for (std::size_t w = 0; w < points.size(); ++w)
+      state.walls.push_back({points[w], velocities[w], forces[w], torques[w]});
+    return state;
+  } catch (const hdf5::Hdf5Error& error) {
+    refuse(file, fmt::format("cannot be read as a checkpoint ({})", error.what()));
+  }
+}
+
+} // namespace mcdem::io

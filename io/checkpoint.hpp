@@ -1,0 +1,22 @@
+#pragma once
+// Checkpoints: the complete SimulationState in one HDF5 file (layout in io/HDF5_LAYOUT.md), so a
+// run restored from one continues bit for bit as if it had not stopped. A checkpoint is written
+// under a temporary name, synced and renamed over the old one, so a crash at any moment leaves
+// either the previous checkpoint or the new one, never a torn file.
+#include "integrator/simulation.hpp"
+
+#include <filesystem>
+
+namespace mcdem::io {
+
+inline constexpr const char* checkpoint_file_name = "checkpoint.h5";
+inline constexpr std::uint32_t checkpoint_format_version = 1;
+
+// Throws hdf5::Hdf5Error when the file cannot be written.
+void write_checkpoint(const std::filesystem::path& file, const Simulation& simulation);
+
+// Throws InputError when the file is not a checkpoint or was written for another scene (other
+// grains, walls, effects or time step).
+SimulationState read_checkpoint(const std::filesystem::path& file, const SimulationSetup& setup);
+
+} // namespace mcdem::io

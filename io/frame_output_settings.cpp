@@ -1,0 +1,72 @@
+#include "frame_output_settings.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace mcdem::io {
+
+namespace {
+
+bool* field_flag(FrameFields& f, std::size_t k) {
+  bool* flags[] = {&f.position, &f.velocity, &f.angular_velocity, &f.force, &f.stress,
+                   &f.contacts, &f.walls};
+  return flags[k];
+}
+
+// Reads `every` or `interval`; nullopt when the table gives neither.
+std::optional<std::uint64_t> read_period(TomlTable& table, double dt) {
+  if (table.contains("every") && table.contains("interval"))
+    table.fail_here("give either every (steps) or interval (seconds), not both");
+  if (auto every = table.optional_integer("every")) {
+    if (*every < 1) table.fail("every", fmt::format("is {}; it must be at least 1", *every));
+    return static_cast<std::uint64_t>(*every);
+  }
+  if (auto interval = table.optional_number("interval")) {
+    if (!(*interval >= dt))
+      table.fail("interval",
+                 fmt::format("is {} s; it must be at least one time step ({} s)", *interval, dt));
+    return static_cast<std::uint64_t>(std::llround(*interval / dt));
+  }
+  return std::nullopt;
+}
+
+} // namespace
+
+const std::vector<std::string>& frame_field_names() {
+  static const std::vector<std::string> names{
+      "position", "velocity", "angular_velocity", "force", "stress", "contacts", "walls"};
+  return names;
+}
+
+FrameOutputSettings read_frame_output_settings(TomlTable& table, double dt, std::uint64_t steps) {
+  FrameOutputSettings settings;
+  settings.enabled = true;
+  settings.every = read_period(table, dt).value_or(std::max<std::uint64_t>(1, steps / 100));
+  if (table.contains("fields")) {
+    const std::vector<std::string>& names = frame_field_names();
+    for (std::size_t k = 0; k < names.size(); ++k)
+      *field_flag(settings.fields, k) = false;
+    for (const std::string& name : table.strings("fields")) {
+      const auto found = std::find(names.begin(), names.end(), name);
+      if (found == names.end())
+        table.fail("fields", fmt::format("'{}' is not a frame field; the fields are {}", name,
+                                         fmt::join(names, ", ")));
+      *field_flag(settings.fields, static_cast<std::size_t>(found - names.begin())) = true;
+    }
+  }
+  table.reject_unknown_keys();
+  return settings;
+}
+
+CheckpointSettings read_checkpoint_settings(TomlTable& table, double dt) {
+  CheckpointSettings settings;
+  settings.every = read_period(table, dt).value_or(0);
+  table.reject_unknown_keys();
+  return settings;
+}
+
+} // namespace mcdem::io

@@ -1,0 +1,231 @@
+#include "hdf5_file.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace mcdem::io::hdf5 {
+
+namespace {
+
+void quiet() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+} // namespace
+
+Handle::Handle(hid_t id, const std::string& what) : id_(id) {
+  if (id < 0) throw Hdf5Error("HDF5: " + what + " failed");
+}
+
+Handle::~Handle() {
+  close();
+}
+
+Handle& Handle::operator=(Handle&& other) noexcept {
+  if (this != &other) {
+    close();
+    id_ = other.id_;
+    other.id_ = H5I_INVALID_HID;
+  }
+  return *this;
+}
+
+void Handle::close() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+  case H5I_FILE:
+    H5Fclose(id_);
+    break;
+  case H5I_GROUP:
+    H5Gclose(id_);
+    break;
+  case H5I_DATASET:
+    H5Dclose(id_);
+    break;
+  case H5I_DATASPACE:
+    H5Sclose(id_);
+    break;
+  case H5I_DATATYPE:
+    H5Tclose(id_);
+    break;
+  case H5I_ATTR:
+    H5Aclose(id_);
+    break;
+  case H5I_GENPROP_LST:
+    H5Pclose(id_);
+    break;
+  default:
+    break;
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw Hdf5Error("HDF5: " + what + " failed");
+}
+
+Handle create_file(const std::filesystem::path& file) {
+  quiet();
+  return Handle(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                "creating " + file.string());
+}
+
+Handle open_file(const std::filesystem::path& file, bool writable) {
+  quiet();
+  return Handle(H5Fopen(file.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT),
+                "opening " + file.string());
+}
+
+Handle create_group(hid_t parent, const std::string& name) {
+  return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                "creating group " + name);
+}
+
+Handle open_group(hid_t parent, const std::string& name) {
+  return Handle(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "opening group " + name);
+}
+
+Handle open_dataset(hid_t parent, const std::string& name) {
+  return Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "opening dataset " + name);
+}
+
+bool exists(hid_t parent, const std::string& name) {
+  return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+Handle create_growing(hid_t parent, const std::string& name, hid_t type,
+                      const std::vector<hsize_t>& inner, hsize_t chunk_rows) {
+  std::vector<hsize_t> now{0}, most{H5S_UNLIMITED}, chunk{std::max<hsize_t>(chunk_rows, 1)};
+  for (hsize_t d : inner) {
+    now.push_back(d), most.push_back(d), chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  const Handle space(H5Screate_simple(static_cast<int>(now.size()), now.data(), most.data()),
+                     "a dataspace for " + name);
+  const Handle properties(H5Pcreate(H5P_DATASET_CREATE), "properties for " + name);
+  check(H5Pset_chunk(properties.get(), static_cast<int>(chunk.size()), chunk.data()),
+        "chunking " + name);
+  return Handle(H5Dcreate2(parent, name.c_str(), type, space.get(), H5P_DEFAULT, properties.get(),
+                           H5P_DEFAULT),
+                "creating dataset " + name);
+}
+
+std::vector<hsize_t> dims(hid_t dataset) {
+  const Handle space(H5Dget_space(dataset), "the dataspace of a dataset");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) throw Hdf5Error("HDF5: reading a dataset's rank failed");
+  std::vector<hsize_t> extent(static_cast<std::size_t>(rank));
+  check(H5Sget_simple_extent_dims(space.get(), extent.data(), nullptr), "reading dimensions");
+  return extent;
+}
+
+void append(hid_t dataset, hid_t memory_type, const void* data, hsize_t rows) {
+  std::vector<hsize_t> extent = dims(dataset);
+  const hsize_t first = extent[0];
+  extent[0] += rows;
+  check(H5Dset_extent(dataset, extent.data()), "extending a dataset");
+  if (rows == 0) return;
+  const Handle file_space(H5Dget_space(dataset), "the dataspace of a dataset");
+  std::vector<hsize_t> start(extent.size(), 0), count = extent;
+  start[0] = first, count[0] = rows;
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        "selecting new rows");
+  const Handle memory_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
+                            "a memory space");
+  check(H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data),
+        "writing rows");
+}
+
+void truncate(hid_t dataset, hsize_t rows) {
+  std::vector<hsize_t> extent = dims(dataset);
+  extent[0] = std::min(extent[0], rows);
+  check(H5Dset_extent(dataset, extent.data()), "truncating a dataset");
+}
+
+void write_fixed(hid_t parent, const std::string& name, hid_t memory_type,
+                 const std::vector<hsize_t>& extent, const void* data) {
+  const Handle space(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
+                     "a dataspace for " + name);
+  const Handle dataset(H5Dcreate2(parent, name.c_str(), memory_type, space.get(), H5P_DEFAULT,
+                                  H5P_DEFAULT, H5P_DEFAULT),
+                       "creating dataset " + name);
+  hsize_t count = 1;
+  for (hsize_t d : extent)
+    count *= d;
+  if (count > 0)
+    check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+          "writing " + name);
+}
+
+template <class T> void write_attribute(hid_t object, const std::string& name, const T& value) {
+  const Handle space(H5Screate(H5S_SCALAR), "a scalar dataspace");
+  const Handle attribute(
+      H5Acreate2(object, name.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+      "creating attribute " + name);
+  check(H5Awrite(attribute.get(), native_type<T>(), &value), "writing attribute " + name);
+}
+
+template <class T> T read_attribute(hid_t object, const std::string& name) {
+  const Handle attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), "opening attribute " + name);
+  T value{};
+  check(H5Aread(attribute.get(), native_type<T>(), &value), "reading attribute " + name);
+  return value;
+}
+
+template void write_attribute<double>(hid_t, const std::string&, const double&);
+template void write_attribute<std::uint32_t>(hid_t, const std::string&, const std::uint32_t&);
+template void write_attribute<std::uint64_t>(hid_t, const std::string&, const std::uint64_t&);
+template void write_attribute<std::int32_t>(hid_t, const std::string&, const std::int32_t&);
+template void write_attribute<std::uint8_t>(hid_t, const std::string&, const std::uint8_t&);
+template double read_attribute<double>(hid_t, const std::string&);
+template std::uint32_t read_attribute<std::uint32_t>(hid_t, const std::string&);
+template std::uint64_t read_attribute<std::uint64_t>(hid_t, const std::string&);
+template std::int32_t read_attribute<std::int32_t>(hid_t, const std::string&);
+template std::uint8_t read_attribute<std::uint8_t>(hid_t, const std::string&);
+
+namespace {
+
+Handle string_type(std::size_t length) {
+  Handle type(H5Tcopy(H5T_C_S1), "a string type");
+  check(H5Tset_size(type.get(), std::max<std::size_t>(length, 1)), "sizing a string type");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "padding a string type");
+  return type;
+}
+
+} // namespace
+
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+  const Handle type = string_type(value.size());
+  const Handle space(H5Screate(H5S_SCALAR), "a scalar dataspace");
+  const Handle attribute(
+      H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+      "creating attribute " + name);
+  std::string padded = value;
+  padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
+  check(H5Awrite(attribute.get(), type.get(), padded.data()), "writing attribute " + name);
+}
+
+std::string read_string_attribute(hid_t object, const std::string& name) {
+  const Handle attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), "opening attribute " + name);
+  const Handle stored(H5Aget_type(attribute.get()), "the type of attribute " + name);
+  if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) > 0)
+    throw Hdf5Error("HDF5: attribute " + name + " is not a fixed-length string");
+  std::string value(H5Tget_size(stored.get()), '\0');
+  const Handle type = string_type(value.size());
+  check(H5Aread(attribute.get(), type.get(), value.data()), "reading attribute " + name);
+  value.resize(std::strlen(value.c_str()));
+  return value;
+}
+
+void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values) {
+  std::size_t longest = 1;
+  for (const std::string& v : values)
+    longest = std::max(longest, v.size());
+  std::vector<char> packed(values.size() * longest, '\0');
+  for (std::size_t k = 0; k < values.size(); ++k)
+    std::copy(values[k].begin(), values[k].end(), packed.begin() + k * longest);
+  const Handle type = string_type(longest);
+  write_fixed(parent, name, type.get(), {values.size()}, packed.data());
+}
+
+} // namespace mcdem::io::hdf5

@@ -1,0 +1,99 @@
+#pragma once
+// A thin layer over the HDF5 C API shared by the frame writer and the checkpoints: owning
+// handles, datasets that grow along their first dimension, whole-dataset reads and scalar
+// attributes. Every failing call throws Hdf5Error naming what was being done, so callers never
+// test return codes.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mcdem::io::hdf5 {
+
+class Hdf5Error : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// Owns one hid_t and closes it with the H5?close matching its kind.
+class Handle {
+public:
+  Handle() = default;
+  explicit Handle(hid_t id, const std::string& what);
+  ~Handle();
+  Handle(Handle&& other) noexcept : id_(other.id_) { other.id_ = H5I_INVALID_HID; }
+  Handle& operator=(Handle&& other) noexcept;
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void close();
+
+private:
+  hid_t id_ = H5I_INVALID_HID;
+};
+
+void check(herr_t status, const std::string& what);
+
+template <class T> hid_t native_type();
+template <> inline hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <> inline hid_t native_type<std::uint32_t>() {
+  return H5T_NATIVE_UINT32;
+}
+template <> inline hid_t native_type<std::uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
+template <> inline hid_t native_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <> inline hid_t native_type<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+
+// Opens the library quietly: errors reach the caller as exceptions, not as printed stacks.
+Handle create_file(const std::filesystem::path& file);
+Handle open_file(const std::filesystem::path& file, bool writable);
+Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name);
+Handle open_dataset(hid_t parent, const std::string& name);
+bool exists(hid_t parent, const std::string& name);
+
+// A dataset [0, inner...] of `type`, unlimited along the first dimension, chunked by
+// `chunk_rows` rows.
+Handle create_growing(hid_t parent, const std::string& name, hid_t type,
+                      const std::vector<hsize_t>& inner, hsize_t chunk_rows);
+// Extends the first dimension by `rows` and writes them from `data` (rows × inner values).
+void append(hid_t dataset, hid_t memory_type, const void* data, hsize_t rows);
+// Cuts a growing dataset back to `rows` rows.
+void truncate(hid_t dataset, hsize_t rows);
+
+void write_fixed(hid_t parent, const std::string& name, hid_t memory_type,
+                 const std::vector<hsize_t>& dims, const void* data);
+std::vector<hsize_t> dims(hid_t dataset);
+// Reads a whole dataset as T, converting from its stored type.
+template <class T> std::vector<T> read_all(hid_t parent, const std::string& name) {
+  const Handle dataset = open_dataset(parent, name);
+  hsize_t count = 1;
+  for (hsize_t d : dims(dataset.get()))
+    count *= d;
+  std::vector<T> values(count);
+  if (count > 0)
+    check(H5Dread(dataset.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+          "reading " + name);
+  return values;
+}
+
+template <class T> void write_attribute(hid_t object, const std::string& name, const T& value);
+template <class T> T read_attribute(hid_t object, const std::string& name);
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value);
+std::string read_string_attribute(hid_t object, const std::string& name);
+// A dataset of fixed-length strings, readable by h5py as bytes.
+void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values);
+
+} // namespace mcdem::io::hdf5

@@ -1,0 +1,389 @@
+#include "hdf5_frames.hpp"
+
+#include "kernel/contact_snapshot.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace mcdem::io {
+
+namespace {
+
+using hdf5::Handle;
+
+std::string field_list(const FrameFields& fields) {
+  const bool on[] = {fields.position, fields.velocity, fields.angular_velocity,
+                     fields.force,    fields.stress,   fields.contacts,
+                     fields.walls};
+  std::string list;
+  for (std::size_t k = 0; k < frame_field_names().size(); ++k)
+    if (on[k]) list += (list.empty() ? "" : ",") + frame_field_names()[k];
+  return list;
+}
+
+// One frame of a per-grain vector, interleaved and in tag order.
+template <class Get>
+std::vector<double> gather(const std::vector<std::uint32_t>& order, int width, Get get) {
+  std::vector<double> out(order.size() * static_cast<std::size_t>(width));
+  for (std::size_t j = 0; j < order.size(); ++j)
+    get(order[j], &out[j * static_cast<std::size_t>(width)]);
+  return out;
+}
+
+std::vector<double> interleave(const AlignedVector<double>& x, const AlignedVector<double>& y,
+                               const AlignedVector<double>& z,
+                               const std::vector<std::uint32_t>& order) {
+  return gather(order, 3,
+                [&](std::uint32_t i, double* out) { out[0] = x[i], out[1] = y[i], out[2] = z[i]; });
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& values) {
+  std::vector<double> out;
+  out.reserve(3 * values.size());
+  for (const Vec3& v : values)
+    out.insert(out.end(), {v.x, v.y, v.z});
+  return out;
+}
+
+void append_one(const Handle& dataset, std::uint64_t value) {
+  hdf5::append(dataset.get(), H5T_NATIVE_UINT64, &value, 1);
+}
+
+// Contact rows are few per grain; chunks of this many rows keep small frames cheap.
+constexpr hsize_t contact_chunk_rows = 4096;
+
+} // namespace
+
+std::vector<std::uint32_t> tag_order(const Particles& p) {
+  std::vector<std::uint32_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return p.tag[a] < p.tag[b]; });
+  return order;
+}
+
+FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
+                         const Simulation& simulation)
+    : FrameWriter(directory, fields, simulation, true) {}
+
+FrameWriter FrameWriter::resume(const std::filesystem::path& directory, const FrameFields& fields,
+                                const Simulation& simulation) {
+  const bool found = std::filesystem::exists(directory / frames_file_name);
+  FrameWriter writer(directory, fields, simulation, !found);
+  if (found) writer.keep_frames_up_to(simulation.step_count());
+  return writer;
+}
+
+FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
+                         const Simulation& simulation, bool create)
+    : directory_(directory), fields_(fields), multi_contact_(simulation.effects().multi_contact) {
+  xdmf_.hdf5_file = frames_file_name;
+  xdmf_.particle_count = simulation.particles().size();
+  xdmf_.fields = fields;
+  xdmf_.effective_overlap = multi_contact_;
+  if (create) {
+    file_ = hdf5::create_file(directory / frames_file_name);
+    create_layout(simulation);
+    H5Fflush(file_.get(), H5F_SCOPE_GLOBAL);
+    return;
+  }
+  file_ = hdf5::open_file(directory / frames_file_name, true);
+  const hid_t root = file_.get();
+  const auto refuse = [&](const std::string& why) {
+    throw hdf5::Hdf5Error((directory / frames_file_name).string() + " cannot be continued: " + why);
+  };
+  if (hdf5::read_string_attribute(root, "format") != "mcdem frames" ||
+      hdf5::read_attribute<std::uint32_t>(root, "version") != frames_format_version)
+    refuse("it is not an mcdem frames file of this version");
+  if (hdf5::read_string_attribute(root, "fields") != field_list(fields))
+    refuse("it holds other fields than the scene asks for");
+  if (hdf5::read_attribute<std::uint8_t>(root, "multi_contact") != (multi_contact_ ? 1 : 0))
+    refuse("it was written with the other contact model");
+  std::vector<std::uint32_t> tags;
+  for (std::uint32_t i : tag_order(simulation.particles()))
+    tags.push_back(simulation.particles().tag[i]);
+  if (hdf5::read_all<std::uint32_t>(root, "particles/tag") != tags) refuse("it holds other grains");
+  open_layout();
+}
+
+void FrameWriter::create_layout(const Simulation& simulation) {
+  const hid_t root = file_.get();
+  const Particles& p = simulation.particles();
+  const std::vector<Wall>& walls = simulation.walls();
+  const hsize_t n = p.size(), w = walls.size();
+  hdf5::write_string_attribute(root, "format", "mcdem frames");
+  hdf5::write_attribute<std::uint32_t>(root, "version", frames_format_version);
+  hdf5::write_string_attribute(root, "fields", field_list(fields_));
+  hdf5::write_string_attribute(root, "effects", simulation.effects().describe());
+  hdf5::write_attribute<std::uint8_t>(root, "multi_contact", multi_contact_ ? 1 : 0);
+  hdf5::write_attribute<double>(root, "dt", simulation.dt());
+  hdf5::write_attribute<std::uint64_t>(root, "particle_count", n);
+  hdf5::write_attribute<std::uint64_t>(root, "wall_count", w);
+
+  d_.step = hdf5::create_growing(root, "step", H5T_NATIVE_UINT64, {}, 1024);
+  d_.time = hdf5::create_growing(root, "time", H5T_NATIVE_DOUBLE, {}, 1024);
+
+  const Handle particles = hdf5::create_group(root, "particles");
+  const hid_t pg = particles.get();
+  const std::vector<std::uint32_t> order = tag_order(p);
+  std::vector<std::uint32_t> tags, materials;
+  std::vector<double> radii;
+  for (std::uint32_t i : order) {
+    tags.push_back(p.tag[i]), materials.push_back(p.material[i]), radii.push_back(p.radius[i]);
+  }
+  hdf5::write_fixed(pg, "tag", H5T_NATIVE_UINT32, {n}, tags.data());
+  hdf5::write_fixed(pg, "radius", H5T_NATIVE_DOUBLE, {n}, radii.data());
+  hdf5::write_fixed(pg, "material", H5T_NATIVE_UINT32, {n}, materials.data());
+  const auto per_grain = [&](bool on, const char* name, hsize_t width) {
+    return on ? hdf5::create_growing(pg, name, H5T_NATIVE_DOUBLE, {n, width}, 1) : Handle{};
+  };
+  d_.position = per_grain(fields_.position, "position", 3);
+  d_.velocity = per_grain(fields_.velocity, "velocity", 3);
+  d_.angular_velocity = per_grain(fields_.angular_velocity, "angular_velocity", 3);
+  d_.force = per_grain(fields_.force, "force", 3);
+  d_.stress = per_grain(fields_.stress, "stress", 9);
+
+  if (fields_.walls) {
+    const Handle group = hdf5::create_group(root, "walls");
+    std::vector<std::string> names;
+    std::vector<Vec3> normals;
+    for (const Wall& wall : walls)
+      names.push_back(wall.name), normals.push_back(wall.normal);
+    hdf5::write_strings(group.get(), "name", names);
+    hdf5::write_fixed(group.get(), "normal", H5T_NATIVE_DOUBLE, {w, 3}, flatten(normals).data());
+    d_.wall_point = hdf5::create_growing(group.get(), "point", H5T_NATIVE_DOUBLE, {w, 3}, 64);
+    d_.wall_force = hdf5::create_growing(group.get(), "force", H5T_NATIVE_DOUBLE, {w, 3}, 64);
+    d_.wall_torque = hdf5::create_growing(group.get(), "torque", H5T_NATIVE_DOUBLE, {w, 3}, 64);
+  }
+
+  if (fields_.contacts) {
+    for (const char* name : {"contacts", "wall_contacts"}) {
+      const Handle group = hdf5::create_group(root, name);
+      const hid_t g = group.get();
+      const bool pairs = std::string(name) == "contacts";
+      Handle start = hdf5::create_growing(g, "frame_start", H5T_NATIVE_UINT64, {}, 1024);
+      Handle count = hdf5::create_growing(g, "frame_count", H5T_NATIVE_UINT64, {}, 1024);
+      Handle point = hdf5::create_growing(g, "point", H5T_NATIVE_DOUBLE, {3}, contact_chunk_rows);
+      Handle normal =
+          hdf5::create_growing(g, "normal_force", H5T_NATIVE_DOUBLE, {3}, contact_chunk_rows);
+      Handle tangential =
+          hdf5::create_growing(g, "tangential_force", H5T_NATIVE_DOUBLE, {3}, contact_chunk_rows);
+      Handle overlap =
+          hdf5::create_growing(g, "overlap", H5T_NATIVE_DOUBLE, {}, contact_chunk_rows);
+      Handle effective = multi_contact_
+                             ? hdf5::create_growing(g, "effective_overlap", H5T_NATIVE_DOUBLE, {},
+                                                    contact_chunk_rows)
+                             : Handle{};
+      if (pairs) {
+        d_.contact_start = std::move(start), d_.contact_count = std::move(count);
+        d_.pair = hdf5::create_growing(g, "pair", H5T_NATIVE_UINT32, {2}, contact_chunk_rows);
+        d_.point = std::move(point), d_.normal_force = std::move(normal);
+        d_.tangential_force = std::move(tangential), d_.overlap = std::move(overlap);
+        d_.effective_overlap = std::move(effective);
+      } else {
+        d_.wall_contact_start = std::move(start), d_.wall_contact_count = std::move(count);
+        d_.wall_grain = hdf5::create_growing(g, "grain", H5T_NATIVE_UINT32, {}, contact_chunk_rows);
+        d_.wall_index = hdf5::create_growing(g, "wall", H5T_NATIVE_UINT32, {}, contact_chunk_rows);
+        d_.wall_point_c = std::move(point), d_.wall_normal_force = std::move(normal);
+        d_.wall_tangential_force = std::move(tangential), d_.wall_overlap = std::move(overlap);
+        d_.wall_effective_overlap = std::move(effective);
+      }
+    }
+  }
+}
+
+void FrameWriter::open_layout() {
+  const hid_t root = file_.get();
+  const auto open = [&](bool on, const std::string& name) {
+    return on ? hdf5::open_dataset(root, name) : Handle{};
+  };
+  d_.step = open(true, "step");
+  d_.time = open(true, "time");
+  d_.position = open(fields_.position, "particles/position");
+  d_.velocity = open(fields_.velocity, "particles/velocity");
+  d_.angular_velocity = open(fields_.angular_velocity, "particles/angular_velocity");
+  d_.force = open(fields_.force, "particles/force");
+  d_.stress = open(fields_.stress, "particles/stress");
+  d_.wall_point = open(fields_.walls, "walls/point");
+  d_.wall_force = open(fields_.walls, "walls/force");
+  d_.wall_torque = open(fields_.walls, "walls/torque");
+  const bool c = fields_.contacts, mc = c && multi_contact_;
+  d_.contact_start = open(c, "contacts/frame_start");
+  d_.contact_count = open(c, "contacts/frame_count");
+  d_.pair = open(c, "contacts/pair");
+  d_.point = open(c, "contacts/point");
+  d_.normal_force = open(c, "contacts/normal_force");
+  d_.tangential_force = open(c, "contacts/tangential_force");
+  d_.overlap = open(c, "contacts/overlap");
+  d_.effective_overlap = open(mc, "contacts/effective_overlap");
+  d_.wall_contact_start = open(c, "wall_contacts/frame_start");
+  d_.wall_contact_count = open(c, "wall_contacts/frame_count");
+  d_.wall_grain = open(c, "wall_contacts/grain");
+  d_.wall_index = open(c, "wall_contacts/wall");
+  d_.wall_point_c = open(c, "wall_contacts/point");
+  d_.wall_normal_force = open(c, "wall_contacts/normal_force");
+  d_.wall_tangential_force = open(c, "wall_contacts/tangential_force");
+  d_.wall_overlap = open(c, "wall_contacts/overlap");
+  d_.wall_effective_overlap = open(mc, "wall_contacts/effective_overlap");
+}
+
+// Frames are complete up to the length of /step, which each frame extends last; everything
+// after, including what a crash left half written, is cut off.
+void FrameWriter::keep_frames_up_to(std::uint64_t step) {
+  const hid_t root = file_.get();
+  const std::vector<std::uint64_t> steps = hdf5::read_all<std::uint64_t>(root, "step");
+  const std::vector<double> times = hdf5::read_all<double>(root, "time");
+  std::uint64_t kept = 0;
+  while (kept < steps.size() && steps[kept] <= step)
+    ++kept;
+  steps_.assign(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(kept));
+  xdmf_.frames.clear();
+  for (std::uint64_t k = 0; k < kept; ++k)
+    xdmf_.frames.push_back({times[k], 0, 0, 0, 0});
+  for (const Handle* frame_rows :
+       {&d_.step, &d_.time, &d_.position, &d_.velocity, &d_.angular_velocity, &d_.force, &d_.stress,
+        &d_.wall_point, &d_.wall_force, &d_.wall_torque, &d_.contact_start, &d_.contact_count,
+        &d_.wall_contact_start, &d_.wall_contact_count})
+    if (frame_rows->valid()) hdf5::truncate(frame_rows->get(), kept);
+  if (fields_.contacts) {
+    const auto starts = hdf5::read_all<std::uint64_t>(root, "contacts/frame_start");
+    const auto counts = hdf5::read_all<std::uint64_t>(root, "contacts/frame_count");
+    const auto wall_starts = hdf5::read_all<std::uint64_t>(root, "wall_contacts/frame_start");
+    const auto wall_counts = hdf5::read_all<std::uint64_t>(root, "wall_contacts/frame_count");
+    for (std::uint64_t k = 0; k < kept; ++k)
+      xdmf_.frames[k] = {times[k], starts[k], counts[k], wall_starts[k], wall_counts[k]};
+    const std::uint64_t rows = kept == 0 ? 0 : starts[kept - 1] + counts[kept - 1];
+    const std::uint64_t wall_rows = kept == 0 ? 0 : wall_starts[kept - 1] + wall_counts[kept - 1];
+    for (const Handle* h : {&d_.pair, &d_.point, &d_.normal_force, &d_.tangential_force,
+                            &d_.overlap, &d_.effective_overlap})
+      if (h->valid()) hdf5::truncate(h->get(), rows);
+    for (const Handle* h :
+         {&d_.wall_grain, &d_.wall_index, &d_.wall_point_c, &d_.wall_normal_force,
+          &d_.wall_tangential_force, &d_.wall_overlap, &d_.wall_effective_overlap})
+      if (h->valid()) hdf5::truncate(h->get(), wall_rows);
+  }
+  H5Fflush(root, H5F_SCOPE_GLOBAL);
+  if (fields_.position) write_xdmf(directory_ / xdmf_file_name, xdmf_);
+}
+
+std::optional<std::uint64_t> FrameWriter::last_step() const {
+  if (steps_.empty()) return std::nullopt;
+  return steps_.back();
+}
+
+void FrameWriter::write(const Simulation& simulation) {
+  const Particles& p = simulation.particles();
+  const std::vector<std::uint32_t> order = tag_order(p);
+  const hsize_t one = 1;
+  const auto frame_of = [&](const Handle& dataset, const std::vector<double>& values) {
+    hdf5::append(dataset.get(), H5T_NATIVE_DOUBLE, values.data(), one);
+  };
+  if (fields_.position) frame_of(d_.position, interleave(p.x, p.y, p.z, order));
+  if (fields_.velocity) frame_of(d_.velocity, interleave(p.vx, p.vy, p.vz, order));
+  if (fields_.angular_velocity) frame_of(d_.angular_velocity, interleave(p.wx, p.wy, p.wz, order));
+  if (fields_.force) frame_of(d_.force, interleave(p.fx, p.fy, p.fz, order));
+
+  XdmfFrame frame{simulation.time(), 0, 0, 0, 0};
+  if (fields_.stress || fields_.contacts) {
+    const ContactSnapshot snapshot = take_contact_snapshot(
+        {p, simulation.walls(), simulation.materials(), simulation.neighbor_list(),
+         simulation.contact_state(), simulation.effects(),
+         simulation.step_count() == 0 ? 0.0 : 0.5 * simulation.dt()},
+        fields_.contacts, fields_.stress);
+    if (fields_.stress)
+      frame_of(d_.stress, gather(order, 9, [&](std::uint32_t i, double* out) {
+                 std::copy(snapshot.stress[i].begin(), snapshot.stress[i].end(), out);
+               }));
+    if (fields_.contacts) {
+      // Pairs by (lower tag, higher tag), forces on the lower tag's grain, so a frame does not
+      // depend on the memory order of the moment.
+      struct Row {
+        std::uint32_t first, second;
+        const GrainContactRecord* record;
+        bool flipped;
+      };
+      std::vector<Row> rows;
+      for (const GrainContactRecord& c : snapshot.grain_contacts) {
+        const std::uint32_t ta = p.tag[c.a], tb = p.tag[c.b];
+        rows.push_back({std::min(ta, tb), std::max(ta, tb), &c, tb < ta});
+      }
+      std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) {
+        return std::pair(x.first, x.second) < std::pair(y.first, y.second);
+      });
+      std::vector<std::uint32_t> pairs;
+      std::vector<Vec3> points, normal, tangential;
+      std::vector<double> overlap, effective;
+      for (const Row& r : rows) {
+        const double sign = r.flipped ? -1.0 : 1.0;
+        pairs.insert(pairs.end(), {r.first, r.second});
+        points.push_back(r.record->point);
+        normal.push_back(sign * r.record->normal_force);
+        tangential.push_back(sign * r.record->tangential_force);
+        overlap.push_back(r.record->overlap);
+        effective.push_back(r.record->effective_overlap);
+      }
+      frame.contact_start = hdf5::dims(d_.pair.get())[0];
+      frame.contact_count = rows.size();
+      const hsize_t count = rows.size();
+      hdf5::append(d_.pair.get(), H5T_NATIVE_UINT32, pairs.data(), count);
+      hdf5::append(d_.point.get(), H5T_NATIVE_DOUBLE, flatten(points).data(), count);
+      hdf5::append(d_.normal_force.get(), H5T_NATIVE_DOUBLE, flatten(normal).data(), count);
+      hdf5::append(d_.tangential_force.get(), H5T_NATIVE_DOUBLE, flatten(tangential).data(), count);
+      hdf5::append(d_.overlap.get(), H5T_NATIVE_DOUBLE, overlap.data(), count);
+      if (multi_contact_)
+        hdf5::append(d_.effective_overlap.get(), H5T_NATIVE_DOUBLE, effective.data(), count);
+
+      std::vector<const WallContactRecord*> wall_rows;
+      for (const WallContactRecord& c : snapshot.wall_contacts)
+        wall_rows.push_back(&c);
+      std::sort(wall_rows.begin(), wall_rows.end(), [&](const auto* x, const auto* y) {
+        return std::pair(p.tag[x->grain], x->wall) < std::pair(p.tag[y->grain], y->wall);
+      });
+      std::vector<std::uint32_t> grains, wall_indices;
+      points.clear(), normal.clear(), tangential.clear(), overlap.clear(), effective.clear();
+      for (const WallContactRecord* c : wall_rows) {
+        grains.push_back(p.tag[c->grain]), wall_indices.push_back(c->wall);
+        points.push_back(c->point), normal.push_back(c->normal_force);
+        tangential.push_back(c->tangential_force), overlap.push_back(c->overlap);
+        effective.push_back(c->effective_overlap);
+      }
+      frame.wall_contact_start = hdf5::dims(d_.wall_grain.get())[0];
+      frame.wall_contact_count = wall_rows.size();
+      const hsize_t wall_count = wall_rows.size();
+      hdf5::append(d_.wall_grain.get(), H5T_NATIVE_UINT32, grains.data(), wall_count);
+      hdf5::append(d_.wall_index.get(), H5T_NATIVE_UINT32, wall_indices.data(), wall_count);
+      hdf5::append(d_.wall_point_c.get(), H5T_NATIVE_DOUBLE, flatten(points).data(), wall_count);
+      hdf5::append(d_.wall_normal_force.get(), H5T_NATIVE_DOUBLE, flatten(normal).data(),
+                   wall_count);
+      hdf5::append(d_.wall_tangential_force.get(), H5T_NATIVE_DOUBLE, flatten(tangential).data(),
+                   wall_count);
+      hdf5::append(d_.wall_overlap.get(), H5T_NATIVE_DOUBLE, overlap.data(), wall_count);
+      if (multi_contact_)
+        hdf5::append(d_.wall_effective_overlap.get(), H5T_NATIVE_DOUBLE, effective.data(),
+                     wall_count);
+      append_one(d_.contact_start, frame.contact_start);
+      append_one(d_.contact_count, frame.contact_count);
+      append_one(d_.wall_contact_start, frame.wall_contact_start);
+      append_one(d_.wall_contact_count, frame.wall_contact_count);
+    }
+  }
+
+  if (fields_.walls) {
+    std::vector<Vec3> points, forces, torques;
+    for (const Wall& wall : simulation.walls())
+      points.push_back(wall.point), forces.push_back(wall.force), torques.push_back(wall.torque);
+    frame_of(d_.wall_point, flatten(points));
+    frame_of(d_.wall_force, flatten(forces));
+    frame_of(d_.wall_torque, flatten(torques));
+  }
+
+  const double time = simulation.time();
+  hdf5::append(d_.time.get(), H5T_NATIVE_DOUBLE, &time, one);
+  append_one(d_.step, simulation.step_count());
+  hdf5::check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flushing a frame");
+  steps_.push_back(simulation.step_count());
+  xdmf_.frames.push_back(frame);
+  if (fields_.position) write_xdmf(directory_ / xdmf_file_name, xdmf_);
+}
+
+} // namespace mcdem::io

@@ -1,0 +1,68 @@
+#pragma once
+// Frames of a run in DIR/frames.h5 with DIR/frames.xdmf beside it (layout: io/HDF5_LAYOUT.md).
+// Every dataset that changes during a run grows by one frame at a time and the file is flushed
+// after each frame, so a run that stops keeps every frame written before it stopped. Grains are
+// written in tag order, so row j of every frame is the same grain although the engine reorders
+// them in memory.
+#include "frame_output_settings.hpp"
+#include "hdf5_file.hpp"
+#include "integrator/simulation.hpp"
+#include "xdmf.hpp"
+
+#include <filesystem>
+#include <vector>
+
+namespace mcdem::io {
+
+inline constexpr const char* frames_file_name = "frames.h5";
+inline constexpr const char* xdmf_file_name = "frames.xdmf";
+inline constexpr std::uint32_t frames_format_version = 1;
+
+class FrameWriter {
+public:
+  // Starts DIR/frames.h5 and DIR/frames.xdmf afresh. Throws hdf5::Hdf5Error.
+  FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
+              const Simulation& simulation);
+
+  // For a run restarted at the simulation's step: keeps the frames of DIR/frames.h5 up to that
+  // step and appends after them, or starts afresh when there is no file. Throws hdf5::Hdf5Error
+  // when the file there holds other grains or other fields.
+  static FrameWriter resume(const std::filesystem::path& directory, const FrameFields& fields,
+                            const Simulation& simulation);
+
+  void write(const Simulation& simulation);
+  std::uint64_t frame_count() const { return xdmf_.frames.size(); }
+  // The step of the last frame, or none before the first.
+  std::optional<std::uint64_t> last_step() const;
+
+private:
+  struct Datasets {
+    hdf5::Handle step, time, position, velocity, angular_velocity, force, stress;
+    hdf5::Handle wall_point, wall_force, wall_torque;
+    hdf5::Handle contact_start, contact_count, pair, point, normal_force, tangential_force, overlap,
+        effective_overlap;
+    hdf5::Handle wall_contact_start, wall_contact_count, wall_grain, wall_index, wall_point_c,
+        wall_normal_force, wall_tangential_force, wall_overlap, wall_effective_overlap;
+  };
+
+  FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
+              const Simulation& simulation, bool create);
+  void create_layout(const Simulation& simulation);
+  void open_layout();
+  void keep_frames_up_to(std::uint64_t step);
+  void write_contacts(const Simulation& simulation, const std::vector<std::uint32_t>& rank,
+                      XdmfFrame& frame);
+
+  std::filesystem::path directory_;
+  FrameFields fields_;
+  bool multi_contact_;
+  hdf5::Handle file_;
+  Datasets d_;
+  std::vector<std::uint64_t> steps_;
+  XdmfDescription xdmf_;
+};
+
+// The grains' memory indices in tag order: row j of a frame is grain order[j].
+std::vector<std::uint32_t> tag_order(const Particles& particles);
+
+} // namespace mcdem::io

@@ -1,0 +1,85 @@
+// The hydrogel compression case (MODEL.md §5) as the scene files in cases/ describe it.
+#include "io/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+
+using namespace mcdem;
+using namespace mcdem::io;
+
+namespace {
+
+const std::filesystem::path source_dir = MCDEM_SOURCE_DIR;
+const std::filesystem::path case_dir = source_dir / "cases/hydrogel-compression";
+
+std::string contents(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+const Wall& wall_named(const std::vector<Wall>& walls, std::string_view name) {
+  for (const Wall& w : walls)
+    if (w.name == name) return w;
+  throw std::out_of_range(std::string(name));
+}
+
+TEST(HydrogelCase, DataCopyIsByteIdenticalToTheSharedFile) {
+  const auto shared = source_dir / "../shared/data/hydrogel-514.data";
+  if (!std::filesystem::exists(shared)) GTEST_SKIP() << "no " << shared << " beside the repository";
+  const std::string copy = contents(case_dir / "data/hydrogel-514.data");
+  ASSERT_FALSE(copy.empty());
+  EXPECT_TRUE(copy == contents(shared));
+}
+
+TEST(HydrogelCase, ClassicalSceneResolvesToTheReferenceSetUp) {
+  const Scene scene = read_scene(case_dir / "classical.toml");
+  const SimulationSetup& s = scene.setup;
+  EXPECT_EQ(s.particles.size(), 514u);
+  EXPECT_EQ(s.walls.size(), 6u);
+  EXPECT_EQ(s.dt, 1e-5);
+  EXPECT_EQ(scene.steps, 120000u);
+  EXPECT_EQ(s.effects, (EffectFlags{true, true, false, false}));
+  EXPECT_EQ(s.gravity, (Vec3{0.0, 0.0, -9.81}));
+  const Material& grain = s.materials.material(s.particles.material[0]);
+  EXPECT_EQ(grain.youngs_modulus, 23.3e3);
+  EXPECT_EQ(grain.poisson_ratio, 0.5);
+  // Density from the file: m = ρ 4/3 π r³ with ρ = 11.5 kg/m³ for the first grain.
+  EXPECT_NEAR(s.particles.mass(0), sphere_mass(0.5 * 0.0192777, 11.5), 1e-15);
+  Wall top = wall_named(s.walls, "top");
+  EXPECT_EQ(top.normal, (Vec3{0.0, 0.0, -1.0}));
+  for (auto [time, z] : {std::pair{0.0, 0.1676430125},
+                         {0.3, 0.1375165625},
+                         {0.6, 0.1676430125},
+                         {0.9, 0.1375165625},
+                         {1.2, 0.1676430125},
+                         {0.15, 0.1525797875}}) {
+    top.move_to(time);
+    EXPECT_NEAR(top.point.z, z, 1e-15) << "t = " << time;
+  }
+  EXPECT_EQ(wall_named(s.walls, "right").initial_point.x, 0.165190844117647);
+  EXPECT_EQ(wall_named(s.walls, "back").initial_point.y, 0.165833589215686);
+  EXPECT_LE(s.dt, scene.time_step_bound.safe_dt);
+  EXPECT_EQ(scene.output.every, 1000u);
+}
+
+TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
+  const Scene classical = read_scene(case_dir / "classical.toml");
+  const Scene multi = read_scene(case_dir / "multicontact.toml");
+  EXPECT_TRUE(multi.setup.effects.multi_contact);
+  EXPECT_EQ(multi.setup.multi_contact.geometric_factor, 1.125);
+  EXPECT_EQ(multi.setup.multi_contact.coupling, Coupling::lagged);
+  EXPECT_TRUE(multi.output.probes.multi_contact);
+  EXPECT_EQ(multi.setup.particles.x, classical.setup.particles.x);
+  EXPECT_EQ(multi.steps, classical.steps);
+  EXPECT_EQ(multi.setup.walls.size(), classical.setup.walls.size());
+  // Defaults: skin 0.1 and gap 0.05 mean radii.
+  double mean_radius = 0.0;
+  for (double r : multi.setup.particles.radius)
+    mean_radius += r / 514.0;
+  EXPECT_NEAR(multi.setup.skin, 0.1 * mean_radius, 1e-15);
+  EXPECT_NEAR(multi.setup.multi_contact.gap, 0.05 * mean_radius, 1e-15);
+}
+
+} // namespace
