@@ -1,0 +1,12 @@
+# cell grid and neighbour lists against a brute-force oracle, reordering, invariances
+mcdem_add_test_suite(kernel_tests
+  action_reaction_test.cpp
+  blow_up_test.cpp
+  neighbor_list_test.cpp
+  packing_test.cpp
+  reorder_test.cpp
+  serial_environment.cpp
+  thread_invariance_test.cpp
+  time_step_test.cpp
+  wall_motion_test.cpp)
+target_link_libraries(kernel_tests PRIVATE mcdem_packing)

@@ -1,1 +1,6 @@
-mcdem_add_test_suite(physics_tests smoke_test.cpp)
+# analytic scenarios: impacts, a grain on a plane, rolling
+mcdem_add_test_suite(physics_tests
+  head_on_impact_test.cpp
+  oblique_impact_test.cpp
+  serial_environment.cpp
+  sphere_on_plane_test.cpp)

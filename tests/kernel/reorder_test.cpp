@@ -1,0 +1,154 @@
+// Reordering grains in space-filling order (kernel/space_filling_order, Particles::permute) and
+// carrying the per-contact history across it (ContactState::rebuild).
+#include "kernel/cell_grid.hpp"
+#include "kernel/contact_state.hpp"
+#include "kernel/neighbor_list.hpp"
+#include "kernel/space_filling_order.hpp"
+#include "support/random_packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <set>
+
+using namespace mcdem;
+
+namespace {
+support::Packing scrambled_packing(std::size_t count) {
+  support::PackingOptions o;
+  o.grain_count = count;
+  o.spacing = 1.0;
+  o.jitter = 0.3;
+  o.seed = 21;
+  support::Packing packing = support::random_packing(o);
+  // Lattice order is already nearly spatial; reverse-interleave it so the order has work to do.
+  std::vector<std::uint32_t> scramble(count);
+  for (std::size_t k = 0; k < count; ++k)
+    scramble[k] = static_cast<std::uint32_t>((k * 7919) % count);
+  packing.particles.permute(scramble);
+  return packing;
+}
+} // namespace
+
+TEST(SpaceFillingOrder, IsAPermutation) {
+  const support::Packing packing = scrambled_packing(1000);
+  std::vector<std::uint32_t> order = space_filling_order(packing.particles);
+  ASSERT_EQ(order.size(), packing.particles.size());
+  std::sort(order.begin(), order.end());
+  std::vector<std::uint32_t> identity(order.size());
+  std::iota(identity.begin(), identity.end(), 0u);
+  EXPECT_EQ(order, identity);
+}
+
+TEST(SpaceFillingOrder, BringsNeighboursCloserInMemory) {
+  support::Packing packing = scrambled_packing(1000);
+  const auto mean_index_gap = [](const Particles& p) {
+    CellGrid grid;
+    const NeighborList list = build_neighbor_list(p, {}, 0.0, grid);
+    double gap = 0.0;
+    for (std::size_t i = 0; i < list.size(); ++i)
+      for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s)
+        gap += std::abs(static_cast<double>(list.partners[s]) - static_cast<double>(i));
+    return gap / static_cast<double>(list.partners.size());
+  };
+  const double before = mean_index_gap(packing.particles);
+  packing.particles.permute(space_filling_order(packing.particles));
+  // A scrambled order puts partners ~N/3 apart; a Z-order a small fraction of that.
+  EXPECT_LT(mean_index_gap(packing.particles), 0.25 * before);
+}
+
+TEST(Particles, PermuteMovesEveryFieldTogether) {
+  Particles p;
+  for (std::uint32_t k = 0; k < 5; ++k) {
+    const double v = k + 1.0;
+    p.add({{v, 2 * v, 3 * v},
+           {4 * v, 5 * v, 6 * v},
+           {7 * v, 8 * v, 9 * v},
+           0.1 * v,
+           1000 * v,
+           k,
+           100 + k});
+    p.fx[k] = 10 * v, p.fy[k] = 11 * v, p.fz[k] = 12 * v;
+    p.tx[k] = 13 * v, p.ty[k] = 14 * v, p.tz[k] = 15 * v;
+  }
+  const Particles original = p;
+  const std::vector<std::uint32_t> new_to_old{3, 0, 4, 2, 1};
+  p.permute(new_to_old);
+  for (std::size_t k = 0; k < 5; ++k) {
+    const std::size_t o = new_to_old[k];
+    EXPECT_EQ(p.tag[k], original.tag[o]);
+    EXPECT_EQ(p.material[k], original.material[o]);
+    EXPECT_EQ(p.position(k), original.position(o));
+    EXPECT_EQ(p.velocity(k), original.velocity(o));
+    EXPECT_EQ(p.spin(k), original.spin(o));
+    EXPECT_EQ(p.force(k), original.force(o));
+    EXPECT_EQ(p.torque(k), original.torque(o));
+    EXPECT_EQ(p.radius[k], original.radius[o]);
+    EXPECT_EQ(p.inv_mass[k], original.inv_mass[o]);
+    EXPECT_EQ(p.inv_inertia[k], original.inv_inertia[o]);
+  }
+}
+
+TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
+  support::Packing packing = scrambled_packing(600);
+  Particles& p = packing.particles;
+  const double margin = 0.1e-3;
+  const EffectFlags flags{true, true, false, false};
+  CellGrid grid;
+  const NeighborList old_list = build_neighbor_list(p, packing.walls, margin, grid);
+  std::vector<std::uint32_t> identity(p.size());
+  std::iota(identity.begin(), identity.end(), 0u);
+  ContactState state;
+  state.rebuild(NeighborList{}, old_list, identity, flags);
+  ASSERT_EQ(state.grain_springs.size(), old_list.partners.size());
+  ASSERT_EQ(state.wall_springs.size(), old_list.walls.size());
+
+  // Each spring remembers who owns it: (row tag, partner tag) or (row tag, wall index).
+  std::set<std::pair<std::uint32_t, std::uint32_t>> old_pairs, old_walls;
+  for (std::size_t i = 0; i < old_list.size(); ++i) {
+    for (std::uint32_t s = old_list.offsets[i]; s < old_list.offsets[i + 1]; ++s) {
+      const std::uint32_t j = old_list.partners[s];
+      state.grain_springs[s] = {double(p.tag[i]), double(p.tag[j]), 1.0};
+      old_pairs.insert({p.tag[i], p.tag[j]});
+    }
+    for (std::uint32_t w = old_list.wall_offsets[i]; w < old_list.wall_offsets[i + 1]; ++w) {
+      state.wall_springs[w] = {double(p.tag[i]), double(old_list.walls[w]), 2.0};
+      old_walls.insert({p.tag[i], old_list.walls[w]});
+    }
+  }
+
+  // Move every fifth grain by half a radius so some pairs end and others begin, then reorder.
+  for (std::size_t i = 0; i < p.size(); i += 5)
+    p.x[i] += 0.5e-3;
+  const std::vector<std::uint32_t> order = space_filling_order(p);
+  p.permute(order);
+  const NeighborList new_list = build_neighbor_list(p, packing.walls, margin, grid);
+  state.rebuild(old_list, new_list, order, flags);
+  ASSERT_EQ(state.grain_springs.size(), new_list.partners.size());
+  ASSERT_EQ(state.wall_springs.size(), new_list.walls.size());
+
+  std::size_t carried = 0, fresh = 0;
+  for (std::size_t i = 0; i < new_list.size(); ++i) {
+    for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
+      const std::uint32_t ti = p.tag[i], tj = p.tag[new_list.partners[s]];
+      if (old_pairs.count({ti, tj})) {
+        EXPECT_EQ(state.grain_springs[s], (Vec3{double(ti), double(tj), 1.0}));
+        ++carried;
+      } else {
+        EXPECT_EQ(state.grain_springs[s], Vec3{}) << "a new pair starts unloaded";
+        ++fresh;
+      }
+    }
+    for (std::uint32_t w = new_list.wall_offsets[i]; w < new_list.wall_offsets[i + 1]; ++w) {
+      const std::uint32_t ti = p.tag[i], wall = new_list.walls[w];
+      if (old_walls.count({ti, wall}))
+        EXPECT_EQ(state.wall_springs[w], (Vec3{double(ti), double(wall), 2.0}));
+      else
+        EXPECT_EQ(state.wall_springs[w], Vec3{});
+    }
+  }
+  EXPECT_GT(carried, 1000u);
+  EXPECT_GT(fresh, 10u);
+}

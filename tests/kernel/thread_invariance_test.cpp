@@ -1,0 +1,72 @@
+// Results must not depend on the thread count: every parallel loop gives each index to one
+// thread that writes only what it owns (kernel/parallel.hpp). A dense polydisperse packing in a
+// box of walls, with gravity, damping and friction, run through neighbour rebuilds and
+// reorders, must give the same bits at 1, 2 and 4 threads.
+#include "support/random_packing.hpp"
+#include "thread_count.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+using namespace mcdem;
+
+namespace {
+template <class T> bool same_bits(const AlignedVector<T>& a, const AlignedVector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+struct Outcome {
+  Particles particles;
+  std::vector<Wall> walls;
+  std::uint64_t rebuilds = 0, contacts = 0;
+};
+
+Outcome run_dense_packing(int threads, EffectFlags effects, double rolling_friction) {
+  test_threads::ScopedThreadCount scoped(threads);
+  support::PackingScene scene;
+  scene.effects = effects;
+  scene.skin_in_radii = 0.2; // the dense packing expands: still a rebuild every few steps
+  SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(2000, 7), scene);
+  setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.5, rolling_friction}});
+  Simulation sim(std::move(setup));
+  sim.run(200);
+  return {sim.particles(), sim.walls(), sim.rebuild_count(), sim.contact_count()};
+}
+
+void expect_same_bits(const Outcome& reference, const Outcome& other) {
+  const Particles &a = reference.particles, &b = other.particles;
+  EXPECT_TRUE(same_bits(a.tag, b.tag)) << "same reordering";
+  for (auto member :
+       {&Particles::x, &Particles::y, &Particles::z, &Particles::vx, &Particles::vy, &Particles::vz,
+        &Particles::wx, &Particles::wy, &Particles::wz, &Particles::fx, &Particles::fy,
+        &Particles::fz, &Particles::tx, &Particles::ty, &Particles::tz})
+    EXPECT_TRUE(same_bits(a.*member, b.*member));
+  ASSERT_EQ(reference.walls.size(), other.walls.size());
+  for (std::size_t w = 0; w < reference.walls.size(); ++w) {
+    EXPECT_EQ(reference.walls[w].force, other.walls[w].force) << w;
+    EXPECT_EQ(reference.walls[w].torque, other.walls[w].torque) << w;
+  }
+  EXPECT_EQ(reference.rebuilds, other.rebuilds);
+  EXPECT_EQ(reference.contacts, other.contacts);
+}
+
+void check_invariance(EffectFlags effects, double rolling_friction) {
+  const Outcome one = run_dense_packing(1, effects, rolling_friction);
+  // The run must exercise what the test claims: many contacts, several rebuilds with reorders.
+  EXPECT_GT(one.contacts, 2 * one.particles.size());
+  EXPECT_GE(one.rebuilds, 3u);
+  for (int threads : {2, 4}) {
+    SCOPED_TRACE(threads);
+    expect_same_bits(one, run_dense_packing(threads, effects, rolling_friction));
+  }
+}
+} // namespace
+
+TEST(ThreadInvariance, DensePackingWithFrictionIsBitIdenticalAt124Threads) {
+  check_invariance({true, true, false, false}, 0.0);
+}
+
+TEST(ThreadInvariance, DensePackingWithRollingResistanceIsBitIdenticalAt124Threads) {
+  check_invariance({true, true, true, false}, 0.05);
+}
