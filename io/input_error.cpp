@@ -1,7 +1,6 @@
 #include "input_error.hpp"
 
 #include <fmt/format.h>
-#include <fmt/std.h>
 
 namespace mcdem::io {
 

@@ -82,4 +82,24 @@ TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
   EXPECT_NEAR(multi.setup.multi_contact.gap, 0.05 * mean_radius, 1e-15);
 }
 
+TEST(SceneFormat, TheDocumentedExampleIsAValidScene) {
+  std::ifstream in(source_dir / "io/SCENE_FORMAT.md");
+  std::string text, line;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line == "```toml")
+      inside = true;
+    else if (inside && line == "```")
+      break;
+    else if (inside)
+      text += line + "\n";
+  }
+  ASSERT_FALSE(text.empty());
+  // As if it sat in the case folder, where its data path leads.
+  const Scene scene = parse_scene(text, case_dir / "documented_example.toml");
+  EXPECT_EQ(scene.setup.particles.size(), 514u);
+  EXPECT_EQ(scene.setup.multi_contact.coupling, Coupling::iterated);
+  EXPECT_EQ(scene.steps, 60000u);
+}
+
 } // namespace
