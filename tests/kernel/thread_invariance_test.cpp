@@ -12,6 +12,16 @@
 using namespace mcdem;
 
 namespace {
+// Under AddressSanitizer (CI builds it unoptimised) a step costs ~40 times more; the smaller run
+// still starts dense and still rebuilds and reorders about every fourth step.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t grain_count = 1000;
+constexpr std::uint64_t steps = 50;
+#else
+constexpr std::size_t grain_count = 2000;
+constexpr std::uint64_t steps = 200;
+#endif
+
 template <class T> bool same_bits(const AlignedVector<T>& a, const AlignedVector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
@@ -27,10 +37,11 @@ Outcome run_dense_packing(int threads, EffectFlags effects, double rolling_frict
   support::PackingScene scene;
   scene.effects = effects;
   scene.skin_in_radii = 0.2; // the dense packing expands: still a rebuild every few steps
-  SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(2000, 7), scene);
+  SimulationSetup setup =
+      support::packing_setup(support::PackingOptions::dense(grain_count, 7), scene);
   setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.5, rolling_friction}});
   Simulation sim(std::move(setup));
-  sim.run(200);
+  sim.run(steps);
   return {sim.particles(), sim.walls(), sim.rebuild_count(), sim.contact_count()};
 }
 
