@@ -35,6 +35,8 @@ add_subdirectory(kernel)
 add_subdirectory(integrator)
 add_subdirectory(io)
 
+# The seeded packing generator serves the tests and the benchmarks alike.
+add_subdirectory(tests/support)
 if(MCDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

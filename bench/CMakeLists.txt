@@ -1,0 +1,13 @@
+find_package(benchmark REQUIRED)
+
+add_library(mcdem_bench_support settled_packing.cpp)
+target_link_libraries(mcdem_bench_support PUBLIC mcdem_packing)
+
+# One Google Benchmark file per stage of the step, in one program.
+add_executable(mcdem_stages cell_grid.cpp neighbor_list.cpp contact_forces.cpp multi_contact.cpp
+                            step.cpp)
+target_link_libraries(mcdem_stages PRIVATE mcdem_bench_support benchmark::benchmark_main)
+
+# What the multiple-contact model costs against the classical step, as a table of ratios.
+add_executable(multi_contact_cost multi_contact_cost.cpp)
+target_link_libraries(multi_contact_cost PRIVATE mcdem_bench_support)

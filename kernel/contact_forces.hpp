@@ -43,14 +43,30 @@ public:
       multi_contact_overlaps(in, settings.multi_contact, state.multi, report.multi);
     }
     const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
-      t.counts[0] += grain_forces(i, p, walls, materials, list, state, settings);
+      grain_forces(i, p, walls, materials, list, state, settings, t);
     });
-    report.coincident_centres = tally.counts[0];
+    report.coincident_centres = tally.counts[coincident];
+    if (Effects::multi_contact && settings.multi_contact.coupling == Coupling::lagged) {
+      report.multi.residual = tally.maxima[residual];
+      report.multi.largest_induced = tally.maxima[induced];
+    }
     total_wall_loads(p, walls, list, state);
     return report;
   }
 
 private:
+  enum TallySlot { coincident = 0 };
+  enum MaxSlot { residual = 0, induced = 1 }; // lagged multiple-contact only
+
+  // Lagged coupling: δ_eff from the sums of this step's geometry and last step's forces.
+  static void track_lagged_change(double& effective, const TargetOverlap& target, double radius,
+                                  Tally& t) {
+    const double change = std::abs(target.overlap - effective) / radius;
+    if (change > t.maxima[residual]) t.maxima[residual] = change;
+    if (target.induced > t.maxima[induced]) t.maxima[induced] = target.induced;
+    effective = target.overlap;
+  }
+
   static BodyMotion motion_of(const Particles& p, std::size_t i) {
     BodyMotion m;
     if constexpr (Effects::reads_velocity) m.velocity = p.velocity(i);
@@ -62,10 +78,9 @@ private:
     if constexpr (Effects::friction) spring = Vec3{};
   }
 
-  // Returns the number of pairs of this row whose centres coincide.
-  static std::uint64_t grain_forces(std::size_t i, Particles& p, const std::vector<Wall>& walls,
-                                    const MaterialTable& materials, const NeighborList& list,
-                                    ContactState& state, const ForceSettings& settings) {
+  static void grain_forces(std::size_t i, Particles& p, const std::vector<Wall>& walls,
+                           const MaterialTable& materials, const NeighborList& list,
+                           ContactState& state, const ForceSettings& settings, Tally& t) {
     Vec3 unused_spring;
     const auto spring_at = [&](AlignedVector<Vec3>& springs, std::uint32_t entry) -> Vec3& {
       if constexpr (Effects::friction) return springs[entry];
@@ -76,7 +91,9 @@ private:
     const BodyMotion motion_i = motion_of(p, i);
     Vec3 force{}, torque{};
     std::uint32_t touching_grains = 0, touching_walls = 0;
-    std::uint64_t coincident = 0;
+    [[maybe_unused]] MultiContactRows& rows = state.multi;
+    [[maybe_unused]] const bool lagged = settings.multi_contact.coupling == Coupling::lagged;
+    [[maybe_unused]] const double gap = settings.multi_contact.gap;
 
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
       const std::uint32_t j = list.partners[s];
@@ -86,13 +103,24 @@ private:
       Vec3& spring = spring_at(state.grain_springs, s);
       ContactGeometry g;
       if constexpr (Effects::multi_contact) {
-        const double overlap = state.multi.effective_overlap[s];
+        const double geometric = rows.overlap[s];
+        if (lagged) {
+          if (!(geometric > -gap)) {
+            rows.effective_overlap[s] = geometric;
+            rows.elastic_force[s] = 0.0;
+            forget(spring);
+            continue;
+          }
+          track_lagged_change(rows.effective_overlap[s], pair_target_overlap(rows, s, i_is_a), ri,
+                              t);
+          rows.elastic_force[s] = 0.0; // set below when the pair touches
+        }
+        const double overlap = rows.effective_overlap[s];
         if (!(overlap > 0.0)) {
           forget(spring);
           continue;
         }
-        const double geometric = state.multi.overlap[s];
-        const Vec3& normal_from_i = state.multi.normal[s];
+        const Vec3& normal_from_i = rows.normal[s];
         g = {i_is_a ? normal_from_i : -normal_from_i, overlap, contact_lever(ra, geometric),
              contact_lever(rb, geometric)};
       } else {
@@ -107,7 +135,7 @@ private:
           forget(spring);
           continue;
         }
-        coincident += pg.coincident_centres;
+        t.counts[coincident] += pg.coincident_centres;
         g = {pg.normal, pg.overlap, contact_lever(ra, pg.overlap), contact_lever(rb, pg.overlap)};
       }
       const BodyMotion motion_j = motion_of(p, j);
@@ -116,6 +144,8 @@ private:
       const ContactForce cf = contact_force<Effects>(
           g, i_is_a ? motion_i : motion_j, i_is_a ? motion_j : motion_i, r_star, m_star,
           materials.pair(p.material[a], p.material[b]), spring, settings.dt);
+      if constexpr (Effects::multi_contact)
+        if (lagged) rows.elastic_force[s] = cf.elastic_normal_force;
       if (i_is_a) {
         force += cf.force_on_a;
         torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
@@ -133,8 +163,16 @@ private:
       Vec3& spring = spring_at(state.wall_springs, w);
       double geometric, overlap;
       if constexpr (Effects::multi_contact) {
-        geometric = state.multi.wall_overlap[w];
-        overlap = state.multi.wall_effective_overlap[w];
+        geometric = rows.wall_overlap[w];
+        if (lagged) {
+          if (geometric > -gap)
+            track_lagged_change(rows.wall_effective_overlap[w], wall_target_overlap(rows, w), ri,
+                                t);
+          else
+            rows.wall_effective_overlap[w] = geometric;
+          rows.wall_elastic_force[w] = 0.0; // set below when the grain touches
+        }
+        overlap = rows.wall_effective_overlap[w];
       } else {
         geometric = overlap = ri - wall.signed_distance(xi);
       }
@@ -148,6 +186,8 @@ private:
       const ContactForce cf =
           contact_force<Effects>(g, motion_i, wall_motion, ri, 1.0 / p.inv_mass[i],
                                  materials.pair(p.material[i], wall.material), spring, settings.dt);
+      if constexpr (Effects::multi_contact)
+        if (lagged) rows.wall_elastic_force[w] = cf.elastic_normal_force;
       force += cf.force_on_a;
       torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
       if constexpr (Effects::rolling) torque += cf.rolling_torque_on_a;
@@ -162,7 +202,6 @@ private:
     p.tx[i] = torque.x, p.ty[i] = torque.y, p.tz[i] = torque.z;
     state.grain_contacts[i] = touching_grains;
     state.wall_contacts[i] = touching_walls;
-    return coincident;
   }
 
   // Serial, in grain order, so the totals are the same for any thread count.

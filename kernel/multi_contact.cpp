@@ -19,15 +19,6 @@ namespace {
 enum TallySlot { coincident = 0, distance_floor = 1, denominator_floor = 2 };
 enum MaxSlot { residual = 0, induced = 1 };
 
-// A contact of the grain seen from the grain: where it is and how hard it pushes.
-struct SourceContact {
-  Vec3 point;         // relative to the grain's centre
-  Vec3 inward_normal; // m_k
-  double force;       // F_k, elastic normal force of the last sweep
-  double patch_radius;
-  std::uint32_t entry; // grain entry, or walls offset by the grain-entry count
-};
-
 double effective_radius(double a, double b) {
   return a * b / (a + b);
 }
@@ -58,59 +49,68 @@ void multi_contact_geometry(const MultiContactInputs& in, MultiContactRows& rows
 
 namespace {
 
+// One grain's candidate contact, seen from the grain: where it is and how hard it pushes.
+struct GrainContact {
+  Vec3 point;                  // relative to the grain's centre
+  Vec3 inward_normal;          // m
+  double source_scale;         // γ(1+ν)F/(2πE): 0 for a contact that carries no force
+  double patch_radius_squared; // R*δ_eff: the squared floor of the distance from this source
+  double* destination;         // the row slot of Σ_{k≠c} δ_{k→c}
+  double sum = 0.0;
+};
+
+// Each unordered pair of contacts shares its distance and direction, so both directions of the
+// pair are evaluated together: one square root and one reciprocal for two terms.
 void induced_sums(const MultiContactInputs& in, const MultiContactSettings& settings,
                   MultiContactRows& rows, Tally& totals) {
   const Particles& p = in.particles;
   const NeighborList& list = in.list;
   const double gap = settings.gap;
-  const std::uint32_t wall_entry_base = static_cast<std::uint32_t>(list.partners.size());
   const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
-    thread_local std::vector<SourceContact> sources;
-    sources.clear();
+    thread_local std::vector<GrainContact> contacts;
+    contacts.clear();
     const double ri = p.radius[i];
     const Material& material = in.materials.material(p.material[i]);
-    const double compliance = laws::Boussinesq::compliance(
-        settings.geometric_factor, material.youngs_modulus, material.poisson_ratio);
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      if (!(rows.overlap[s] > -gap) || !(rows.elastic_force[s] > 0.0)) continue;
-      const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
-      sources.push_back({contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
-                         rows.elastic_force[s],
-                         laws::Hertz::contact_radius(r_star, rows.effective_overlap[s]), s});
-    }
-    for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
-      if (!(rows.wall_overlap[w] > -gap) || !(rows.wall_elastic_force[w] > 0.0)) continue;
-      const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
-      sources.push_back({contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
-                         rows.wall_elastic_force[w],
-                         laws::Hertz::contact_radius(ri, rows.wall_effective_overlap[w]),
-                         wall_entry_base + w});
-    }
-    const auto sum_at = [&](std::uint32_t entry, const Vec3& point, const Vec3& inward) {
-      double sum = 0.0;
-      for (const SourceContact& k : sources) {
-        if (k.entry == entry) continue;
-        laws::Boussinesq::Regularised flags;
-        sum += laws::Boussinesq::induced_overlap(compliance, material.poisson_ratio, k.force,
-                                                 k.inward_normal, inward, point - k.point,
-                                                 k.patch_radius, flags);
-        t.counts[distance_floor] += flags.distance;
-        t.counts[denominator_floor] += flags.denominator;
-      }
-      return sum;
-    };
+    const double nu = material.poisson_ratio;
+    const double compliance =
+        laws::Boussinesq::compliance(settings.geometric_factor, material.youngs_modulus, nu);
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
       if (!(rows.overlap[s] > -gap)) continue;
-      rows.induced_sum[s] =
-          sum_at(s, contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s]);
+      const double force = rows.elastic_force[s] > 0.0 ? rows.elastic_force[s] : 0.0;
+      const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
+      contacts.push_back({contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
+                          compliance * force, r_star * rows.effective_overlap[s],
+                          &rows.induced_sum[s]});
     }
     for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
       if (!(rows.wall_overlap[w] > -gap)) continue;
+      const double force = rows.wall_elastic_force[w] > 0.0 ? rows.wall_elastic_force[w] : 0.0;
       const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
-      rows.wall_induced_sum[w] =
-          sum_at(wall_entry_base + w, contact_lever(ri, rows.wall_overlap[w]) * towards_wall,
-                 -towards_wall);
+      contacts.push_back({contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
+                          compliance * force, ri * rows.wall_effective_overlap[w],
+                          &rows.wall_induced_sum[w]});
     }
+    const std::size_t n = contacts.size();
+    for (std::size_t c = 0; c < n; ++c) {
+      GrainContact& target = contacts[c];
+      for (std::size_t k = c + 1; k < n; ++k) {
+        GrainContact& other = contacts[k];
+        if (target.source_scale == 0.0 && other.source_scale == 0.0) continue;
+        const auto pair = laws::Boussinesq::ContactPair::of(
+            target.point - other.point, other.inward_normal, target.inward_normal);
+        laws::Boussinesq::Regularised flags;
+        if (other.source_scale != 0.0)
+          target.sum +=
+              pair.induced_on_first(nu, other.source_scale, other.patch_radius_squared, flags);
+        if (target.source_scale != 0.0)
+          other.sum +=
+              pair.induced_on_second(nu, target.source_scale, target.patch_radius_squared, flags);
+        t.counts[distance_floor] += flags.distance;
+        t.counts[denominator_floor] += flags.denominator;
+      }
+    }
+    for (const GrainContact& c : contacts)
+      *c.destination = c.sum;
   });
   totals.counts[distance_floor] += tally.counts[distance_floor];
   totals.counts[denominator_floor] += tally.counts[denominator_floor];
@@ -156,11 +156,11 @@ Tally effective_overlaps(const MultiContactInputs& in, const MultiContactSetting
         rows.wall_elastic_force[w] = 0.0;
         continue;
       }
-      const double induced = rows.wall_induced_sum[w];
+      const TargetOverlap target = wall_target_overlap(rows, w);
       const double modulus =
           in.materials.pair(p.material[i], in.walls[list.walls[w]].material).effective_modulus;
-      update(rows.wall_effective_overlap[w], rows.wall_elastic_force[w],
-             rows.wall_overlap[w] + induced, induced, modulus, ri);
+      update(rows.wall_effective_overlap[w], rows.wall_elastic_force[w], target.overlap,
+             target.induced, modulus, ri);
     }
   });
 }
@@ -170,19 +170,22 @@ Tally effective_overlaps(const MultiContactInputs& in, const MultiContactSetting
 void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
                             MultiContactRows& rows, MultiContactReport& report) {
   Tally totals;
-  const bool iterate = settings.coupling == Coupling::iterated;
-  const int max_sweeps = iterate ? settings.max_sweeps : 1;
-  const bool relax = iterate && settings.relaxation != 1.0;
   int sweeps = 0;
-  Tally last;
-  do {
+  if (settings.coupling == Coupling::lagged) {
     induced_sums(in, settings, rows, totals);
-    last = effective_overlaps(in, settings, rows, relax);
-    ++sweeps;
-  } while (sweeps < max_sweeps && !(last.maxima[residual] <= settings.tolerance));
+    sweeps = 1;
+  } else {
+    const bool relax = settings.relaxation != 1.0;
+    Tally last;
+    do {
+      induced_sums(in, settings, rows, totals);
+      last = effective_overlaps(in, settings, rows, relax);
+      ++sweeps;
+    } while (sweeps < settings.max_sweeps && !(last.maxima[residual] <= settings.tolerance));
+    report.residual = last.maxima[residual];
+    report.largest_induced = last.maxima[induced];
+  }
   report.sweeps = sweeps;
-  report.residual = last.maxima[residual];
-  report.largest_induced = last.maxima[induced];
   report.distance_floors = totals.counts[distance_floor];
   report.denominator_floors = totals.counts[denominator_floor];
 }

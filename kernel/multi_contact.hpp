@@ -45,11 +45,30 @@ struct MultiContactInputs {
   const NeighborList& list;
 };
 
+struct TargetOverlap {
+  double overlap; // δ_L + S_a + S_b
+  double induced; // S_a + S_b
+};
+
+// Summed in canonical order (a the lower index), so both grains of a pair get the same bits.
+inline TargetOverlap pair_target_overlap(const MultiContactRows& rows, std::uint32_t entry,
+                                         bool row_grain_is_a) {
+  const double own = rows.induced_sum[entry], partner = rows.induced_sum[rows.mirror[entry]];
+  const double induced = row_grain_is_a ? own + partner : partner + own;
+  return {rows.overlap[entry] + induced, induced};
+}
+
+inline TargetOverlap wall_target_overlap(const MultiContactRows& rows, std::uint32_t entry) {
+  return {rows.wall_overlap[entry] + rows.wall_induced_sum[entry], rows.wall_induced_sum[entry]};
+}
+
 // Stage one for this model: the geometry of every neighbour entry, touching or not.
 void multi_contact_geometry(const MultiContactInputs& in, MultiContactRows& rows,
                             MultiContactReport& report);
 
-// Closes the implicit coupling by the settings' mode and leaves δ_eff and F_el in the rows.
+// Iterated: sweeps of sums and δ_eff until converged, leaving δ_eff and F_el in the rows.
+// Lagged: the sums from the last step's forces only; the force pass then sets δ_eff and F_el
+// as it goes, which saves a pass over the rows and a square root per contact.
 void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
                             MultiContactRows& rows, MultiContactReport& report);
 

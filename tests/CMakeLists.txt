@@ -12,7 +12,6 @@ function(mcdem_add_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
-add_subdirectory(support)
 add_subdirectory(laws)
 add_subdirectory(kernel)
 add_subdirectory(physics)

@@ -33,35 +33,65 @@ struct Boussinesq {
     bool denominator = false;
   };
 
+  // Two contacts P and Q of one grain share their distance and direction, so the engine
+  // evaluates δ_{Q→P} and δ_{P→Q} together. offset = p_P − p_Q; m the inward normals.
+  // Floors are given squared (R*δ of the source contact), which spares a square root.
+  struct ContactPair {
+    double distance_squared, inverse_distance;
+    double u_dot_p, u_dot_q, normals_dot; // u = offset / distance
+
+    static ContactPair of(const Vec3& offset, const Vec3& q_normal, const Vec3& p_normal) {
+      const double distance_squared = squared_norm(offset);
+      if (distance_squared > 0.0) {
+        const double inverse = 1.0 / std::sqrt(distance_squared);
+        const Vec3 u = inverse * offset;
+        return {distance_squared, inverse, dot(u, p_normal), dot(u, q_normal),
+                dot(p_normal, q_normal)};
+      }
+      // Coincident points have no direction; a tangent of Q's surface is the limit of points
+      // approaching within it. The distance floor then sets the magnitude.
+      const Vec3 u = tangent_of(q_normal, p_normal);
+      return {0.0, 0.0, dot(u, p_normal), dot(u, q_normal), dot(p_normal, q_normal)};
+    }
+
+    // δ_{Q→P}; source_scale = γ(1+ν)F_Q/(2πE), squared floor = R*δ of Q.
+    double induced_on_first(double nu, double source_scale, double squared_distance_floor,
+                            Regularised& flags) const {
+      return term(nu, source_scale, squared_distance_floor, u_dot_q, u_dot_p, flags);
+    }
+    // δ_{P→Q}: the direction from P to Q is −u.
+    double induced_on_second(double nu, double source_scale, double squared_distance_floor,
+                             Regularised& flags) const {
+      return term(nu, source_scale, squared_distance_floor, -u_dot_p, -u_dot_q, flags);
+    }
+
+  private:
+    double term(double nu, double source_scale, double squared_distance_floor, double u_dot_source,
+                double u_dot_target, Regularised& flags) const {
+      double inverse = inverse_distance;
+      if (distance_squared < squared_distance_floor) {
+        inverse = 1.0 / std::sqrt(squared_distance_floor);
+        flags.distance = true;
+      }
+      double denominator = 1.0 + u_dot_source;
+      if (denominator < denominator_floor) {
+        denominator = denominator_floor;
+        flags.denominator = true;
+      }
+      const double bracket = u_dot_source * u_dot_target + (3.0 - 4.0 * nu) * normals_dot -
+                             (1.0 - 2.0 * nu) * (normals_dot + u_dot_target) / denominator;
+      return -source_scale * inverse * bracket;
+    }
+  };
+
+  // δ_{k→c} for one source k and target c; target_minus_source = p_c − p_k.
   static double induced_overlap(double compliance, double poisson_ratio, double source_force,
                                 const Vec3& source_normal, const Vec3& target_normal,
                                 const Vec3& target_minus_source, double distance_floor,
                                 Regularised& regularised) {
-    const double distance_squared = squared_norm(target_minus_source);
-    double distance = std::sqrt(distance_squared);
-    Vec3 direction;
-    if (distance > 1e-9 * distance_floor) {
-      direction = (1.0 / distance) * target_minus_source;
-    } else {
-      // Coincident points have no direction; any tangent of the source surface is the limit of
-      // points approaching within it, and gives the same bounded value by symmetry.
-      direction = tangent_of(source_normal, target_normal);
-    }
-    if (distance < distance_floor) {
-      distance = distance_floor;
-      regularised.distance = true;
-    }
-    const double u_dot_source = dot(direction, source_normal);
-    const double u_dot_target = dot(direction, target_normal);
-    const double normals_dot = dot(source_normal, target_normal);
-    double denominator = 1.0 + u_dot_source;
-    if (denominator < denominator_floor) {
-      denominator = denominator_floor;
-      regularised.denominator = true;
-    }
-    const double bracket = u_dot_source * u_dot_target + (3.0 - 4.0 * poisson_ratio) * normals_dot -
-                           (1.0 - 2.0 * poisson_ratio) * (normals_dot + u_dot_target) / denominator;
-    return -compliance * source_force / distance * bracket;
+    return ContactPair::of(target_minus_source, source_normal, target_normal)
+        .induced_on_first(poisson_ratio, compliance * source_force, distance_floor * distance_floor,
+                          regularised);
   }
 
 private:

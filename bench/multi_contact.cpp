@@ -1,0 +1,37 @@
+// Stage two of the multiple-contact model, first half: the geometry of every candidate, the
+// induced-displacement sums and (iterated) the sweeps to the fixed point. Items are grain-steps.
+#include "settled_packing.hpp"
+#include "stage_arguments.hpp"
+
+#include "kernel/multi_contact.hpp"
+#include "kernel/parallel.hpp"
+
+namespace {
+
+void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling) {
+  const auto grains = static_cast<std::size_t>(state.range(0));
+  mcdem::set_thread_count(static_cast<int>(state.range(1)));
+  mcdem::MultiContactSettings mc;
+  mc.coupling = coupling;
+  mc.gap = mcdem::bench::benchmark_gap();
+  mc.tolerance = 1e-6;
+  const mcdem::Simulation sim =
+      mcdem::bench::settled_simulation(grains, {true, true, false, true}, mc);
+  mcdem::MultiContactRows rows = sim.contact_state().multi;
+  const mcdem::MultiContactInputs in{sim.particles(), sim.walls(), sim.materials(),
+                                     sim.neighbor_list()};
+  mcdem::MultiContactReport report;
+  for (auto _ : state) {
+    mcdem::multi_contact_geometry(in, rows, report);
+    mcdem::multi_contact_overlaps(in, mc, rows, report);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grains));
+  state.counters["sweeps"] = report.sweeps;
+}
+BENCHMARK_CAPTURE(multi_contact_stage, lagged, mcdem::Coupling::lagged)
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(multi_contact_stage, iterated, mcdem::Coupling::iterated)
+    ->Apply(mcdem::bench::grains_and_threads);
+
+} // namespace

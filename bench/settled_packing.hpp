@@ -1,0 +1,24 @@
+#pragma once
+// The packing every benchmark measures on: the shared seeded generator's dense polydisperse
+// packing (tests/support/random_packing), relaxed with strong damping until it is nearly at rest,
+// as a quasi-static compression would leave it. Made once per grain count and kept for the run.
+#include "integrator/simulation.hpp"
+
+#include <cstddef>
+
+namespace mcdem::bench {
+
+// A set-up on the settled packing: grains at rest at their settled positions, the given
+// effects, restitution 0.5 and friction 0.5 (hydrogel-like contact parameters on a stiffer
+// material, so the step is short and the packing dense).
+SimulationSetup settled_setup(std::size_t grain_count, const EffectFlags& effects,
+                              const MultiContactSettings& multi_contact = {});
+
+// A simulation on that set-up, advanced a few steps so springs and lagged forces are warm.
+Simulation settled_simulation(std::size_t grain_count, const EffectFlags& effects,
+                              const MultiContactSettings& multi_contact = {});
+
+// The gap of the multiple-contact model the benchmarks use: 0.05 r̄, the scene default.
+double benchmark_gap();
+
+} // namespace mcdem::bench

@@ -1,0 +1,29 @@
+// The whole step (kick, drift, neighbour check and rebuilds, forces, kick) on the settled
+// packing: particle-steps per second, and bytes of memory per grain and per contact.
+#include "settled_packing.hpp"
+#include "stage_arguments.hpp"
+
+#include "kernel/parallel.hpp"
+
+namespace {
+
+void step(benchmark::State& state, mcdem::EffectFlags effects) {
+  const auto grains = static_cast<std::size_t>(state.range(0));
+  mcdem::set_thread_count(static_cast<int>(state.range(1)));
+  mcdem::MultiContactSettings mc;
+  mc.gap = mcdem::bench::benchmark_gap();
+  mcdem::Simulation sim = mcdem::bench::settled_simulation(grains, effects, mc);
+  for (auto _ : state)
+    sim.step();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grains));
+  const double bytes = static_cast<double>(sim.memory().total());
+  state.counters["bytes_per_grain"] = bytes / static_cast<double>(grains);
+  state.counters["bytes_per_contact"] = bytes / static_cast<double>(sim.contact_count());
+  state.counters["rebuilds"] = static_cast<double>(sim.rebuild_count());
+}
+BENCHMARK_CAPTURE(step, hertz_mindlin, mcdem::EffectFlags{true, true, false, false})
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(step, multi_contact_lagged, mcdem::EffectFlags{true, true, false, true})
+    ->Apply(mcdem::bench::grains_and_threads);
+
+} // namespace
