@@ -21,6 +21,17 @@ inline void set_thread_count(int threads) {
 #endif
 }
 
+// Loops over fewer indices than this run on the calling thread: for a few thousand grains a
+// parallel region costs about what it saves, and on a busy machine its spinning workers take
+// cores from other processes. Results are the same either way.
+inline std::size_t& minimum_parallel_count() {
+  static std::size_t count = 4096;
+  return count;
+}
+inline void set_minimum_parallel_count(std::size_t count) {
+  minimum_parallel_count() = count;
+}
+
 inline int thread_count() {
 #ifdef _OPENMP
   return omp_get_max_threads();
@@ -31,7 +42,8 @@ inline int thread_count() {
 
 template <class Body> void parallel_for(std::size_t count, Body&& body) {
   const auto n = static_cast<long long>(count);
-#pragma omp parallel for schedule(static)
+  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
+#pragma omp parallel for schedule(static) if (parallel)
   for (long long index = 0; index < n; ++index)
     body(static_cast<std::size_t>(index));
 }
@@ -40,7 +52,8 @@ template <class Body> void parallel_for(std::size_t count, Body&& body) {
 template <class Value> double parallel_max(std::size_t count, Value&& value) {
   const auto n = static_cast<long long>(count);
   double largest = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : largest)
+  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
+#pragma omp parallel for schedule(static) reduction(max : largest) if (parallel)
   for (long long index = 0; index < n; ++index) {
     const double v = value(static_cast<std::size_t>(index));
     if (v > largest) largest = v;
@@ -87,7 +100,8 @@ template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
   };
   std::vector<Slot> slots(static_cast<std::size_t>(thread_count()));
   const auto n = static_cast<long long>(count);
-#pragma omp parallel
+  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
+#pragma omp parallel if (parallel)
   {
 #ifdef _OPENMP
     Tally& mine = slots[static_cast<std::size_t>(omp_get_thread_num())].tally;

@@ -4,7 +4,7 @@
 #include "kernel/cell_grid.hpp"
 #include "kernel/neighbor_list.hpp"
 #include "support/random_packing.hpp"
-#include "thread_count.hpp"
+#include "support/thread_count.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // box of walls, with gravity, damping and friction, run through neighbour rebuilds and
 // reorders, must give the same bits at 1, 2 and 4 threads.
 #include "support/random_packing.hpp"
-#include "thread_count.hpp"
+#include "support/thread_count.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,6 +6,7 @@
 
 #include "kernel/laws/hertz.hpp"
 #include "kernel/parallel.hpp"
+#include "support/thread_count.hpp"
 
 #include <gtest/gtest.h>
 
@@ -224,12 +225,11 @@ TEST(Coupling, OneAndTwoThreadsGiveTheSameBits) {
     mc.coupling = coupling;
     mc.relaxation = coupling == Coupling::iterated ? 0.8 : 1.0;
     std::vector<Simulation> runs;
-    for (int threads : {1, 2, 4}) {
-      set_thread_count(threads);
+    for (int threads : test_threads::thread_counts) {
+      const test_threads::ScopedThreadCount scoped(threads);
       runs.emplace_back(compressed_lattice(6, {true, true, false, true}, mc));
       runs.back().run(150);
     }
-    set_thread_count(0);
     expect_identical_state(runs[0], runs[1]);
     expect_identical_state(runs[0], runs[2]);
   }
