@@ -5,8 +5,10 @@
 #include "kernel/space_filling_order.hpp"
 #include "velocity_verlet.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <variant>
 
 namespace mcdem {
@@ -21,6 +23,78 @@ Simulation::Simulation(SimulationSetup setup)
     w.move_to(0.0);
   rebuild();
   evaluate_forces();
+}
+
+namespace {
+
+// Catches a checkpoint of another scene before it indexes out of bounds; a state of the same
+// scene always passes.
+void check_state_fits(const SimulationSetup& setup, const SimulationState& state) {
+  const std::size_t n = state.particles.size();
+  const NeighborList& list = state.neighbor_list;
+  const ContactState& c = state.contacts;
+  const auto fail = [](const char* what) {
+    throw std::invalid_argument(std::string("the saved state does not fit the scene: ") + what);
+  };
+  std::vector<std::uint32_t> scene_tags(setup.particles.tag.begin(), setup.particles.tag.end()),
+      saved_tags(state.particles.tag.begin(), state.particles.tag.end());
+  std::sort(scene_tags.begin(), scene_tags.end());
+  std::sort(saved_tags.begin(), saved_tags.end());
+  if (scene_tags != saved_tags) fail("other grains (tags)");
+  if (state.walls.size() != setup.walls.size() ||
+      state.wall_points_at_rebuild.size() != setup.walls.size())
+    fail("another number of walls");
+  if (list.size() != n || list.wall_offsets.size() != n + 1 || state.x_at_rebuild.size() != n ||
+      state.y_at_rebuild.size() != n || state.z_at_rebuild.size() != n ||
+      c.grain_contacts.size() != n || c.wall_contacts.size() != n)
+    fail("per-grain arrays of different lengths");
+  if (list.offsets.back() != list.partners.size() || list.wall_offsets.back() != list.walls.size())
+    fail("a neighbour list whose offsets do not match its entries");
+  if (c.wall_forces.size() != list.walls.size()) fail("wall forces not aligned with the list");
+  if (setup.effects.friction && (c.grain_springs.size() != list.partners.size() ||
+                                 c.wall_springs.size() != list.walls.size()))
+    fail("springs not aligned with the list (was friction on?)");
+  if (setup.effects.multi_contact && (c.multi.effective_overlap.size() != list.partners.size() ||
+                                      c.multi.wall_effective_overlap.size() != list.walls.size()))
+    fail("multiple-contact rows not aligned with the list (was the model on?)");
+  for (std::uint32_t material : state.particles.material)
+    if (material >= setup.materials.size()) fail("a grain of a material the scene lacks");
+}
+
+} // namespace
+
+Simulation::Simulation(SimulationSetup setup, SimulationState state)
+    : particles_((check_state_fits(setup, state), std::move(state.particles))),
+      walls_(std::move(setup.walls)), materials_(std::move(setup.materials)),
+      effects_(setup.effects), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
+      contact_forces_(select_contact_forces(setup.effects)), skin_(setup.skin), time_(state.time),
+      step_(state.step), rebuilds_(state.rebuilds), list_(std::move(state.neighbor_list)),
+      state_(std::move(state.contacts)), report_(state.report),
+      x_at_rebuild_(std::move(state.x_at_rebuild)), y_at_rebuild_(std::move(state.y_at_rebuild)),
+      z_at_rebuild_(std::move(state.z_at_rebuild)),
+      wall_points_at_rebuild_(std::move(state.wall_points_at_rebuild)) {
+  if (!effects_.multi_contact) force_settings_.multi_contact.gap = 0.0;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const WallState& saved = state.walls[w];
+    walls_[w].point = saved.point, walls_[w].velocity = saved.velocity;
+    walls_[w].force = saved.force, walls_[w].torque = saved.torque;
+  }
+}
+
+SimulationState Simulation::state() const {
+  SimulationState s;
+  s.particles = particles_;
+  for (const Wall& w : walls_)
+    s.walls.push_back({w.point, w.velocity, w.force, w.torque});
+  s.time = time_;
+  s.step = step_;
+  s.rebuilds = rebuilds_;
+  s.neighbor_list = list_;
+  s.contacts = state_;
+  s.report = report_;
+  s.x_at_rebuild = x_at_rebuild_, s.y_at_rebuild = y_at_rebuild_, s.z_at_rebuild = z_at_rebuild_;
+  s.wall_points_at_rebuild = wall_points_at_rebuild_;
+  return s;
 }
 
 void Simulation::evaluate_forces() {

@@ -9,6 +9,7 @@
 #include "kernel/neighbor_list.hpp"
 #include "kernel/particles.hpp"
 #include "kernel/walls.hpp"
+#include "simulation_state.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -34,6 +35,11 @@ struct MemoryUse {
 class Simulation {
 public:
   explicit Simulation(SimulationSetup setup);
+  // Continues from a state taken with state() of a run with the same setup; the state's grains
+  // replace setup.particles, which must hold the same tags. Throws std::invalid_argument when
+  // the state does not fit the setup.
+  Simulation(SimulationSetup setup, SimulationState state);
+  SimulationState state() const;
 
   void step();
   void run(std::uint64_t steps);

@@ -1,10 +1,17 @@
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(fmt 9 REQUIRED)
+enable_language(C) # FindHDF5 probes the C library with a C compiler
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(mcdem_io
+  checkpoint.cpp
   csv_particles.cpp
+  frame_output_settings.cpp
+  hdf5_file.cpp
+  hdf5_frames.cpp
   input_error.cpp
+  interrupt.cpp
   lammps_data.cpp
   lattice_particles.cpp
   probes.cpp
@@ -13,9 +20,12 @@ add_library(mcdem_io
   scene.cpp
   scene_checks.cpp
   text_lines.cpp
-  toml_table.cpp)
+  toml_table.cpp
+  xdmf.cpp)
 add_library(mcdem::io ALIAS mcdem_io)
 target_link_libraries(mcdem_io PUBLIC mcdem::integrator tomlplusplus::tomlplusplus fmt::fmt)
+target_include_directories(mcdem_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(mcdem_io PUBLIC ${HDF5_C_LIBRARIES})
 
 add_executable(mcdem command_line.cpp)
 target_link_libraries(mcdem PRIVATE mcdem::io CLI11::CLI11)

@@ -1,0 +1,168 @@
+"""Checks DIR/frames.h5 and DIR/frames.xdmf of an mcdem run with h5py.
+
+usage: check_frames.py DIR [--same-as OTHER_DIR]
+
+The frames file must open, its per-frame datasets must hold every frame that /step counts, the
+contact offsets must tile the contact rows, and every HDF DataItem and hyperslab the XDMF names
+must exist in the file with the dimensions the XDMF declares, so ParaView can read each frame.
+With --same-as, every dataset of both files must be equal bit for bit. Exits 1 and prints what
+is wrong otherwise.
+"""
+import os
+import sys
+import xml.etree.ElementTree as ElementTree
+
+import h5py
+import numpy as np
+
+problems = []
+
+
+def expect(condition, message):
+    if not condition:
+        problems.append(message)
+    return condition
+
+
+def check_layout(frames):
+    count = len(frames["step"])
+    expect(count > 0, "no frame")
+    expect(frames["time"].shape[0] >= count, "/time shorter than /step")
+    n = frames.attrs["particle_count"]
+    expect(frames["particles/tag"].shape == (n,), "/particles/tag is not one row per grain")
+    expect(np.all(np.diff(frames["particles/tag"][:].astype(np.int64)) > 0),
+           "grains are not in tag order")
+    for name, width in [("position", 3), ("velocity", 3), ("angular_velocity", 3), ("force", 3),
+                        ("stress", 9)]:
+        if "particles/" + name in frames:
+            data = frames["particles/" + name]
+            if expect(data.shape[0] >= count and data.shape[1:] == (n, width),
+                      f"/particles/{name} has shape {data.shape}"):
+                expect(np.all(np.isfinite(data[:count])), f"/particles/{name} is not finite")
+    for group in ["contacts", "wall_contacts"]:
+        if group not in frames:
+            continue
+        start = frames[group + "/frame_start"][:count].astype(np.int64)
+        rows = frames[group + "/frame_count"][:count].astype(np.int64)
+        expect(start[0] == 0 and np.all(start[1:] == start[:-1] + rows[:-1]),
+               f"/{group} frame offsets do not tile the rows")
+        total = start[-1] + rows[-1]
+        for name in ["point", "normal_force", "tangential_force", "overlap"]:
+            expect(frames[f"{group}/{name}"].shape[0] >= total, f"/{group}/{name} is too short")
+        expect(np.all(frames[group + "/overlap"][:total] > -1e-3),
+               f"/{group}/overlap holds nonsense")
+    if "contacts/pair" in frames and count > 0:
+        total = frames["contacts/frame_start"][count - 1] + frames["contacts/frame_count"][count - 1]
+        pairs = frames["contacts/pair"][:total]
+        expect(np.all(np.isin(pairs, frames["particles/tag"][:])), "a contact names no grain")
+        expect(np.all(pairs[:, 0] < pairs[:, 1]), "a pair not in (lower, higher) tag order")
+    return count
+
+
+def hdf_item(item, directory):
+    """The dataset an HDF DataItem names, checked against its declared dimensions."""
+    file_name, path = item.text.strip().split(":", 1)
+    declared = tuple(int(d) for d in item.get("Dimensions").split())
+    with h5py.File(os.path.join(directory, file_name), "r") as f:
+        if not expect(path in f, f"XDMF names {path}, which the file lacks"):
+            return None
+        data = f[path][()]
+    expect(data.shape[1:] == declared[1:] and data.shape[0] >= declared[0],
+           f"XDMF declares {path} as {declared}, the file holds {data.shape}")
+    return data[: declared[0]]
+
+
+def evaluate(item, directory):
+    """The array a DataItem stands for: a whole dataset, or a hyperslab of one."""
+    if item.get("ItemType") != "HyperSlab":
+        return hdf_item(item, directory)
+    selection, source = item.findall("DataItem")
+    numbers = np.array(selection.text.split(), dtype=np.int64).reshape(3, -1)
+    start, stride, count = numbers
+    data = hdf_item(source, directory)
+    if data is None:
+        return None
+    last = start + (count - 1) * stride
+    if not expect(np.all(last < np.array(data.shape)), f"hyperslab {numbers.tolist()} runs past "
+                  f"{data.shape} of {source.text.strip()}"):
+        return None
+    index = tuple(slice(s, s + c * t, t) for s, t, c in zip(start, stride, count))
+    selected = data[index].reshape(tuple(int(d) for d in item.get("Dimensions").split()))
+    return selected
+
+
+def check_xdmf(directory, frames, count):
+    root = ElementTree.parse(os.path.join(directory, "frames.xdmf")).getroot()
+    collections = {g.get("Name"): g for g in root.find("Domain").findall("Grid")}
+    grains = collections["grains"].findall("Grid")
+    # A run killed between a frame and its XDMF lists one frame less than the file holds.
+    expect(count - 1 <= len(grains) <= count, f"XDMF lists {len(grains)} frames, file {count}")
+    times = frames["time"][:]
+    components = {"Scalar": 1, "Vector": 3, "Tensor": 9}
+    for name, collection in collections.items():
+        for grid in collection.findall("Grid"):
+            time = float(grid.find("Time").get("Value"))
+            expect(time in times, f"XDMF time {time!r} is not in /time")
+            elements = int(grid.find("Topology").get("NumberOfElements"))
+            geometry = evaluate(grid.find("Geometry/DataItem"), directory)
+            if geometry is not None:
+                expect(geometry.shape == (elements, 3), f"{name} geometry is {geometry.shape}")
+            for attribute in grid.findall("Attribute"):
+                values = evaluate(attribute.find("DataItem"), directory)
+                width = components[attribute.get("AttributeType")]
+                if values is not None:
+                    expect(values.reshape(elements, -1).shape[1] == width,
+                           f"{name} attribute {attribute.get('Name')} is {values.shape}")
+        if name == "grains":
+            for k, grid in enumerate(grains):
+                geometry = evaluate(grid.find("Geometry/DataItem"), directory)
+                expect(geometry is not None and np.array_equal(
+                    geometry, frames["particles/position"][k]), f"XDMF frame {k} is not frame {k}")
+                radius = [a for a in grid.findall("Attribute") if a.get("Name") == "radius"]
+                expect(len(radius) == 1, "XDMF frame without the radius for glyph scaling")
+
+
+def documented_example(file_name):
+    # The five lines of io/HDF5_LAYOUT.md.
+    with h5py.File(file_name, "r") as f:
+        frames = len(f["step"])                     # complete frames
+        x = f["particles/position"][frames - 1]     # (grains, 3), rows in tag order
+        sigma = f["particles/stress"][frames - 1].reshape(-1, 3, 3)
+        mean_stress = np.trace(sigma, axis1=1, axis2=2) / 3  # < 0 in compression
+    expect(x.shape[1] == 3 and mean_stress.shape == (x.shape[0],), "documented example fails")
+
+
+def all_datasets(f):
+    names = []
+    f.visititems(lambda name, node: names.append(name) if isinstance(node, h5py.Dataset) else None)
+    return sorted(names)
+
+
+def compare(directory, other):
+    with h5py.File(os.path.join(directory, "frames.h5"), "r") as a, \
+            h5py.File(os.path.join(other, "frames.h5"), "r") as b:
+        names = all_datasets(a)
+        expect(names == all_datasets(b), "the files hold different datasets")
+        for name in names:
+            if name in b:
+                x, y = a[name][()], b[name][()]
+                expect(x.shape == y.shape and x.dtype == y.dtype and x.tobytes() == y.tobytes(),
+                       f"/{name} differs")
+
+
+def main(arguments):
+    directory = arguments[0]
+    with h5py.File(os.path.join(directory, "frames.h5"), "r") as frames:
+        count = check_layout(frames)
+        check_xdmf(directory, frames, count)
+        if "particles/stress" in frames:
+            documented_example(os.path.join(directory, "frames.h5"))
+    if len(arguments) == 3 and arguments[1] == "--same-as":
+        compare(directory, arguments[2])
+    for problem in problems:
+        print(problem)
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,199 @@
+// frames.h5 read back with the HDF5 C API against the engine's state at each frame: grains in
+// tag order although the engine reorders them, walls, the contact network against a fresh
+// snapshot, and a resumed file that drops the frames after the restart step.
+#include "io/hdf5_frames.hpp"
+#include "io/scratch_folder.hpp"
+#include "kernel/contact_snapshot.hpp"
+#include "packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+
+using namespace mcdem;
+using namespace mcdem::io;
+namespace h5 = mcdem::io::hdf5;
+
+namespace {
+
+struct Expected {
+  std::uint64_t step;
+  double time;
+  std::map<std::uint32_t, std::array<double, 12>> by_tag; // x, v, ω, f
+  std::vector<Vec3> wall_points, wall_forces;
+};
+
+Expected record(const Simulation& s) {
+  Expected e{s.step_count(), s.time(), {}, {}, {}};
+  const Particles& p = s.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e.by_tag[p.tag[i]] = {p.x[i],  p.y[i],  p.z[i],  p.vx[i], p.vy[i], p.vz[i],
+                          p.wx[i], p.wy[i], p.wz[i], p.fx[i], p.fy[i], p.fz[i]};
+  for (const Wall& w : s.walls())
+    e.wall_points.push_back(w.point), e.wall_forces.push_back(w.force);
+  return e;
+}
+
+FrameFields every_field() {
+  FrameFields f;
+  f.stress = f.contacts = true;
+  return f;
+}
+
+} // namespace
+
+TEST(Frames, ReadBackEqualsTheEngineStateInTagOrder) {
+  io::testing::ScratchFolder folder;
+  Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::classical()));
+  std::vector<Expected> expected;
+  bool saw_reordered = false;
+  {
+    FrameWriter writer(folder.path(), every_field(), simulation);
+    for (int frame = 0; frame < 5; ++frame) {
+      if (frame > 0) simulation.run(40);
+      writer.write(simulation);
+      expected.push_back(record(simulation));
+      const auto& tags = simulation.particles().tag;
+      saw_reordered |= !std::is_sorted(tags.begin(), tags.end());
+    }
+  }
+  ASSERT_TRUE(saw_reordered) << "the grains were never out of tag order: the test proves nothing";
+  ASSERT_GT(simulation.rebuild_count(), 1u);
+
+  const h5::Handle file = h5::open_file(folder.path() / frames_file_name, false);
+  const hid_t root = file.get();
+  const auto steps = h5::read_all<std::uint64_t>(root, "step");
+  const auto times = h5::read_all<double>(root, "time");
+  const auto tags = h5::read_all<std::uint32_t>(root, "particles/tag");
+  const std::size_t n = simulation.particles().size(), frames = expected.size();
+  ASSERT_EQ(steps.size(), frames);
+  ASSERT_EQ(tags.size(), n);
+  EXPECT_TRUE(std::is_sorted(tags.begin(), tags.end()));
+  const char* names[] = {"particles/position", "particles/velocity", "particles/angular_velocity",
+                         "particles/force"};
+  for (int field = 0; field < 4; ++field) {
+    const h5::Handle dataset = h5::open_dataset(root, names[field]);
+    EXPECT_EQ(h5::dims(dataset.get()), (std::vector<hsize_t>{frames, n, 3})) << names[field];
+    const auto values = h5::read_all<double>(root, names[field]);
+    for (std::size_t k = 0; k < frames; ++k)
+      for (std::size_t j = 0; j < n; ++j)
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(values[(k * n + j) * 3 + c], expected[k].by_tag.at(tags[j])[3 * field + c])
+              << names[field] << " frame " << k << " row " << j;
+  }
+  const auto wall_points = h5::read_all<double>(root, "walls/point");
+  const auto wall_forces = h5::read_all<double>(root, "walls/force");
+  const std::size_t w = simulation.walls().size();
+  for (std::size_t k = 0; k < frames; ++k) {
+    EXPECT_EQ(steps[k], expected[k].step);
+    EXPECT_EQ(times[k], expected[k].time);
+    for (std::size_t m = 0; m < w; ++m) {
+      EXPECT_EQ(wall_points[(k * w + m) * 3 + 2], expected[k].wall_points[m].z);
+      EXPECT_EQ(wall_forces[(k * w + m) * 3 + 0], expected[k].wall_forces[m].x);
+      EXPECT_EQ(wall_forces[(k * w + m) * 3 + 2], expected[k].wall_forces[m].z);
+    }
+  }
+  const auto radius = h5::read_all<double>(root, "particles/radius");
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto& p = simulation.particles();
+    const auto i = std::find(p.tag.begin(), p.tag.end(), tags[j]) - p.tag.begin();
+    EXPECT_EQ(radius[j], p.radius[static_cast<std::size_t>(i)]);
+  }
+}
+
+TEST(Frames, ContactRowsAreTheSnapshotOfTheLastFrameKeyedByTags) {
+  io::testing::ScratchFolder folder;
+  Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::multi_contact()));
+  simulation.run(60);
+  {
+    FrameWriter writer(folder.path(), every_field(), simulation);
+    writer.write(simulation);
+  }
+  const Particles& p = simulation.particles();
+  const ContactSnapshot snapshot = take_contact_snapshot(
+      {p, simulation.walls(), simulation.materials(), simulation.neighbor_list(),
+       simulation.contact_state(), simulation.effects(), 0.5 * simulation.dt()},
+      true, false);
+  ASSERT_GT(snapshot.grain_contacts.size(), p.size()); // a dense packing: many contacts
+  ASSERT_GT(snapshot.wall_contacts.size(), 0u);
+  EXPECT_EQ(snapshot.grain_contacts.size() + snapshot.wall_contacts.size(),
+            simulation.contact_count());
+
+  const h5::Handle file = h5::open_file(folder.path() / frames_file_name, false);
+  const hid_t root = file.get();
+  const auto pairs = h5::read_all<std::uint32_t>(root, "contacts/pair");
+  const auto normal = h5::read_all<double>(root, "contacts/normal_force");
+  const auto effective = h5::read_all<double>(root, "contacts/effective_overlap");
+  const auto counts = h5::read_all<std::uint64_t>(root, "contacts/frame_count");
+  ASSERT_EQ(counts, std::vector<std::uint64_t>{snapshot.grain_contacts.size()});
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> row_of;
+  for (std::size_t r = 0; r < counts[0]; ++r) {
+    EXPECT_LT(pairs[2 * r], pairs[2 * r + 1]);
+    row_of[{pairs[2 * r], pairs[2 * r + 1]}] = r;
+  }
+  ASSERT_EQ(row_of.size(), counts[0]) << "a pair written twice";
+  for (const GrainContactRecord& c : snapshot.grain_contacts) {
+    const std::uint32_t ta = p.tag[c.a], tb = p.tag[c.b];
+    const std::size_t r = row_of.at({std::min(ta, tb), std::max(ta, tb)});
+    const double sign = ta < tb ? 1.0 : -1.0; // forces are on the lower tag's grain
+    EXPECT_EQ(normal[3 * r + 2], sign * c.normal_force.z);
+    EXPECT_EQ(effective[r], c.effective_overlap);
+    EXPECT_GT(c.effective_overlap, 0.0);
+  }
+  const auto wall_grains = h5::read_all<std::uint32_t>(root, "wall_contacts/grain");
+  EXPECT_EQ(wall_grains.size(), snapshot.wall_contacts.size());
+  EXPECT_TRUE(h5::exists(root, "particles/stress")); // every_field() asks for it
+}
+
+TEST(Frames, FieldsNotAskedForAreNotInTheFile) {
+  io::testing::ScratchFolder folder;
+  Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::classical()));
+  FrameFields only_positions{true, false, false, false, false, false, false};
+  {
+    FrameWriter writer(folder.path(), only_positions, simulation);
+    writer.write(simulation);
+  }
+  const h5::Handle file = h5::open_file(folder.path() / frames_file_name, false);
+  EXPECT_TRUE(h5::exists(file.get(), "particles/position"));
+  for (const char* absent : {"particles/velocity", "particles/force", "particles/stress",
+                             "contacts", "wall_contacts", "walls"})
+    EXPECT_FALSE(h5::exists(file.get(), absent)) << absent;
+}
+
+TEST(Frames, ResumeKeepsTheFramesUpToTheRestartStepAndAppendsAfterThem) {
+  io::testing::ScratchFolder folder;
+  const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
+  Simulation simulation{SimulationSetup(setup)};
+  SimulationState at_20;
+  {
+    FrameWriter writer(folder.path(), every_field(), simulation);
+    for (int frame = 0; frame < 4; ++frame) {
+      if (frame > 0) simulation.run(10);
+      writer.write(simulation);
+      if (simulation.step_count() == 20) at_20 = simulation.state();
+    }
+  }
+  Simulation restarted(SimulationSetup(setup), std::move(at_20));
+  FrameWriter resumed = FrameWriter::resume(folder.path(), every_field(), restarted);
+  EXPECT_EQ(resumed.frame_count(), 3u);
+  EXPECT_EQ(resumed.last_step(), std::optional<std::uint64_t>(20));
+  restarted.run(10);
+  resumed.write(restarted);
+  const h5::Handle file = h5::open_file(folder.path() / frames_file_name, false);
+  EXPECT_EQ(h5::read_all<std::uint64_t>(file.get(), "step"),
+            (std::vector<std::uint64_t>{0, 10, 20, 30}));
+  const auto counts = h5::read_all<std::uint64_t>(file.get(), "contacts/frame_count");
+  const auto starts = h5::read_all<std::uint64_t>(file.get(), "contacts/frame_start");
+  ASSERT_EQ(counts.size(), 4u);
+  EXPECT_EQ(h5::dims(h5::open_dataset(file.get(), "contacts/pair").get())[0],
+            starts[3] + counts[3]);
+}
+
+TEST(Frames, ResumeRefusesAFileOfOtherFields) {
+  io::testing::ScratchFolder folder;
+  Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::classical()));
+  { FrameWriter(folder.path(), every_field(), simulation).write(simulation); }
+  FrameFields fewer;
+  EXPECT_THROW(FrameWriter::resume(folder.path(), fewer, simulation), h5::Hdf5Error);
+}

@@ -1,0 +1,212 @@
+// `mcdem run` end to end with frames: the files open in h5py and the XDMF names only datasets
+// and hyperslabs that exist (check_frames.py); a run extended with --restart, and one stopped
+// by SIGINT and restarted, give frames bit-identical to the uninterrupted run; a run killed
+// with SIGKILL leaves a frames file that opens, with every frame it counts complete, and a
+// checkpoint it can restart from.
+#include "io/exit_status.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/scratch_folder.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fcntl.h>
+#include <fstream>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+
+using namespace mcdem::io;
+namespace h5 = mcdem::io::hdf5;
+
+extern char** environ;
+
+namespace {
+
+// 27 grains dropped on a floor under a lid that comes down: contacts, wall forces and
+// rebuilds within a few hundred steps.
+// checkpoint_every 0 leaves [output.checkpoint] out.
+std::string scene(std::uint64_t steps, std::uint64_t frame_every, std::uint64_t checkpoint_every) {
+  return fmt::format(R"(gravity = [0.0, 0.0, -9.81]
+[model]
+damping = true
+friction = true
+[[materials]]
+name = "glass"
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+density = 2500.0
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.5
+friction = 0.3
+[particles]
+material = "glass"
+[particles.lattice]
+origin = [0.011, 0.011, 0.0105]
+counts = [3, 3, 3]
+spacing = 0.0205
+radius_range = [0.0095, 0.0102]
+[[walls]]
+name = "floor"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+material = "glass"
+[[walls]]
+name = "lid"
+point = [0.0, 0.0, 0.064]
+normal = [0.0, 0.0, -1.0]
+material = "glass"
+[walls.motion]
+velocity = [0.0, 0.0, -0.02]
+[time]
+dt = "auto"
+steps = {}
+[output]
+every = 50
+[output.frames]
+every = {}
+fields = ["position", "velocity", "angular_velocity", "force", "stress", "contacts", "walls"]
+)",
+                     steps, frame_every) +
+         (checkpoint_every == 0
+              ? ""
+              : fmt::format("[output.checkpoint]\nevery = {}\n", checkpoint_every));
+}
+
+int wait_status(pid_t pid) {
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -WTERMSIG(raw);
+}
+
+pid_t spawn(const std::vector<std::string>& arguments, const std::filesystem::path& log) {
+  std::vector<char*> argv;
+  for (const std::string& a : arguments)
+    argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  EXPECT_EQ(error, 0);
+  return pid;
+}
+
+int run_mcdem(const std::filesystem::path& scene_file, const std::filesystem::path& out,
+              const std::string& restart = "") {
+  std::vector<std::string> arguments{
+      MCDEM_EXECUTABLE, "run", scene_file.string(), "--out", out.string(), "--threads", "1"};
+  if (!restart.empty()) arguments.insert(arguments.end(), {"--restart", restart});
+  return wait_status(spawn(arguments, out.string() + ".log"));
+}
+
+std::string contents(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Frames listed in the XDMF, which is replaced whole after each frame.
+std::size_t frames_listed(const std::filesystem::path& xdmf) {
+  const std::string text = contents(xdmf);
+  std::size_t count = 0;
+  for (std::size_t at = text.find("Name=\"frame "); at != std::string::npos;
+       at = text.find("Name=\"frame ", at + 1))
+    ++count;
+  return count;
+}
+
+// Starts a run and sends `signal` once the XDMF lists `frames` frames.
+int run_and_signal(const std::filesystem::path& scene_file, const std::filesystem::path& out,
+                   int signal, std::size_t frames) {
+  std::filesystem::create_directories(out);
+  const pid_t pid =
+      spawn({MCDEM_EXECUTABLE, "run", scene_file.string(), "--out", out.string(), "--threads", "1"},
+            out.string() + ".log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (frames_listed(out / "frames.xdmf") < frames && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  kill(pid, signal);
+  return wait_status(pid);
+}
+
+int check_frames(const std::filesystem::path& out, const std::string& extra = "") {
+  const std::string command = fmt::format("'{}' '{}' '{}' {} > '{}.check' 2>&1", SYSTEM_PYTHON,
+                                          CHECK_FRAMES_SCRIPT, out.string(), extra, out.string());
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+// Every dataset of both files, compared bit for bit by check_frames.py.
+int compare_frames(const std::filesystem::path& a, const std::filesystem::path& b) {
+  return check_frames(a, fmt::format("--same-as '{}'", b.string()));
+}
+
+constexpr int done = static_cast<int>(ExitStatus::done);
+
+} // namespace
+
+TEST(Run, FramesOpenInH5pyAndTheXdmfNamesWhatTheFileHolds) {
+  mcdem::io::testing::ScratchFolder folder;
+  const auto scene_file = folder.write("scene.toml", scene(400, 40, 0));
+  const auto out = folder.path() / "out";
+  ASSERT_EQ(run_mcdem(scene_file, out), done) << contents(out.string() + ".log");
+  EXPECT_EQ(frames_listed(out / "frames.xdmf"), 11u);
+  EXPECT_EQ(check_frames(out), 0) << contents(out.string() + ".check");
+}
+
+TEST(Run, ExtendedWithRestartEqualsTheUninterruptedRun) {
+  mcdem::io::testing::ScratchFolder folder;
+  const auto whole = folder.path() / "whole", parts = folder.path() / "parts";
+  ASSERT_EQ(run_mcdem(folder.write("long.toml", scene(400, 40, 0)), whole), done);
+  ASSERT_EQ(run_mcdem(folder.write("short.toml", scene(200, 40, 200)), parts), done);
+  ASSERT_EQ(run_mcdem(folder.path() / "long.toml", parts, (parts / "checkpoint.h5").string()), done)
+      << contents(parts.string() + ".log");
+  EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
+}
+
+TEST(Run, SigintWritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
+  mcdem::io::testing::ScratchFolder folder;
+  const auto scene_file = folder.write("scene.toml", scene(10000, 100, 0));
+  const auto whole = folder.path() / "whole", parts = folder.path() / "parts";
+  ASSERT_EQ(run_and_signal(scene_file, parts, SIGINT, 3), static_cast<int>(ExitStatus::interrupted))
+      << contents(parts.string() + ".log");
+  ASSERT_TRUE(std::filesystem::exists(parts / "checkpoint.h5"));
+  EXPECT_FALSE(std::filesystem::exists(parts / "checkpoint.h5.tmp"));
+  EXPECT_EQ(check_frames(parts), 0) << contents(parts.string() + ".check");
+  ASSERT_EQ(run_mcdem(scene_file, parts, (parts / "checkpoint.h5").string()), done)
+      << contents(parts.string() + ".log");
+  ASSERT_EQ(run_mcdem(scene_file, whole), done);
+  EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
+}
+
+TEST(Run, SigkillLeavesReadableFramesAndACheckpointToRestartFrom) {
+  mcdem::io::testing::ScratchFolder folder;
+  const auto scene_file = folder.write("scene.toml", scene(30000, 20, 100));
+  const auto out = folder.path() / "out";
+  ASSERT_EQ(run_and_signal(scene_file, out, SIGKILL, 30), -SIGKILL);
+  EXPECT_EQ(check_frames(out), 0) << contents(out.string() + ".check");
+  {
+    const h5::Handle file = h5::open_file(out / "frames.h5", false);
+    const auto steps = h5::read_all<std::uint64_t>(file.get(), "step");
+    EXPECT_GE(steps.size(), 30u);
+    for (const char* per_frame :
+         {"time", "particles/position", "particles/stress", "walls/force", "contacts/frame_count"})
+      EXPECT_GE(h5::dims(h5::open_dataset(file.get(), per_frame).get())[0], steps.size())
+          << per_frame;
+  }
+  ASSERT_EQ(run_mcdem(folder.write("short.toml", scene(3000, 20, 100)), out,
+                      (out / "checkpoint.h5").string()),
+            done)
+      << contents(out.string() + ".log");
+  EXPECT_EQ(check_frames(out), 0) << contents(out.string() + ".check");
+}
