@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   std::string scene_file;
   mcdem::io::RunOptions options;
   std::string output_directory;
+  std::string restart;
 
   CLI::App* run = app.add_subcommand("run", "run a scene, writing probes to DIR/probes.csv");
   run->add_option("scene", scene_file, "scene file (TOML)")->required();
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
                   "output directory (default: the scene's output.directory, else ./out)");
   run->add_option("--threads", options.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::PositiveNumber);
+  run->add_option("--restart", restart, "continue the run from a checkpoint (DIR/checkpoint.h5)")
+      ->check(CLI::ExistingFile);
 
   CLI::App* check = app.add_subcommand(
       "check", "validate a scene and print the resolved set-up without running it");
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
     return status == 0 ? 0 : static_cast<int>(ExitStatus::refused);
   }
   if (!output_directory.empty()) options.output_directory = output_directory;
+  if (!restart.empty()) options.restart = restart;
   const ExitStatus status = run->parsed()
                                 ? mcdem::io::run_scene_file(scene_file, options)
                                 : mcdem::io::check_scene_file(scene_file, options, std::cout);

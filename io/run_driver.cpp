@@ -1,6 +1,9 @@
 #include "run_driver.hpp"
 
+#include "checkpoint.hpp"
+#include "hdf5_frames.hpp"
 #include "input_error.hpp"
+#include "interrupt.hpp"
 #include "integrator/blow_up.hpp"
 #include "kernel/parallel.hpp"
 #include "probes.hpp"
@@ -113,6 +116,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   set_thread_count(options.threads);
   Scene scene;
   std::filesystem::path directory;
+  std::optional<SimulationState> restart_state;
   try {
     scene = read_scene(scene_file);
     directory = output_directory(scene, options);
@@ -121,11 +125,16 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     if (error)
       throw InputError(fmt::format("{}: cannot create the output directory: {}", directory.string(),
                                    error.message()));
+    if (options.restart) restart_state = read_checkpoint(*options.restart, scene.setup);
   } catch (const InputError& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
     return ExitStatus::refused;
   }
   const std::filesystem::path probes_file = directory / "probes.csv";
+  // ProbeWriter starts its file afresh; the rows of the run being continued are kept aside.
+  if (restart_state && std::filesystem::exists(probes_file))
+    std::filesystem::rename(probes_file, directory / fmt::format("probes-until-step-{}.csv",
+                                                                 restart_state->step));
   std::optional<ProbeWriter> probes;
   try {
     probes.emplace(probes_file, scene.output.probes, scene.setup.walls);
@@ -135,31 +144,72 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   }
 
   const std::uint64_t steps = scene.steps, every = scene.output.every;
-  Simulation simulation(std::move(scene.setup));
-  probes->accumulate(simulation.last_report());
+  const FrameOutputSettings frame_settings = scene.output.frames;
+  const std::uint64_t checkpoint_every = scene.output.checkpoint.every;
+  const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
+  std::optional<Simulation> started;
+  std::optional<FrameWriter> frames;
+  try {
+    if (restart_state)
+      started.emplace(std::move(scene.setup), std::move(*restart_state));
+    else
+      started.emplace(std::move(scene.setup));
+    if (frame_settings.enabled) {
+      frames.emplace(restart_state ? FrameWriter::resume(directory, frame_settings.fields, *started)
+                                   : FrameWriter(directory, frame_settings.fields, *started));
+      if (!frames->last_step()) frames->write(*started);
+    }
+  } catch (const std::invalid_argument& error) {
+    fmt::print(stderr, "mcdem: {}: {}\n", options.restart->string(), error.what());
+    return ExitStatus::refused;
+  } catch (const hdf5::Hdf5Error& error) {
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
+  }
+  Simulation& simulation = *started;
+  const std::uint64_t first = simulation.step_count();
+  if (!restart_state) probes->accumulate(simulation.last_report());
   probes->write_row(simulation);
   ProgressLine progress(steps, stderr_is_terminal());
+  const InterruptGuard interrupt;
   const auto start = std::chrono::steady_clock::now();
   try {
-    for (std::uint64_t step = 1; step <= steps; ++step) {
+    for (std::uint64_t step = first + 1; step <= steps; ++step) {
       simulation.step();
       probes->accumulate(simulation.last_report());
       if (step % every == 0 || step == steps) probes->write_row(simulation);
+      if (frames && (step % frame_settings.every == 0 || step == steps)) frames->write(simulation);
+      if (checkpoint_every != 0 && step % checkpoint_every == 0)
+        write_checkpoint(checkpoint_file, simulation);
       progress.update(step, simulation.time());
+      if (InterruptGuard::requested() && step < steps) {
+        write_checkpoint(checkpoint_file, simulation);
+        progress.finish();
+        fmt::print(stderr, "mcdem: stopped by signal {} after step {}; continue with\nmcdem run {} "
+                           "--restart {}\n",
+                   InterruptGuard::signal_number(), step, scene_file.string(),
+                   checkpoint_file.string());
+        return ExitStatus::interrupted;
+      }
     }
   } catch (const BlowUp& blow_up) {
     progress.finish();
     fmt::print(stderr, "mcdem: {}\nmcdem: the probes up to the last interval are in {}\n",
                blow_up.what(), probes_file.string());
     return ExitStatus::unstable;
+  } catch (const hdf5::Hdf5Error& error) {
+    progress.finish();
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
   }
   progress.finish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::uint64_t ran = steps > first ? steps - first : 0;
   fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "
              "probes in {}\n",
-             steps, simulation.time(), seconds, static_cast<double>(steps) / seconds,
-             thread_count(), probes_file.string());
+             ran, simulation.time(), seconds, static_cast<double>(ran) / seconds, thread_count(),
+             probes_file.string());
   return ExitStatus::done;
 }
 

@@ -13,6 +13,7 @@ namespace mcdem::io {
 struct RunOptions {
   std::optional<std::filesystem::path> output_directory; // overrides the scene's
   int threads = 0;                                       // 0: the OpenMP default
+  std::optional<std::filesystem::path> restart;          // a checkpoint to continue from
 };
 
 // The directory probes go to when neither the command line nor the scene names one.

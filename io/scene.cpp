@@ -483,6 +483,10 @@ OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, 
                                           name));
     }
   }
+  if (auto frames = table->optional_table("frames"))
+    output.frames = read_frame_output_settings(*frames, dt, steps);
+  if (auto checkpoint = table->optional_table("checkpoint"))
+    output.checkpoint = read_checkpoint_settings(*checkpoint, dt);
   table->reject_unknown_keys();
   return output;
 }

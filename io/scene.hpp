@@ -3,6 +3,7 @@
 // what the run around it needs: how many steps, how the time step was chosen, what to write and
 // where. Reading also validates: anything malformed or inconsistent throws InputError before a
 // Simulation exists, with the file, line and key in the message.
+#include "frame_output_settings.hpp"
 #include "integrator/simulation.hpp"
 #include "integrator/time_step.hpp"
 
@@ -23,6 +24,8 @@ struct OutputSettings {
   std::filesystem::path directory; // resolved against the scene file; empty: the caller's default
   std::uint64_t every = 1;         // steps between probe rows
   ProbeSelection probes;
+  FrameOutputSettings frames;    // [output.frames]
+  CheckpointSettings checkpoint; // [output.checkpoint]
 };
 
 struct Scene {
