@@ -76,11 +76,8 @@ FrameWriter FrameWriter::resume(const std::filesystem::path& directory, const Fr
 
 FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
                          const Simulation& simulation, bool create)
-    : directory_(directory), fields_(fields), multi_contact_(simulation.effects().multi_contact) {
-  xdmf_.hdf5_file = frames_file_name;
-  xdmf_.particle_count = simulation.particles().size();
-  xdmf_.fields = fields;
-  xdmf_.effective_overlap = multi_contact_;
+    : directory_(directory), fields_(fields), multi_contact_(simulation.effects().multi_contact),
+      xdmf_(frames_file_name, simulation.particles().size(), fields, multi_contact_) {
   if (create) {
     file_ = hdf5::create_file(directory / frames_file_name);
     create_layout(simulation);
@@ -237,9 +234,6 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
   while (kept < steps.size() && steps[kept] <= step)
     ++kept;
   steps_.assign(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(kept));
-  xdmf_.frames.clear();
-  for (std::uint64_t k = 0; k < kept; ++k)
-    xdmf_.frames.push_back({times[k], 0, 0, 0, 0});
   for (const Handle* frame_rows :
        {&d_.step, &d_.time, &d_.position, &d_.velocity, &d_.angular_velocity, &d_.force, &d_.stress,
         &d_.wall_point, &d_.wall_force, &d_.wall_torque, &d_.contact_start, &d_.contact_count,
@@ -251,7 +245,7 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
     const auto wall_starts = hdf5::read_all<std::uint64_t>(root, "wall_contacts/frame_start");
     const auto wall_counts = hdf5::read_all<std::uint64_t>(root, "wall_contacts/frame_count");
     for (std::uint64_t k = 0; k < kept; ++k)
-      xdmf_.frames[k] = {times[k], starts[k], counts[k], wall_starts[k], wall_counts[k]};
+      xdmf_.add_frame({times[k], starts[k], counts[k], wall_starts[k], wall_counts[k]});
     const std::uint64_t rows = kept == 0 ? 0 : starts[kept - 1] + counts[kept - 1];
     const std::uint64_t wall_rows = kept == 0 ? 0 : wall_starts[kept - 1] + wall_counts[kept - 1];
     for (const Handle* h : {&d_.pair, &d_.point, &d_.normal_force, &d_.tangential_force,
@@ -261,9 +255,31 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
          {&d_.wall_grain, &d_.wall_index, &d_.wall_point_c, &d_.wall_normal_force,
           &d_.wall_tangential_force, &d_.wall_overlap, &d_.wall_effective_overlap})
       if (h->valid()) hdf5::truncate(h->get(), wall_rows);
-  }
+  } else
+    for (std::uint64_t k = 0; k < kept; ++k)
+      xdmf_.add_frame({times[k], 0, 0, 0, 0});
   H5Fflush(root, H5F_SCOPE_GLOBAL);
-  if (fields_.position) write_xdmf(directory_ / xdmf_file_name, xdmf_);
+  refresh_xdmf(true);
+}
+
+FrameWriter::~FrameWriter() {
+  if (!file_.valid() || !xdmf_stale_) return;
+  try {
+    refresh_xdmf(true);
+  } catch (const hdf5::Hdf5Error&) {
+    // A destructor must not throw; frames.h5 is complete, and a restart rewrites the XDMF.
+  }
+}
+
+// Rewriting the XDMF costs time in proportion to the frames so far, and more on file systems
+// that flush a file renamed over another; a wall-clock period bounds its share of the run.
+void FrameWriter::refresh_xdmf(bool now) {
+  if (!fields_.position) return;
+  const auto time = std::chrono::steady_clock::now();
+  if (!now && xdmf_.frame_count() > 10 && time - xdmf_written_ < xdmf_period) return;
+  xdmf_.write(directory_ / xdmf_file_name);
+  xdmf_written_ = time;
+  xdmf_stale_ = false;
 }
 
 std::optional<std::uint64_t> FrameWriter::last_step() const {
@@ -382,8 +398,9 @@ void FrameWriter::write(const Simulation& simulation) {
   append_one(d_.step, simulation.step_count());
   hdf5::check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flushing a frame");
   steps_.push_back(simulation.step_count());
-  xdmf_.frames.push_back(frame);
-  if (fields_.position) write_xdmf(directory_ / xdmf_file_name, xdmf_);
+  xdmf_.add_frame(frame);
+  xdmf_stale_ = true;
+  refresh_xdmf(false);
 }
 
 } // namespace mcdem::io

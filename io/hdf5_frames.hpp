@@ -9,6 +9,7 @@
 #include "integrator/simulation.hpp"
 #include "xdmf.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <vector>
 
@@ -30,8 +31,13 @@ public:
   static FrameWriter resume(const std::filesystem::path& directory, const FrameFields& fields,
                             const Simulation& simulation);
 
+  // Brings the XDMF up to date with the last frame.
+  ~FrameWriter();
+  FrameWriter(FrameWriter&&) = default;
+  FrameWriter& operator=(FrameWriter&&) = default;
+
   void write(const Simulation& simulation);
-  std::uint64_t frame_count() const { return xdmf_.frames.size(); }
+  std::uint64_t frame_count() const { return steps_.size(); }
   // The step of the last frame, or none before the first.
   std::optional<std::uint64_t> last_step() const;
 
@@ -50,8 +56,7 @@ private:
   void create_layout(const Simulation& simulation);
   void open_layout();
   void keep_frames_up_to(std::uint64_t step);
-  void write_contacts(const Simulation& simulation, const std::vector<std::uint32_t>& rank,
-                      XdmfFrame& frame);
+  void refresh_xdmf(bool now);
 
   std::filesystem::path directory_;
   FrameFields fields_;
@@ -59,8 +64,14 @@ private:
   hdf5::Handle file_;
   Datasets d_;
   std::vector<std::uint64_t> steps_;
-  XdmfDescription xdmf_;
+  XdmfWriter xdmf_;
+  // The XDMF is rewritten whole, so it is refreshed at most once per xdmf_period of wall time
+  // (and when the writer closes); frames.h5 itself is complete after every frame.
+  std::chrono::steady_clock::time_point xdmf_written_;
+  bool xdmf_stale_ = false;
 };
+
+inline constexpr std::chrono::milliseconds xdmf_period{1000};
 
 // The grains' memory indices in tag order: row j of a frame is grain order[j].
 std::vector<std::uint32_t> tag_order(const Particles& particles);

@@ -11,22 +11,39 @@ namespace mcdem::io {
 
 namespace {
 
+// Stand-ins for the lengths of the growing datasets, replaced when the file is written.
+constexpr char marker = '\x1f';
+const std::string frames_marker = std::string(1, marker) + "F";
+const std::string contact_rows_marker = std::string(1, marker) + "C";
+const std::string wall_contact_rows_marker = std::string(1, marker) + "W";
+
+const std::string float64 = "NumberType=\"Float\" Precision=\"8\"";
+const std::string uint32 = "NumberType=\"UInt\" Precision=\"4\"";
+
 // Rows [first, first + rows) of a dataset [total] (width 0) or [total, width].
 std::string slab(const std::string& dataset, std::uint64_t first, std::uint64_t rows,
-                 std::uint64_t total, int width, const std::string& number_type) {
+                 const std::string& total, int width) {
   const bool vector = width > 0;
   const std::string own = vector ? fmt::format("{} {}", rows, width) : fmt::format("{}", rows);
-  const std::string whole = vector ? fmt::format("{} {}", total, width) : fmt::format("{}", total);
+  const std::string whole = vector ? fmt::format("{} {}", total, width) : total;
   const std::string selection = vector ? fmt::format("{} 0 1 1 {} {}", first, rows, width)
                                        : fmt::format("{} 1 {}", first, rows);
   return fmt::format("<DataItem ItemType=\"HyperSlab\" Dimensions=\"{}\" Type=\"HyperSlab\">"
                      "<DataItem Dimensions=\"3 {}\" Format=\"XML\">{}</DataItem><DataItem "
                      "Dimensions=\"{}\" {} Format=\"HDF\">{}</DataItem></DataItem>",
-                     own, vector ? 2 : 1, selection, whole, number_type, dataset);
+                     own, vector ? 2 : 1, selection, whole, float64, dataset);
 }
 
-const std::string float64 = "NumberType=\"Float\" Precision=\"8\"";
-const std::string uint32 = "NumberType=\"UInt\" Precision=\"4\"";
+// Frame k of a [frames, n, width] dataset: its first axis is the frame, the next the grain.
+std::string frame_slab(const std::string& dataset, std::uint64_t k, std::uint64_t n, int width) {
+  return fmt::format("<DataItem ItemType=\"HyperSlab\" Dimensions=\"{n} {w}\" Type=\"HyperSlab\">"
+                     "<DataItem Dimensions=\"3 3\" Format=\"XML\">{k} 0 0 1 1 1 1 {n} {w}"
+                     "</DataItem><DataItem Dimensions=\"{f} {n} {w}\" {type} Format=\"HDF\">"
+                     "{dataset}</DataItem></DataItem>",
+                     fmt::arg("n", n), fmt::arg("w", width), fmt::arg("k", k),
+                     fmt::arg("f", frames_marker), fmt::arg("type", float64),
+                     fmt::arg("dataset", dataset));
+}
 
 std::string attribute(const std::string& name, const std::string& kind, const std::string& item) {
   return fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}</Attribute>",
@@ -42,92 +59,100 @@ std::string points_grid(const std::string& name, double time, std::uint64_t coun
                      name, time, count, geometry, attributes);
 }
 
-} // namespace
-
-std::string xdmf_text(const XdmfDescription& d) {
-  const std::string h5 = d.hdf5_file + ":";
-  const std::uint64_t frames = d.frames.size(), n = d.particle_count;
-  std::string text = "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-                     "<Xdmf Version=\"2.0\">\n <Domain>\n";
-  text += "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (std::uint64_t k = 0; k < frames; ++k) {
-    const auto per_grain = [&](const std::string& dataset, const std::string& inner) {
-      // Frame k of a [frames, n, inner] dataset: its first axis is the frame, the next the grain.
-      return fmt::format("<DataItem ItemType=\"HyperSlab\" Dimensions=\"{n} {inner}\" "
-                         "Type=\"HyperSlab\"><DataItem Dimensions=\"3 3\" Format=\"XML\">{k} 0 0 "
-                         "1 1 1 1 {n} {inner}</DataItem><DataItem Dimensions=\"{frames} {n} "
-                         "{inner}\" {type} Format=\"HDF\">{h5}{dataset}</DataItem></DataItem>",
-                         fmt::arg("n", n), fmt::arg("inner", inner), fmt::arg("k", k),
-                         fmt::arg("frames", frames), fmt::arg("type", float64), fmt::arg("h5", h5),
-                         fmt::arg("dataset", dataset));
-    };
-    std::string attributes =
-        attribute("radius", "Scalar",
-                  fmt::format("<DataItem Dimensions=\"{}\" {} Format=\"HDF\">{}/particles/radius"
-                              "</DataItem>",
-                              n, float64, h5)) +
-        attribute("tag", "Scalar",
-                  fmt::format("<DataItem Dimensions=\"{}\" {} Format=\"HDF\">{}/particles/tag"
-                              "</DataItem>",
-                              n, uint32, h5));
-    if (d.fields.velocity)
-      attributes += attribute("velocity", "Vector", per_grain("/particles/velocity", "3"));
-    if (d.fields.angular_velocity)
-      attributes +=
-          attribute("angular_velocity", "Vector", per_grain("/particles/angular_velocity", "3"));
-    if (d.fields.force)
-      attributes += attribute("force", "Vector", per_grain("/particles/force", "3"));
-    if (d.fields.stress)
-      attributes += attribute("stress", "Tensor", per_grain("/particles/stress", "9"));
-    text += points_grid(fmt::format("frame {}", k), d.frames[k].time, n,
-                        per_grain("/particles/position", "3"), attributes);
-  }
-  text += "  </Grid>\n";
-
-  if (d.fields.contacts) {
-    const auto contact_collection = [&](const std::string& name, const std::string& group,
-                                        auto start_of, auto count_of) {
-      const XdmfFrame& last = d.frames.back();
-      const std::uint64_t total = start_of(last) + count_of(last);
-      std::string out = fmt::format(
-          "  <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", name);
-      for (std::uint64_t k = 0; k < frames; ++k) {
-        const std::uint64_t first = start_of(d.frames[k]), rows = count_of(d.frames[k]);
-        // XDMF readers refuse empty grids; a frame without contacts is left out of this series.
-        if (rows == 0) continue;
-        const auto rows_of = [&](const std::string& dataset, int width) {
-          return slab(h5 + group + dataset, first, rows, total, width, float64);
-        };
-        std::string attributes =
-            attribute("normal_force", "Vector", rows_of("/normal_force", 3)) +
-            attribute("tangential_force", "Vector", rows_of("/tangential_force", 3)) +
-            attribute("overlap", "Scalar", rows_of("/overlap", 0));
-        if (d.effective_overlap)
-          attributes += attribute("effective_overlap", "Scalar", rows_of("/effective_overlap", 0));
-        out += points_grid(fmt::format("{} {}", name, k), d.frames[k].time, rows,
-                           rows_of("/point", 3), attributes);
-      }
-      return out + "  </Grid>\n";
-    };
-    if (frames > 0) {
-      text += contact_collection(
-          "contacts", "/contacts", [](const XdmfFrame& f) { return f.contact_start; },
-          [](const XdmfFrame& f) { return f.contact_count; });
-      text += contact_collection(
-          "wall_contacts", "/wall_contacts",
-          [](const XdmfFrame& f) { return f.wall_contact_start; },
-          [](const XdmfFrame& f) { return f.wall_contact_count; });
-    }
-  }
-  text += " </Domain>\n</Xdmf>\n";
-  return text;
+std::string collection(const std::string& name, const std::vector<std::string>& grids) {
+  std::string out = fmt::format(
+      "  <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", name);
+  for (const std::string& grid : grids)
+    out += grid;
+  return out + "  </Grid>\n";
 }
 
-void write_xdmf(const std::filesystem::path& file, const XdmfDescription& description) {
+} // namespace
+
+XdmfWriter::XdmfWriter(std::string hdf5_file, std::uint64_t particle_count,
+                       const FrameFields& fields, bool effective_overlap)
+    : hdf5_file_(std::move(hdf5_file)), particle_count_(particle_count), fields_(fields),
+      effective_overlap_(effective_overlap) {}
+
+void XdmfWriter::add_frame(const XdmfFrame& frame) {
+  const std::uint64_t k = frames_.size(), n = particle_count_;
+  const std::string h5 = hdf5_file_ + ":";
+  const auto fixed = [&](const std::string& dataset, const std::string& type) {
+    return fmt::format("<DataItem Dimensions=\"{}\" {} Format=\"HDF\">{}{}</DataItem>", n, type, h5,
+                       dataset);
+  };
+  std::string attributes = attribute("radius", "Scalar", fixed("/particles/radius", float64)) +
+                           attribute("tag", "Scalar", fixed("/particles/tag", uint32));
+  const auto per_grain = [&](bool on, const std::string& name, const char* kind, int width) {
+    if (on) attributes += attribute(name, kind, frame_slab(h5 + "/particles/" + name, k, n, width));
+  };
+  per_grain(fields_.velocity, "velocity", "Vector", 3);
+  per_grain(fields_.angular_velocity, "angular_velocity", "Vector", 3);
+  per_grain(fields_.force, "force", "Vector", 3);
+  per_grain(fields_.stress, "stress", "Tensor", 9);
+  grains_.push_back(points_grid(fmt::format("frame {}", k), frame.time, n,
+                                frame_slab(h5 + "/particles/position", k, n, 3), attributes));
+
+  if (fields_.contacts) {
+    const auto contact_grid = [&](const std::string& name, const std::string& group,
+                                  std::uint64_t first, std::uint64_t rows,
+                                  const std::string& total) -> std::string {
+      // XDMF readers refuse empty grids; a frame without contacts is left out of this series.
+      if (rows == 0) return {};
+      const auto rows_of = [&](const std::string& dataset, int width) {
+        return slab(h5 + group + dataset, first, rows, total, width);
+      };
+      std::string attributes_c =
+          attribute("normal_force", "Vector", rows_of("/normal_force", 3)) +
+          attribute("tangential_force", "Vector", rows_of("/tangential_force", 3)) +
+          attribute("overlap", "Scalar", rows_of("/overlap", 0));
+      if (effective_overlap_)
+        attributes_c += attribute("effective_overlap", "Scalar", rows_of("/effective_overlap", 0));
+      return points_grid(fmt::format("{} {}", name, k), frame.time, rows, rows_of("/point", 3),
+                         attributes_c);
+    };
+    contacts_.push_back(contact_grid("contacts", "/contacts", frame.contact_start,
+                                     frame.contact_count, contact_rows_marker));
+    wall_contacts_.push_back(contact_grid("wall_contacts", "/wall_contacts",
+                                          frame.wall_contact_start, frame.wall_contact_count,
+                                          wall_contact_rows_marker));
+  }
+  frames_.push_back(frame);
+}
+
+std::string XdmfWriter::text() const {
+  std::string marked = "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+                       "<Xdmf Version=\"2.0\">\n <Domain>\n";
+  marked += collection("grains", grains_);
+  if (fields_.contacts && !frames_.empty()) {
+    marked += collection("contacts", contacts_);
+    marked += collection("wall_contacts", wall_contacts_);
+  }
+  marked += " </Domain>\n</Xdmf>\n";
+
+  const XdmfFrame last = frames_.empty() ? XdmfFrame{} : frames_.back();
+  const std::string lengths[] = {std::to_string(frames_.size()),
+                                 std::to_string(last.contact_start + last.contact_count),
+                                 std::to_string(last.wall_contact_start + last.wall_contact_count)};
+  std::string out;
+  out.reserve(marked.size());
+  std::size_t from = 0;
+  for (std::size_t at = marked.find(marker); at != std::string::npos;
+       at = marked.find(marker, from)) {
+    out.append(marked, from, at - from);
+    const char which = marked[at + 1];
+    out += lengths[which == 'F' ? 0 : which == 'C' ? 1 : 2];
+    from = at + 2;
+  }
+  out.append(marked, from, std::string::npos);
+  return out;
+}
+
+void XdmfWriter::write(const std::filesystem::path& file) const {
   const std::filesystem::path temporary = file.string() + ".tmp";
   {
     std::ofstream out(temporary, std::ios::trunc);
-    out << xdmf_text(description);
+    out << text();
     out.close();
     if (!out) throw hdf5::Hdf5Error("cannot write " + temporary.string());
   }

@@ -1,8 +1,8 @@
 #pragma once
 // The XDMF 2 description that lets ParaView (and VisIt) open frames.h5 without a plugin: a
 // temporal collection of polyvertex grids, one per frame, whose geometry and attributes are
-// hyperslabs of the growing datasets, and, when contacts are written, a second collection of
-// contact points carrying the contact forces. Its layout is in io/HDF5_LAYOUT.md.
+// hyperslabs of the growing datasets, and, when contacts are written, two more collections of
+// contact points (grain pairs, grain–wall) carrying the contact forces. Layout: io/HDF5_LAYOUT.md.
 #include "frame_output_settings.hpp"
 
 #include <cstdint>
@@ -18,16 +18,26 @@ struct XdmfFrame {
   std::uint64_t wall_contact_start = 0, wall_contact_count = 0;
 };
 
-struct XdmfDescription {
-  std::string hdf5_file; // as named from the XDMF file's folder
-  std::uint64_t particle_count = 0;
-  FrameFields fields;
-  bool effective_overlap = false; // contacts carry δ_eff (the multiple-contact model)
-  std::vector<XdmfFrame> frames;
-};
+// Rewritten after every frame, so each frame's text is made once and kept: only the lengths of
+// the growing datasets, which every hyperslab names, change from one rewrite to the next.
+class XdmfWriter {
+public:
+  XdmfWriter(std::string hdf5_file, std::uint64_t particle_count, const FrameFields& fields,
+             bool effective_overlap);
 
-std::string xdmf_text(const XdmfDescription& description);
-// Writes to a temporary name and renames, so a reader never sees half a file.
-void write_xdmf(const std::filesystem::path& file, const XdmfDescription& description);
+  void add_frame(const XdmfFrame& frame);
+  std::size_t frame_count() const { return frames_.size(); }
+  std::string text() const;
+  // Writes to a temporary name and renames, so a reader never sees half a file.
+  void write(const std::filesystem::path& file) const;
+
+private:
+  std::string hdf5_file_;
+  std::uint64_t particle_count_;
+  FrameFields fields_;
+  bool effective_overlap_;
+  std::vector<XdmfFrame> frames_;
+  std::vector<std::string> grains_, contacts_, wall_contacts_; // per frame, with length markers
+};
 
 } // namespace mcdem::io

@@ -95,8 +95,8 @@ def check_xdmf(directory, frames, count):
     root = ElementTree.parse(os.path.join(directory, "frames.xdmf")).getroot()
     collections = {g.get("Name"): g for g in root.find("Domain").findall("Grid")}
     grains = collections["grains"].findall("Grid")
-    # A run killed between a frame and its XDMF lists one frame less than the file holds.
-    expect(count - 1 <= len(grains) <= count, f"XDMF lists {len(grains)} frames, file {count}")
+    # The XDMF is refreshed at most once a second, so a killed run's may lag behind the file.
+    expect(1 <= len(grains) <= count, f"XDMF lists {len(grains)} frames, file {count}")
     times = frames["time"][:]
     components = {"Scalar": 1, "Vector": 3, "Tensor": 9}
     for name, collection in collections.items():

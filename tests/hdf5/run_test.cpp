@@ -193,12 +193,12 @@ TEST(Run, SigkillLeavesReadableFramesAndACheckpointToRestartFrom) {
   mcdem::io::testing::ScratchFolder folder;
   const auto scene_file = folder.write("scene.toml", scene(30000, 20, 100));
   const auto out = folder.path() / "out";
-  ASSERT_EQ(run_and_signal(scene_file, out, SIGKILL, 30), -SIGKILL);
+  ASSERT_EQ(run_and_signal(scene_file, out, SIGKILL, 8), -SIGKILL);
   EXPECT_EQ(check_frames(out), 0) << contents(out.string() + ".check");
   {
     const h5::Handle file = h5::open_file(out / "frames.h5", false);
     const auto steps = h5::read_all<std::uint64_t>(file.get(), "step");
-    EXPECT_GE(steps.size(), 30u);
+    EXPECT_GE(steps.size(), 8u);
     for (const char* per_frame :
          {"time", "particles/position", "particles/stress", "walls/force", "contacts/frame_count"})
       EXPECT_GE(h5::dims(h5::open_dataset(file.get(), per_frame).get())[0], steps.size())
