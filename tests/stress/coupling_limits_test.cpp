@@ -1,0 +1,127 @@
+// The multiple-contact coupling near its limits: a geometric factor large enough that the fixed
+// point of the iterated mode is hard or out of reach, the two ends ν = 0 and ν = 0.5 of the
+// admissible Poisson ratios, and a packing near jamming.
+#include "stability_audit.hpp"
+#include "stress_scenes.hpp"
+
+#include "integrator/blow_up.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace mcdem;
+using namespace mcdem::stress;
+
+namespace {
+
+constexpr double mean_radius = 1e-3;
+
+// A dense seeded packing (mean overlap 0.1 r̄) in a box whose lid comes down at 5 mm/s.
+SimulationSetup dense_box(std::size_t grains, double spacing, double poisson, const Model& model,
+                          double geometric_factor) {
+  support::PackingOptions options = support::PackingOptions::dense(grains, 3);
+  options.mean_radius = mean_radius;
+  options.spacing = spacing;
+  support::PackingScene scene;
+  scene.material = {"soft", 1e7, poisson, 1000.0};
+  scene.effects = {true, true, false, false};
+  SimulationSetup s = support::packing_setup(options, scene);
+  s.walls[5].motion = WallMotion::constant_velocity({0, 0, -5e-3});
+  apply(model, s, mean_radius, geometric_factor);
+  s.dt = safe_dt(s);
+  return s;
+}
+
+// The iterated mode's contract: each evaluation either converged (residual ≤ tolerance) or
+// says it did not (all max_sweeps used, residual above the tolerance), with finite overlaps;
+// a step that follows a non-converged evaluation may be stopped by the blow-up guard.
+void expect_honest_report(const Simulation& sim, const char* when) {
+  const MultiContactReport& report = sim.last_report().multi;
+  const MultiContactSettings& settings = sim.multi_contact();
+  const bool converged = report.residual <= settings.tolerance;
+  EXPECT_TRUE(converged || report.sweeps == settings.max_sweeps) << when;
+  EXPECT_LE(report.sweeps, settings.max_sweeps) << when;
+  for (double d : sim.contact_state().multi.effective_overlap)
+    ASSERT_TRUE(std::isfinite(d)) << when;
+}
+
+TEST(CouplingLimits, LargeGeometricFactorConvergesOrSaysItDidNot) {
+  // Near-touching grains (mean overlap 0.02 r̄): γ = 1.125 converges, γ = 5 and 20 make the
+  // fixed point unreachable (F grows as δ^{3/2}, so the induced overlaps feed on themselves).
+  // 80 sweeps are enough for γ = 1.125 from the first step and keep even a diverging iteration
+  // far from overflow (it was seen to grow by under two orders of magnitude per sweep), so its
+  // residual stays a finite, honest number.
+  for (double gamma : {1.125, 5.0, 20.0})
+    for (double relaxation : {1.0, 0.5}) {
+      SCOPED_TRACE(::testing::Message() << "gamma " << gamma << ", relaxation " << relaxation);
+      SimulationSetup s = dense_box(108, 0.99, 0.5, multi_iterated, gamma);
+      s.multi_contact.relaxation = relaxation;
+      s.multi_contact.max_sweeps = 80;
+      Simulation sim(std::move(s));
+      expect_honest_report(sim, "set-up");
+      bool converged = sim.last_report().multi.residual <= sim.multi_contact().tolerance;
+      int converged_steps = 0;
+      for (int step = 0; step < 20; ++step) {
+        try {
+          sim.step();
+        } catch (const BlowUp& blow_up) {
+          EXPECT_FALSE(converged) << "a converged evaluation blew up: " << blow_up.what();
+          break;
+        }
+        expect_honest_report(sim, "step");
+        converged = sim.last_report().multi.residual <= sim.multi_contact().tolerance;
+        converged_steps += converged;
+      }
+      if (gamma == 1.125 && relaxation == 1.0) {
+        EXPECT_EQ(converged_steps, 20);
+      }
+      if (gamma == 20.0) {
+        EXPECT_EQ(converged_steps, 0);
+      }
+    }
+}
+
+class PoissonRatioEnds : public ::testing::TestWithParam<double> {};
+
+TEST_P(PoissonRatioEnds, CompressionIsStableAndTheMultiContactModelIsStiffer) {
+  // Two poles of a grain squeezed together raise each other's overlap by γ(1+ν)(3−2ν)F/(4πEr)
+  // (MODEL.md §4), positive for every ν in [0, 0.5]: the lid needs more force for the same
+  // travel than with independent contacts.
+  double lid_force[3];
+  int k = 0;
+  for (const Model& model : {classical, multi_lagged, multi_iterated}) {
+    SCOPED_TRACE(model.name);
+    Simulation sim(dense_box(108, 0.99, GetParam(), model, 1.125));
+    StabilityAudit audit(sim, {{0, 0, -9.81}});
+    run_audited(sim, audit, 500);
+    ASSERT_FALSE(HasFailure());
+    lid_force[k++] = sim.walls()[5].force.z;
+    if (model.coupling == Coupling::iterated) {
+      EXPECT_LE(sim.last_report().multi.residual, sim.multi_contact().tolerance);
+    }
+  }
+  EXPECT_GT(lid_force[0], 0.0);
+  EXPECT_GT(lid_force[1], lid_force[0]);
+  EXPECT_GT(lid_force[2], lid_force[0]);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ends, PoissonRatioEnds, ::testing::Values(0.0, 0.5),
+                         [](const auto& param) { return param.param == 0.0 ? "zero" : "half"; });
+
+class NearJamming : public ::testing::TestWithParam<Model> {};
+
+TEST_P(NearJamming, CompressedPackingGainsContactsAndStaysStable) {
+  // Lattice distance 2 r̄ with radii ±20%: about half the neighbour pairs touch, the packing is
+  // at the edge of rigidity and the lid's travel jams it further.
+  Simulation sim(dense_box(108, 1.0, 0.3, GetParam(), 1.125));
+  const std::uint64_t contacts_before = sim.contact_count();
+  StabilityAudit audit(sim, {{0, 0, -9.81}});
+  run_audited(sim, audit, 1500);
+  ASSERT_FALSE(HasFailure());
+  EXPECT_GT(sim.contact_count(), contacts_before);
+  EXPECT_GT(sim.walls()[5].force.z, 0.0) << "the packing pushes back on the lid";
+  EXPECT_LT(sim.walls()[4].force.z, 0.0) << "and down on the floor";
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, NearJamming, MCDEM_ALL_MODELS);
+
+} // namespace

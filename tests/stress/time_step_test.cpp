@@ -1,0 +1,209 @@
+// The time step at the safe bound of integrator/time_step.hpp, from the scene reader to the
+// `mcdem` executable: just below it a lively glass packing stays stable, just above it the
+// scene is refused with exit 2, and a scene that really blows up stops with exit 3 naming the
+// step, the grain and its neighbours.
+#include "stability_audit.hpp"
+
+#include "io/input_error.hpp"
+#include "io/scene.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <sys/wait.h>
+
+using namespace mcdem;
+using namespace mcdem::stress;
+
+namespace {
+
+// Eight glass beads on a lattice of touching neighbours, thrown at 1 m/s onto the floor 0.1 r
+// below: the bottom layer hits the floor and the top layer lands on it.
+constexpr const char* glass_lattice = R"(gravity = [0.0, 0.0, -9.81]
+[model]
+friction = false
+[[materials]]
+name = "glass"
+youngs_modulus = 65e9
+poisson_ratio = 0.24
+density = 2500.0
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.9
+{particles}
+[[walls]]
+name = "floor"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+material = "glass"
+[time]
+dt = {dt}
+steps = {steps}
+[output]
+every = 100
+)";
+
+constexpr const char* lattice_particles = R"([particles]
+material = "glass"
+[particles.lattice]
+origin = [0.002, 0.002, 0.0011]
+counts = [2, 2, 2]
+spacing = 0.002
+radius = 0.001
+velocity = [0.0, 0.0, -1.0])";
+
+std::string scene_text(const std::string& particles, const std::string& dt, int steps) {
+  return fmt::format(fmt::runtime(glass_lattice), fmt::arg("particles", particles),
+                     fmt::arg("dt", dt), fmt::arg("steps", steps));
+}
+
+class Folder {
+public:
+  explicit Folder(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / ("mcdem_stress_" + name)) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~Folder() { std::filesystem::remove_all(path_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return path_ / name;
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+private:
+  std::filesystem::path path_;
+};
+
+struct Outcome {
+  int status = -1;
+  std::string err;
+};
+
+Outcome run_mcdem(const Folder& folder, const std::string& scene) {
+  const auto err = folder.path() / "stderr.txt";
+  const std::string command =
+      fmt::format("cd '{}' && '{}' run {} --threads 1 > /dev/null 2> '{}'", folder.path().string(),
+                  MCDEM_EXECUTABLE, scene, err.string());
+  const int raw = std::system(command.c_str());
+  std::ifstream in(err);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text.str()};
+}
+
+double safe_bound_of(const Folder& folder) {
+  const auto file = folder.write("auto.toml", scene_text(lattice_particles, "\"auto\"", 1));
+  return io::read_scene(file).time_step_bound.safe_dt;
+}
+
+TEST(TimeStep, JustBelowTheSafeBoundIsStable) {
+  Folder folder("below");
+  const double bound = safe_bound_of(folder);
+  const auto file = folder.write(
+      "below.toml", scene_text(lattice_particles, fmt::format("{:.17g}", 0.99 * bound), 3000));
+  io::Scene scene = io::read_scene(file);
+  ASSERT_EQ(scene.setup.dt, 0.99 * bound);
+  Simulation sim(std::move(scene.setup));
+  StabilityAudit audit(sim, {{0, 0, -9.81}});
+  std::uint64_t most_contacts = 0;
+  for (std::uint64_t step = 0; step < scene.steps; ++step) {
+    sim.step();
+    most_contacts = std::max(most_contacts, sim.contact_count());
+    if (!audit.check(sim)) break;
+  }
+  ASSERT_FALSE(HasFailure());
+  // 3000 steps (0.6 ms) cover the impacts (four grains on the floor, four on them); damping
+  // takes energy out of each.
+  EXPECT_GE(most_contacts, 4u);
+  EXPECT_LT(audit.measure(sim).mechanical(), audit.initial().mechanical());
+  EXPECT_EQ(run_mcdem(folder, "below.toml").status, 0);
+}
+
+TEST(TimeStep, JustAboveTheSafeBoundIsRefused) {
+  Folder folder("above");
+  const double bound = safe_bound_of(folder);
+  const auto file = folder.write(
+      "above.toml", scene_text(lattice_particles, fmt::format("{:.17g}", 1.01 * bound), 10));
+  EXPECT_THROW(
+      {
+        try {
+          io::read_scene(file);
+        } catch (const io::InputError& error) {
+          EXPECT_NE(std::string(error.what()).find("safe bound"), std::string::npos)
+              << error.what();
+          throw;
+        }
+      },
+      io::InputError);
+  const Outcome outcome = run_mcdem(folder, "above.toml");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find("above.toml:"), std::string::npos) << outcome.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "out/probes.csv"));
+}
+
+TEST(BlowUpGuard, ARunThatReallyBlowsUpStopsNamingStepGrainAndNeighbours) {
+  // 27 glass beads 1.9 r apart under the multiple-contact model with γ = 20, iterated: the fixed
+  // point does not exist (coupling_limits_test.cpp), the sweeps run away and the forces of the
+  // first evaluation launch grains across many radii in the first step.
+  Folder folder("blow_up");
+  const double r = 1e-3, spacing = 1.9 * r;
+  std::string csv = "x,y,z,r\n";
+  std::vector<Vec3> centres;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        centres.push_back(Vec3{0.003 + i * spacing, 0.003 + j * spacing, 0.003 + k * spacing});
+        csv +=
+            fmt::format("{},{},{},{}\n", centres.back().x, centres.back().y, centres.back().z, r);
+      }
+  folder.write("block.csv", csv);
+  const double skin = 1e-4, gap = 5e-5;
+  std::string text =
+      scene_text("[particles]\nmaterial = \"glass\"\nfile = \"block.csv\"", "\"auto\"", 50);
+  text += fmt::format("[model.multi_contact]\ngeometric_factor = 20.0\ncoupling = \"iterated\"\n"
+                      "gap = {}\nmax_sweeps = 80\n",
+                      gap);
+  text = std::regex_replace(text, std::regex("friction = false"),
+                            fmt::format("friction = false\nskin = {}", skin));
+  folder.write("blow_up.toml", text);
+  const Outcome outcome = run_mcdem(folder, "blow_up.toml");
+  ASSERT_EQ(outcome.status, 3) << outcome.err;
+
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(
+      outcome.err, match,
+      std::regex(R"(unstable at step (\d+) .*grain (\d+) .*neighbours:(( \d+)+))")))
+      << outcome.err;
+  const int step = std::stoi(match[1]);
+  const auto grain = static_cast<std::size_t>(std::stoul(match[2]));
+  EXPECT_GE(step, 1);
+  ASSERT_GE(grain, 1u);
+  ASSERT_LE(grain, centres.size());
+  // The guard runs before the list is rebuilt, so the neighbours it names are those of the list
+  // built from the file's positions: every grain within 2 r + skin + gap of the named one.
+  std::set<std::size_t> expected, named;
+  for (std::size_t other = 1; other <= centres.size(); ++other)
+    if (other != grain && norm(centres[other - 1] - centres[grain - 1]) < 2 * r + skin + gap)
+      expected.insert(other);
+  std::istringstream tags(match[3].str());
+  for (std::size_t tag; tags >> tag;)
+    named.insert(tag);
+  if (step == 1) {
+    EXPECT_EQ(named, expected) << outcome.err;
+  }
+  EXPECT_FALSE(named.empty());
+  // The probes written before the blow-up are kept: the header and the row of step 0.
+  std::ifstream probes(folder.path() / "out/probes.csv");
+  std::string header, first_row;
+  ASSERT_TRUE(std::getline(probes, header) && std::getline(probes, first_row));
+  EXPECT_EQ(first_row.substr(0, 2), "0,");
+}
+
+} // namespace
