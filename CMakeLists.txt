@@ -14,6 +14,7 @@ option(MCDEM_NATIVE "Compile for this machine's instruction set (-march=native)"
 option(MCDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MCDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MCDEM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MCDEM_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -22,6 +23,9 @@ add_library(mcdem_warnings INTERFACE)
 target_compile_options(mcdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 # Both sides of a pair must round identically; contraction into FMA may differ between call sites.
 target_compile_options(mcdem_warnings INTERFACE -ffp-contract=off)
+# Neither changes a result in the default floating-point environment; both let the vectoriser
+# turn the branch-free selects and square roots of the multiple-contact sums into SIMD.
+target_compile_options(mcdem_warnings INTERFACE -fno-math-errno -fno-trapping-math)
 if(MCDEM_NATIVE)
   target_compile_options(mcdem_warnings INTERFACE -march=native)
 endif()
@@ -43,4 +47,7 @@ if(MCDEM_BUILD_TESTS)
 endif()
 if(MCDEM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MCDEM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

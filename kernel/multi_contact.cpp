@@ -49,68 +49,127 @@ void multi_contact_geometry(const MultiContactInputs& in, MultiContactRows& rows
 
 namespace {
 
-// One grain's candidate contact, seen from the grain: where it is and how hard it pushes.
-struct GrainContact {
-  Vec3 point;                  // relative to the grain's centre
-  Vec3 inward_normal;          // m
-  double source_scale;         // γ(1+ν)F/(2πE): 0 for a contact that carries no force
-  double patch_radius_squared; // R*δ_eff: the squared floor of the distance from this source
-  double* destination;         // the row slot of Σ_{k≠c} δ_{k→c}
-  double sum = 0.0;
+// One grain's candidate contacts as structure of arrays, seen from the grain: where each is
+// (relative to the centre), its inward normal m, how hard it pushes, and where its sum goes.
+struct GrainContacts {
+  std::vector<double> px, py, pz, mx, my, mz;
+  std::vector<double> source_scale;  // γ(1+ν)F/(2πE): 0 for a contact that carries no force
+  std::vector<double> inverse_floor; // 1/a of the source's contact radius, ∞ without force
+  std::vector<double> sum;           // Σ_{k≠c} δ_{k→c}
+  std::vector<double*> destination;  // the row slot the sum goes to
+  // Per target: the term from each later contact and the pair's geometry, for the serial pass.
+  std::vector<double> term_on_target, inverse_distance, u_dot_target, u_dot_source;
+
+  // Room for up to `capacity` contacts; vectors only grow, so a warm thread never allocates.
+  void start(std::size_t capacity) {
+    count = 0;
+    if (px.size() >= capacity) return;
+    for (auto* v : {&px, &py, &pz, &mx, &my, &mz, &source_scale, &inverse_floor, &sum,
+                    &term_on_target, &inverse_distance, &u_dot_target, &u_dot_source})
+      v->resize(capacity);
+    destination.resize(capacity);
+  }
+  void add(const Vec3& point, const Vec3& inward, double scale, double floor_squared,
+           double* slot) {
+    const std::size_t k = count++;
+    px[k] = point.x, py[k] = point.y, pz[k] = point.z;
+    mx[k] = inward.x, my[k] = inward.y, mz[k] = inward.z;
+    source_scale[k] = scale;
+    inverse_floor[k] = scale != 0.0 ? 1.0 / std::sqrt(floor_squared) : HUGE_VAL;
+    sum[k] = 0.0;
+    destination[k] = slot;
+  }
+  std::size_t size() const { return count; }
+  std::size_t count = 0;
 };
 
-// Each unordered pair of contacts shares its distance and direction, so both directions of the
-// pair are evaluated together: one square root and one reciprocal for two terms.
+// The terms between contact c and every later contact k of a grain, both directions at once:
+// the pair shares its distance and direction, so one square root and one reciprocal serve two
+// terms. No branches, and writes only to arrays indexed by k, so the loop vectorises; the arrays
+// are restrict parameters because GCC honours restrict only there.
+void sweep_later_contacts(std::size_t c, std::size_t n, double nu, const double* __restrict px,
+                          const double* __restrict py, const double* __restrict pz,
+                          const double* __restrict mx, const double* __restrict my,
+                          const double* __restrict mz, const double* __restrict scale,
+                          const double* __restrict inverse_floor, double* __restrict sum,
+                          double* __restrict term_on_target, double* __restrict inverse_distance,
+                          double* __restrict u_dot_target, double* __restrict u_dot_source) {
+  const double pcx = px[c], pcy = py[c], pcz = pz[c];
+  const double mcx = mx[c], mcy = my[c], mcz = mz[c];
+  const double scale_c = scale[c], inverse_floor_c = inverse_floor[c];
+  for (std::size_t k = c + 1; k < n; ++k) {
+    const double ox = pcx - px[k], oy = pcy - py[k], oz = pcz - pz[k];
+    const double squared = ox * ox + oy * oy + oz * oz;
+    // Coincident points get u = 0, a direction in the tangent plane of both; the floors then
+    // bound the magnitude.
+    const double inverse = 1.0 / std::sqrt(squared > 1e-300 ? squared : 1e-300);
+    const double u_p = (ox * mcx + oy * mcy + oz * mcz) * inverse;
+    const double u_q = (ox * mx[k] + oy * my[k] + oz * mz[k]) * inverse;
+    const double normals = mcx * mx[k] + mcy * my[k] + mcz * mz[k];
+    const double floor_k = inverse_floor[k];
+    const double from_k = inverse < floor_k ? inverse : floor_k;
+    const double from_c = inverse < inverse_floor_c ? inverse : inverse_floor_c;
+    term_on_target[k] = laws::Boussinesq::term(u_q, u_p, normals, from_k, scale[k], nu);
+    sum[k] += laws::Boussinesq::term(-u_p, -u_q, normals, from_c, scale_c, nu);
+    inverse_distance[k] = inverse;
+    u_dot_target[k] = u_p;
+    u_dot_source[k] = u_q;
+  }
+}
+
+// Σ_{k≠c} δ_{k→c} for every contact c of a grain: the vectorised sweep for each c, then a short
+// serial pass that adds the terms on c in order and counts the floors used.
+void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
+  const std::size_t n = g.size();
+  const double floor_test = laws::Boussinesq::denominator_floor;
+  for (std::size_t c = 0; c + 1 < n; ++c) {
+    sweep_later_contacts(c, n, nu, g.px.data(), g.py.data(), g.pz.data(), g.mx.data(), g.my.data(),
+                         g.mz.data(), g.source_scale.data(), g.inverse_floor.data(), g.sum.data(),
+                         g.term_on_target.data(), g.inverse_distance.data(), g.u_dot_target.data(),
+                         g.u_dot_source.data());
+    const bool c_pushes = g.source_scale[c] != 0.0;
+    for (std::size_t k = c + 1; k < n; ++k) {
+      g.sum[c] += g.term_on_target[k];
+      const bool k_pushes = g.source_scale[k] != 0.0;
+      t.counts[distance_floor] += (k_pushes && g.inverse_distance[k] > g.inverse_floor[k]) +
+                                  (c_pushes && g.inverse_distance[k] > g.inverse_floor[c]);
+      t.counts[denominator_floor] += (k_pushes && 1.0 + g.u_dot_source[k] < floor_test) +
+                                     (c_pushes && 1.0 - g.u_dot_target[k] < floor_test);
+    }
+  }
+}
+
 void induced_sums(const MultiContactInputs& in, const MultiContactSettings& settings,
                   MultiContactRows& rows, Tally& totals) {
   const Particles& p = in.particles;
   const NeighborList& list = in.list;
   const double gap = settings.gap;
   const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
-    thread_local std::vector<GrainContact> contacts;
-    contacts.clear();
+    thread_local GrainContacts contacts;
+    contacts.start(list.offsets[i + 1] - list.offsets[i] + list.wall_offsets[i + 1] -
+                   list.wall_offsets[i]);
     const double ri = p.radius[i];
     const Material& material = in.materials.material(p.material[i]);
-    const double nu = material.poisson_ratio;
-    const double compliance =
-        laws::Boussinesq::compliance(settings.geometric_factor, material.youngs_modulus, nu);
+    const double compliance = laws::Boussinesq::compliance(
+        settings.geometric_factor, material.youngs_modulus, material.poisson_ratio);
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
       if (!(rows.overlap[s] > -gap)) continue;
       const double force = rows.elastic_force[s] > 0.0 ? rows.elastic_force[s] : 0.0;
       const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
-      contacts.push_back({contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
-                          compliance * force, r_star * rows.effective_overlap[s],
-                          &rows.induced_sum[s]});
+      contacts.add(contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
+                   compliance * force, r_star * rows.effective_overlap[s], &rows.induced_sum[s]);
     }
     for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
       if (!(rows.wall_overlap[w] > -gap)) continue;
       const double force = rows.wall_elastic_force[w] > 0.0 ? rows.wall_elastic_force[w] : 0.0;
       const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
-      contacts.push_back({contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
-                          compliance * force, ri * rows.wall_effective_overlap[w],
-                          &rows.wall_induced_sum[w]});
+      contacts.add(contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
+                   compliance * force, ri * rows.wall_effective_overlap[w],
+                   &rows.wall_induced_sum[w]);
     }
-    const std::size_t n = contacts.size();
-    for (std::size_t c = 0; c < n; ++c) {
-      GrainContact& target = contacts[c];
-      for (std::size_t k = c + 1; k < n; ++k) {
-        GrainContact& other = contacts[k];
-        if (target.source_scale == 0.0 && other.source_scale == 0.0) continue;
-        const auto pair = laws::Boussinesq::ContactPair::of(
-            target.point - other.point, other.inward_normal, target.inward_normal);
-        laws::Boussinesq::Regularised flags;
-        if (other.source_scale != 0.0)
-          target.sum +=
-              pair.induced_on_first(nu, other.source_scale, other.patch_radius_squared, flags);
-        if (target.source_scale != 0.0)
-          other.sum +=
-              pair.induced_on_second(nu, target.source_scale, target.patch_radius_squared, flags);
-        t.counts[distance_floor] += flags.distance;
-        t.counts[denominator_floor] += flags.denominator;
-      }
-    }
-    for (const GrainContact& c : contacts)
-      *c.destination = c.sum;
+    accumulate_induced_sums(contacts, material.poisson_ratio, t);
+    for (std::size_t c = 0; c < contacts.size(); ++c)
+      *contacts.destination[c] = contacts.sum[c];
   });
   totals.counts[distance_floor] += tally.counts[distance_floor];
   totals.counts[denominator_floor] += tally.counts[denominator_floor];

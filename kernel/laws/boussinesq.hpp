@@ -33,65 +33,37 @@ struct Boussinesq {
     bool denominator = false;
   };
 
-  // Two contacts P and Q of one grain share their distance and direction, so the engine
-  // evaluates δ_{Q→P} and δ_{P→Q} together. offset = p_P − p_Q; m the inward normals.
-  // Floors are given squared (R*δ of the source contact), which spares a square root.
-  struct ContactPair {
-    double distance_squared, inverse_distance;
-    double u_dot_p, u_dot_q, normals_dot; // u = offset / distance
-
-    static ContactPair of(const Vec3& offset, const Vec3& q_normal, const Vec3& p_normal) {
-      const double distance_squared = squared_norm(offset);
-      if (distance_squared > 0.0) {
-        const double inverse = 1.0 / std::sqrt(distance_squared);
-        const Vec3 u = inverse * offset;
-        return {distance_squared, inverse, dot(u, p_normal), dot(u, q_normal),
-                dot(p_normal, q_normal)};
-      }
-      // Coincident points have no direction; a tangent of Q's surface is the limit of points
-      // approaching within it. The distance floor then sets the magnitude.
-      const Vec3 u = tangent_of(q_normal, p_normal);
-      return {0.0, 0.0, dot(u, p_normal), dot(u, q_normal), dot(p_normal, q_normal)};
-    }
-
-    // δ_{Q→P}; source_scale = γ(1+ν)F_Q/(2πE), squared floor = R*δ of Q.
-    double induced_on_first(double nu, double source_scale, double squared_distance_floor,
-                            Regularised& flags) const {
-      return term(nu, source_scale, squared_distance_floor, u_dot_q, u_dot_p, flags);
-    }
-    // δ_{P→Q}: the direction from P to Q is −u.
-    double induced_on_second(double nu, double source_scale, double squared_distance_floor,
-                             Regularised& flags) const {
-      return term(nu, source_scale, squared_distance_floor, -u_dot_p, -u_dot_q, flags);
-    }
-
-  private:
-    double term(double nu, double source_scale, double squared_distance_floor, double u_dot_source,
-                double u_dot_target, Regularised& flags) const {
-      double inverse = inverse_distance;
-      if (distance_squared < squared_distance_floor) {
-        inverse = 1.0 / std::sqrt(squared_distance_floor);
-        flags.distance = true;
-      }
-      double denominator = 1.0 + u_dot_source;
-      if (denominator < denominator_floor) {
-        denominator = denominator_floor;
-        flags.denominator = true;
-      }
-      const double bracket = u_dot_source * u_dot_target + (3.0 - 4.0 * nu) * normals_dot -
-                             (1.0 - 2.0 * nu) * (normals_dot + u_dot_target) / denominator;
-      return -source_scale * inverse * bracket;
-    }
-  };
+  // −scale / d · bracket with the denominator floored, free of branches so that a loop over the
+  // contact pairs of a grain vectorises. u·m_k, u·m_c and m_k·m_c are given; inverse_distance is
+  // 1/d, already lowered to 1/floor where d is below the floor; scale = γ(1+ν)F_k/(2πE).
+  static double term(double u_dot_source, double u_dot_target, double normals_dot,
+                     double inverse_distance, double source_scale, double poisson_ratio) {
+    const double shifted = 1.0 + u_dot_source;
+    const double denominator = shifted > denominator_floor ? shifted : denominator_floor;
+    const double bracket = u_dot_source * u_dot_target + (3.0 - 4.0 * poisson_ratio) * normals_dot -
+                           (1.0 - 2.0 * poisson_ratio) * (normals_dot + u_dot_target) / denominator;
+    return -source_scale * inverse_distance * bracket;
+  }
 
   // δ_{k→c} for one source k and target c; target_minus_source = p_c − p_k.
   static double induced_overlap(double compliance, double poisson_ratio, double source_force,
                                 const Vec3& source_normal, const Vec3& target_normal,
                                 const Vec3& target_minus_source, double distance_floor,
                                 Regularised& regularised) {
-    return ContactPair::of(target_minus_source, source_normal, target_normal)
-        .induced_on_first(poisson_ratio, compliance * source_force, distance_floor * distance_floor,
-                          regularised);
+    const double distance = norm(target_minus_source);
+    // Coincident points have no direction; a tangent of the source surface is the limit of
+    // points approaching within it.
+    const Vec3 u = distance > 0.0 ? (1.0 / distance) * target_minus_source
+                                  : tangent_of(source_normal, target_normal);
+    double inverse_distance = distance > 0.0 ? 1.0 / distance : HUGE_VAL;
+    if (distance < distance_floor) {
+      inverse_distance = 1.0 / distance_floor;
+      regularised.distance = true;
+    }
+    const double u_dot_source = dot(u, source_normal);
+    regularised.denominator = 1.0 + u_dot_source < denominator_floor;
+    return term(u_dot_source, dot(u, target_normal), dot(source_normal, target_normal),
+                inverse_distance, compliance * source_force, poisson_ratio);
   }
 
 private:
