@@ -72,8 +72,9 @@ Simulation::Simulation(SimulationSetup setup, SimulationState state)
       state_(std::move(state.contacts)), report_(state.report),
       x_at_rebuild_(std::move(state.x_at_rebuild)), y_at_rebuild_(std::move(state.y_at_rebuild)),
       z_at_rebuild_(std::move(state.z_at_rebuild)),
-      wall_points_at_rebuild_(std::move(state.wall_points_at_rebuild)) {
-  if (!effects_.multi_contact) force_settings_.multi_contact.gap = 0.0;
+      wall_points_at_rebuild_(std::move(state.wall_points_at_rebuild)),
+      rebuild_pending_(state.rebuild_pending) {
+  force_settings_.multi_contact.gap = effects_.multi_contact ? state.multi_contact_gap : 0.0;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const WallState& saved = state.walls[w];
     walls_[w].point = saved.point, walls_[w].velocity = saved.velocity;
@@ -94,6 +95,8 @@ SimulationState Simulation::state() const {
   s.report = report_;
   s.x_at_rebuild = x_at_rebuild_, s.y_at_rebuild = y_at_rebuild_, s.z_at_rebuild = z_at_rebuild_;
   s.wall_points_at_rebuild = wall_points_at_rebuild_;
+  s.multi_contact_gap = force_settings_.multi_contact.gap;
+  s.rebuild_pending = rebuild_pending_;
   return s;
 }
 
@@ -103,6 +106,17 @@ void Simulation::evaluate_forces() {
         report_ = loop.evaluate(particles_, walls_, materials_, list_, state_, force_settings_);
       },
       contact_forces_);
+  if (effects_.multi_contact) check_gap();
+}
+
+void Simulation::check_gap() {
+  MultiContactSettings& mc = force_settings_.multi_contact;
+  report_.multi.gap = mc.gap;
+  report_.multi.gap_exceeded = report_.multi.largest_induced > mc.gap;
+  if (!report_.multi.gap_exceeded || !mc.grow_gap) return;
+  // This step may have missed a pair just outside the old gap; the next one will not.
+  mc.gap = MultiContactSettings::gap_headroom * report_.multi.largest_induced;
+  rebuild_pending_ = true;
 }
 
 void Simulation::step() {
@@ -114,7 +128,7 @@ void Simulation::step() {
   for (Wall& w : walls_)
     w.move_to(time_);
   check_stability();
-  if (needs_rebuild()) rebuild();
+  if (rebuild_pending_ || needs_rebuild()) rebuild();
   evaluate_forces();
   half_kick(particles_, dt);
 }
@@ -175,6 +189,7 @@ void Simulation::rebuild() {
   for (const Wall& w : walls_)
     wall_points_at_rebuild_.push_back(w.point);
   ++rebuilds_;
+  rebuild_pending_ = false;
 }
 
 std::uint64_t Simulation::contact_count() const {

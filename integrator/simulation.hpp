@@ -67,6 +67,7 @@ private:
   bool needs_rebuild() const;
   void rebuild();
   void check_stability() const;
+  void check_gap();
 
   Particles particles_;
   std::vector<Wall> walls_;
@@ -84,6 +85,7 @@ private:
   ContactReport report_;
   AlignedVector<double> x_at_rebuild_, y_at_rebuild_, z_at_rebuild_;
   std::vector<Vec3> wall_points_at_rebuild_;
+  bool rebuild_pending_ = false; // the gap grew: the candidate list must widen
 };
 
 } // namespace mcdem

@@ -30,6 +30,8 @@ struct SimulationState {
   ContactReport report;
   AlignedVector<double> x_at_rebuild, y_at_rebuild, z_at_rebuild;
   std::vector<Vec3> wall_points_at_rebuild;
+  double multi_contact_gap = 0.0; // grows during a run with MultiContactSettings::grow_gap
+  bool rebuild_pending = false;
 };
 
 } // namespace mcdem

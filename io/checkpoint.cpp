@@ -120,6 +120,8 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     hdf5::write_attribute<double>(root, "time", state.time);
     hdf5::write_attribute<std::uint64_t>(root, "step", state.step);
     hdf5::write_attribute<std::uint64_t>(root, "rebuilds", state.rebuilds);
+    hdf5::write_attribute<double>(root, "multi_contact_gap", state.multi_contact_gap);
+    hdf5::write_attribute<std::uint32_t>(root, "rebuild_pending", state.rebuild_pending);
     hdf5::write_attribute<double>(root, "dt", simulation.dt());
     hdf5::write_string_attribute(root, "effects", simulation.effects().describe());
     hdf5::write_string_attribute(root, "wall_names", wall_names(simulation.walls()));
@@ -172,6 +174,8 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
     state.time = hdf5::read_attribute<double>(root, "time");
     state.step = hdf5::read_attribute<std::uint64_t>(root, "step");
     state.rebuilds = hdf5::read_attribute<std::uint64_t>(root, "rebuilds");
+    state.multi_contact_gap = hdf5::read_attribute<double>(root, "multi_contact_gap");
+    state.rebuild_pending = hdf5::read_attribute<std::uint32_t>(root, "rebuild_pending") != 0;
     ContactReport& r = state.report;
     r.coincident_centres = hdf5::read_attribute<std::uint64_t>(root, "report.coincident_centres");
     r.multi.sweeps = hdf5::read_attribute<std::int32_t>(root, "report.multi.sweeps");

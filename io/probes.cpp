@@ -25,7 +25,8 @@ std::string ProbeWriter::header(const ProbeSelection& selection, const std::vect
       for (const char* column : {"x", "y", "z", "fx", "fy", "fz"})
         line += fmt::format(",wall.{}.{}", w.name, column);
   if (selection.multi_contact)
-    line += ",mc.sweeps,mc.residual,mc.distance_floors,mc.denominator_floors,mc.largest_induced";
+    line += ",mc.sweeps,mc.residual,mc.distance_floors,mc.denominator_floors,mc.largest_induced"
+            ",mc.gap,mc.gap_exceeded_steps";
   return line;
 }
 
@@ -48,6 +49,8 @@ void ProbeWriter::accumulate(const ContactReport& report) {
   interval_.largest_induced = std::max(interval_.largest_induced, m.largest_induced);
   interval_.distance_floors += m.distance_floors;
   interval_.denominator_floors += m.denominator_floors;
+  interval_.gap = std::max(interval_.gap, m.gap);
+  gap_exceeded_steps_ += m.gap_exceeded;
 }
 
 void ProbeWriter::write_row(const Simulation& simulation) {
@@ -59,12 +62,13 @@ void ProbeWriter::write_row(const Simulation& simulation) {
       row += fmt::format(",{},{},{},{},{},{}", w.point.x, w.point.y, w.point.z, w.force.x,
                          w.force.y, w.force.z);
   if (selection_.multi_contact)
-    row += fmt::format(",{},{},{},{},{}", interval_.sweeps, interval_.residual,
+    row += fmt::format(",{},{},{},{},{},{},{}", interval_.sweeps, interval_.residual,
                        interval_.distance_floors, interval_.denominator_floors,
-                       interval_.largest_induced);
+                       interval_.largest_induced, interval_.gap, gap_exceeded_steps_);
   fmt::print(file_, "{}\n", row);
   std::fflush(file_);
   interval_ = {};
+  gap_exceeded_steps_ = 0;
 }
 
 } // namespace mcdem::io

@@ -34,6 +34,7 @@ private:
   ProbeSelection selection_;
   std::FILE* file_ = nullptr;
   MultiContactReport interval_;
+  std::uint64_t gap_exceeded_steps_ = 0;
 };
 
 double kinetic_energy(const Particles& particles);

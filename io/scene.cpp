@@ -537,9 +537,11 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   setup.effects = model.effects;
   setup.multi_contact = model.multi_contact;
   // Defaults scale with the grains: a skin of a tenth of a radius rebuilds the list every few
-  // hundred steps at typical speeds; the gap bounds induced overlaps of a few percent of r.
+  // hundred steps at typical speeds. The gap starts at 0.05 r̄ and, unless the scene fixes it,
+  // grows with the induced overlaps (kernel/multi_contact.hpp).
   setup.skin = model.skin.value_or(0.1 * mean_radius);
   setup.multi_contact.gap = model.gap.value_or(0.05 * mean_radius);
+  setup.multi_contact.grow_gap = !model.gap.has_value();
 
   scene.time_step_bound = time_step_bound(setup.particles, setup.materials);
   scene.automatic_dt = !time.dt.has_value();

@@ -21,7 +21,12 @@ enum class Coupling { lagged, iterated };
 struct MultiContactSettings {
   double geometric_factor = 1.125; // γ
   Coupling coupling = Coupling::lagged;
-  double gap = 0.0;        // candidates have δ_L > −gap [m]
+  double gap = 0.0; // candidates have δ_L > −gap [m]
+  // A pair outside the gap can only become a contact through induced overlaps larger than the
+  // gap. With grow_gap the run widens the gap to gap_headroom × the largest induced overlap
+  // whenever that exceeds it (and rebuilds the list); without, such steps are reported.
+  bool grow_gap = false;
+  static constexpr double gap_headroom = 1.5;
   double tolerance = 1e-6; // iterated: largest change of δ_eff / r in the last sweep
   int max_sweeps = 50;     // iterated
   double relaxation = 1.0; // iterated: δ_eff ← δ_eff + ω (target − δ_eff)
@@ -33,6 +38,8 @@ struct MultiContactReport {
   int sweeps = 0;
   double residual = 0.0;                // largest |Δδ_eff| / r in the last sweep
   double largest_induced = 0.0;         // largest S_i + S_j over candidates [m], against the gap
+  double gap = 0.0;                     // the gap this evaluation used [m]
+  bool gap_exceeded = false;            // largest_induced > gap
   std::uint64_t distance_floors = 0;    // d_kc raised to the source's contact radius
   std::uint64_t denominator_floors = 0; // 1 + u·m_k raised to its floor
   std::uint64_t coincident_centres = 0;

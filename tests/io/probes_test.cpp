@@ -32,7 +32,7 @@ TEST(Probes, HeaderNamesEveryWallAndTheMultiContactColumns) {
             "wall.top.fx,wall.top.fy,wall.top.fz");
   EXPECT_EQ(ProbeWriter::header({false, true, false, true}, walls),
             "step,time,contacts,mc.sweeps,mc.residual,mc.distance_floors,mc.denominator_floors,"
-            "mc.largest_induced");
+            "mc.largest_induced,mc.gap,mc.gap_exceeded_steps");
 }
 
 TEST(Probes, MultiContactReportsAreFoldedOverTheInterval) {
@@ -45,8 +45,8 @@ TEST(Probes, MultiContactReportsAreFoldedOverTheInterval) {
     ProbeWriter writer(file, scene.output.probes, scene.setup.walls);
     const Simulation simulation(std::move(scene.setup));
     ContactReport first, second;
-    first.multi = {3, 1e-3, 2e-4, 5, 1, 0};
-    second.multi = {7, 1e-4, 1e-4, 2, 4, 0};
+    first.multi = {3, 1e-3, 2e-4, 1e-4, false, 5, 1, 0};
+    second.multi = {7, 1e-4, 1e-4, 3e-4, true, 2, 4, 0};
     writer.accumulate(first);
     writer.accumulate(second);
     writer.write_row(simulation);
@@ -55,9 +55,11 @@ TEST(Probes, MultiContactReportsAreFoldedOverTheInterval) {
   const auto lines = lines_of(file);
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_TRUE(lines[0].ends_with(
-      ",mc.sweeps,mc.residual,mc.distance_floors,mc.denominator_floors,mc.largest_induced"));
-  EXPECT_TRUE(lines[1].ends_with(",7,0.001,7,5,0.0002")) << lines[1];
-  EXPECT_TRUE(lines[2].ends_with(",0,0,0,0,0")) << lines[2];
+      ",mc.sweeps,mc.residual,mc.distance_floors,mc.denominator_floors,mc.largest_induced,"
+      "mc.gap,mc.gap_exceeded_steps"));
+  // The gap only grows, so its largest value is the one in force at the end of the interval.
+  EXPECT_TRUE(lines[1].ends_with(",7,0.001,7,5,0.0002,0.0003,1")) << lines[1];
+  EXPECT_TRUE(lines[2].ends_with(",0,0,0,0,0,0,0")) << lines[2];
 }
 
 TEST(Probes, KineticEnergyCountsTranslationAndRotation) {

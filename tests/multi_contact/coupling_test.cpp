@@ -262,3 +262,37 @@ TEST(Coupling, SymmetricSqueezeGivesSymmetricOverlaps) {
   for (double d : rows.wall_effective_overlap)
     EXPECT_GT(d, squeeze);
 }
+
+TEST(Coupling, TheGapGrowsWithTheInducedOverlapsOrReportsThem) {
+  // A grain pressed into the floor lifts its top pole by far more than the 1 nm gap under the
+  // grain above it.
+  for (bool grow : {true, false}) {
+    const double r = 0.01;
+    SimulationSetup s;
+    s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.9, 0.0);
+    s.particles.add({{0, 0, r - 8e-4}, {}, {}, r, hydrogel_density, 0, 1});
+    s.particles.add({{0, 0, 3 * r - 8e-4 + 5e-10}, {}, {}, r, hydrogel_density, 0, 2});
+    s.walls = {plane("floor", {0, 0, 0}, {0, 0, 1})};
+    s.effects = {false, false, false, true};
+    s.multi_contact = lagged(1.125, 1e-9);
+    s.multi_contact.grow_gap = grow;
+    s.dt = 1e-6;
+    s.skin = 0.1 * r;
+    Simulation sim(std::move(s));
+    sim.step(); // the first evaluation had no forces to induce anything; this one has
+    const MultiContactReport report = sim.last_report().multi;
+    ASSERT_GT(report.largest_induced, 1e-9);
+    EXPECT_TRUE(report.gap_exceeded);
+    EXPECT_EQ(report.gap, 1e-9);
+    const std::uint64_t rebuilds = sim.rebuild_count();
+    sim.step();
+    if (grow) {
+      EXPECT_EQ(sim.multi_contact().gap,
+                MultiContactSettings::gap_headroom * report.largest_induced);
+      EXPECT_EQ(sim.rebuild_count(), rebuilds + 1) << "the wider gap needs a wider list";
+    } else {
+      EXPECT_EQ(sim.multi_contact().gap, 1e-9);
+      EXPECT_EQ(sim.rebuild_count(), rebuilds);
+    }
+  }
+}
