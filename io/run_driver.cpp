@@ -5,6 +5,7 @@
 #include "input_error.hpp"
 #include "interrupt.hpp"
 #include "integrator/blow_up.hpp"
+#include "kernel/laws/hertz.hpp"
 #include "kernel/parallel.hpp"
 #include "probes.hpp"
 #include "progress.hpp"
@@ -15,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <system_error>
 
@@ -94,6 +96,86 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "threads        {}\n", thread_count());
 }
 
+// What the sources can have given the grains: their kinetic and Hertz energy at the start, the
+// work of gravity on their displacement since, and the work of the moving walls (summed as
+// |F·Δx| per step, so an upper bound whatever the sign). A kinetic energy far above that did
+// not come from physics but from an integration that runs away, possibly slower than the
+// per-step travel check of the engine can see.
+class EnergyBudget {
+public:
+  static constexpr double runaway_factor = 10.0;
+
+  EnergyBudget(const Simulation& simulation, Vec3 gravity)
+      : gravity_(gravity), initial_moment_(mass_moment(simulation.particles())) {
+    const Particles& p = simulation.particles();
+    const NeighborList& list = simulation.neighbor_list();
+    initial_ = kinetic_energy(p);
+    const auto hertz = [&](std::uint32_t a, std::uint32_t b, double r_star, double overlap) {
+      if (overlap > 0.0)
+        initial_ += laws::Hertz::elastic_energy(simulation.materials().pair(a, b).effective_modulus,
+                                                r_star, overlap);
+    };
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+        const std::uint32_t j = list.partners[s];
+        if (j < i) continue;
+        hertz(p.material[i], p.material[j], p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]),
+              p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i)));
+      }
+      for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
+        const Wall& wall = simulation.walls()[list.walls[w]];
+        hertz(p.material[i], wall.material, p.radius[i],
+              p.radius[i] - wall.signed_distance(p.position(i)));
+      }
+    }
+    for (const Wall& wall : simulation.walls())
+      wall_points_.push_back(wall.point);
+  }
+
+  void after_step(const Simulation& simulation) {
+    for (std::size_t w = 0; w < wall_points_.size(); ++w) {
+      const Wall& wall = simulation.walls()[w];
+      wall_work_ += std::abs(dot(wall.force, wall.point - wall_points_[w]));
+      wall_points_[w] = wall.point;
+    }
+  }
+
+  // Throws BlowUp naming the fastest grain when the kinetic energy has run away.
+  void check(const Simulation& simulation) const {
+    const Particles& p = simulation.particles();
+    const double kinetic = kinetic_energy(p);
+    const double gravity_work = dot(gravity_, mass_moment(p) - initial_moment_);
+    const double supplied = initial_ + std::max(gravity_work, 0.0) + wall_work_;
+    if (!(kinetic > runaway_factor * supplied) || p.size() == 0) return;
+    std::size_t fastest = 0;
+    for (std::size_t i = 1; i < p.size(); ++i)
+      if (squared_norm(p.velocity(i)) > squared_norm(p.velocity(fastest))) fastest = i;
+    const NeighborList& list = simulation.neighbor_list();
+    std::vector<std::uint32_t> neighbours;
+    for (std::uint32_t s = list.offsets[fastest]; s < list.offsets[fastest + 1]; ++s)
+      neighbours.push_back(p.tag[list.partners[s]]);
+    throw BlowUp(simulation.step_count(), simulation.time(), p.tag[fastest], std::move(neighbours),
+                 fmt::format("is the fastest of grains whose kinetic energy {:.6g} J is over {} "
+                             "times the {:.6g} J the initial state, gravity and the walls can "
+                             "have supplied",
+                             kinetic, runaway_factor, supplied));
+  }
+
+private:
+  static Vec3 mass_moment(const Particles& p) {
+    Vec3 moment{};
+    for (std::size_t i = 0; i < p.size(); ++i)
+      moment += p.mass(i) * p.position(i);
+    return moment;
+  }
+
+  Vec3 gravity_;
+  Vec3 initial_moment_;
+  double initial_ = 0.0;
+  double wall_work_ = 0.0;
+  std::vector<Vec3> wall_points_;
+};
+
 } // namespace
 
 ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOptions& options,
@@ -147,6 +229,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const FrameOutputSettings frame_settings = scene.output.frames;
   const std::uint64_t checkpoint_every = scene.output.checkpoint.every;
   const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
+  const Vec3 gravity = scene.setup.gravity;
   std::optional<Simulation> started;
   std::optional<FrameWriter> frames;
   try {
@@ -170,14 +253,20 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const std::uint64_t first = simulation.step_count();
   if (!restart_state) probes->accumulate(simulation.last_report());
   probes->write_row(simulation);
+  // A restart counts the state it continues from as the start.
+  EnergyBudget budget(simulation, gravity);
   ProgressLine progress(steps, stderr_is_terminal());
   const InterruptGuard interrupt;
   const auto start = std::chrono::steady_clock::now();
   try {
     for (std::uint64_t step = first + 1; step <= steps; ++step) {
       simulation.step();
+      budget.after_step(simulation);
       probes->accumulate(simulation.last_report());
-      if (step % every == 0 || step == steps) probes->write_row(simulation);
+      if (step % every == 0 || step == steps) {
+        probes->write_row(simulation);
+        budget.check(simulation);
+      }
       if (frames && (step % frame_settings.every == 0 || step == steps)) frames->write(simulation);
       if (checkpoint_every != 0 && step % checkpoint_every == 0)
         write_checkpoint(checkpoint_file, simulation);

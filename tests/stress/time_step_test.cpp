@@ -148,62 +148,111 @@ TEST(TimeStep, JustAboveTheSafeBoundIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "out/probes.csv"));
 }
 
-TEST(BlowUpGuard, ARunThatReallyBlowsUpStopsNamingStepGrainAndNeighbours) {
-  // 27 glass beads 1.9 r apart under the multiple-contact model with γ = 20, iterated: the fixed
-  // point does not exist (coupling_limits_test.cpp), the sweeps run away and the forces of the
-  // first evaluation launch grains across many radii in the first step.
-  Folder folder("blow_up");
-  const double r = 1e-3, spacing = 1.9 * r;
+// 27 glass beads 1.9 r apart under the multiple-contact model with γ = 20: the induced overlaps
+// feed on themselves (coupling_limits_test.cpp), so the forces run away.
+constexpr double block_radius = 1e-3, block_skin = 1e-4, block_gap = 5e-5;
+
+std::vector<Vec3> write_block(const Folder& folder, const std::string& name,
+                              const std::string& coupling, int every) {
+  const double spacing = 1.9 * block_radius;
   std::string csv = "x,y,z,r\n";
   std::vector<Vec3> centres;
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
         centres.push_back(Vec3{0.003 + i * spacing, 0.003 + j * spacing, 0.003 + k * spacing});
-        csv +=
-            fmt::format("{},{},{},{}\n", centres.back().x, centres.back().y, centres.back().z, r);
+        csv += fmt::format("{},{},{},{}\n", centres.back().x, centres.back().y, centres.back().z,
+                           block_radius);
       }
   folder.write("block.csv", csv);
-  const double skin = 1e-4, gap = 5e-5;
   std::string text =
       scene_text("[particles]\nmaterial = \"glass\"\nfile = \"block.csv\"", "\"auto\"", 50);
-  text += fmt::format("[model.multi_contact]\ngeometric_factor = 20.0\ncoupling = \"iterated\"\n"
-                      "gap = {}\nmax_sweeps = 80\n",
-                      gap);
+  text += fmt::format("[model.multi_contact]\ngeometric_factor = 20.0\ncoupling = \"{}\"\n"
+                      "gap = {}\n{}",
+                      coupling, block_gap, coupling == "iterated" ? "max_sweeps = 80\n" : "");
   text = std::regex_replace(text, std::regex("friction = false"),
-                            fmt::format("friction = false\nskin = {}", skin));
-  folder.write("blow_up.toml", text);
-  const Outcome outcome = run_mcdem(folder, "blow_up.toml");
-  ASSERT_EQ(outcome.status, 3) << outcome.err;
+                            fmt::format("friction = false\nskin = {}", block_skin));
+  text = std::regex_replace(text, std::regex("every = 100"), fmt::format("every = {}", every));
+  folder.write(name, text);
+  return centres;
+}
 
+struct NamedGrains {
+  int step = -1;
+  std::size_t grain = 0;
+  std::set<std::size_t> neighbours;
+};
+
+NamedGrains parse_blow_up(const std::string& message) {
   std::smatch match;
-  ASSERT_TRUE(std::regex_search(
-      outcome.err, match,
-      std::regex(R"(unstable at step (\d+) .*grain (\d+) .*neighbours:(( \d+)+))")))
-      << outcome.err;
-  const int step = std::stoi(match[1]);
-  const auto grain = static_cast<std::size_t>(std::stoul(match[2]));
-  EXPECT_GE(step, 1);
-  ASSERT_GE(grain, 1u);
-  ASSERT_LE(grain, centres.size());
-  // The guard runs before the list is rebuilt, so the neighbours it names are those of the list
-  // built from the file's positions: every grain within 2 r + skin + gap of the named one.
-  std::set<std::size_t> expected, named;
-  for (std::size_t other = 1; other <= centres.size(); ++other)
-    if (other != grain && norm(centres[other - 1] - centres[grain - 1]) < 2 * r + skin + gap)
-      expected.insert(other);
+  const bool found = std::regex_search(
+      message, match, std::regex(R"(unstable at step (\d+) .*grain (\d+) .*neighbours:(( \d+)+))"));
+  EXPECT_TRUE(found) << message;
+  NamedGrains named;
+  if (!found) return named;
+  named.step = std::stoi(match[1]);
+  named.grain = std::stoul(match[2]);
   std::istringstream tags(match[3].str());
   for (std::size_t tag; tags >> tag;)
-    named.insert(tag);
-  if (step == 1) {
-    EXPECT_EQ(named, expected) << outcome.err;
-  }
-  EXPECT_FALSE(named.empty());
-  // The probes written before the blow-up are kept: the header and the row of step 0.
+    named.neighbours.insert(tag);
+  return named;
+}
+
+// The list built from the file's positions: every grain within 2 r + skin + gap of `grain`.
+std::set<std::size_t> listed_neighbours(const std::vector<Vec3>& centres, std::size_t grain) {
+  std::set<std::size_t> listed;
+  for (std::size_t other = 1; other <= centres.size(); ++other)
+    if (other != grain &&
+        norm(centres[other - 1] - centres[grain - 1]) < 2 * block_radius + block_skin + block_gap)
+      listed.insert(other);
+  return listed;
+}
+
+std::size_t probe_rows(const Folder& folder) {
   std::ifstream probes(folder.path() / "out/probes.csv");
-  std::string header, first_row;
-  ASSERT_TRUE(std::getline(probes, header) && std::getline(probes, first_row));
-  EXPECT_EQ(first_row.substr(0, 2), "0,");
+  std::size_t lines = 0;
+  for (std::string line; std::getline(probes, line);)
+    ++lines;
+  return lines > 0 ? lines - 1 : 0;
+}
+
+TEST(BlowUpGuard, ARunThatReallyBlowsUpStopsNamingStepGrainAndNeighbours) {
+  // Iterated, the sweeps diverge within the first evaluation and its forces launch grains
+  // across many radii in the first step: the engine's travel check stops the run.
+  Folder folder("blow_up");
+  const std::vector<Vec3> centres = write_block(folder, "blow_up.toml", "iterated", 100);
+  const Outcome outcome = run_mcdem(folder, "blow_up.toml");
+  ASSERT_EQ(outcome.status, 3) << outcome.err;
+  const NamedGrains named = parse_blow_up(outcome.err);
+  ASSERT_GE(named.grain, 1u);
+  ASSERT_LE(named.grain, centres.size());
+  EXPECT_EQ(named.step, 1);
+  // The check runs before the list is rebuilt, so it names the list built at the start.
+  EXPECT_EQ(named.neighbours, listed_neighbours(centres, named.grain)) << outcome.err;
+  EXPECT_NE(outcome.err.find("radii in one step"), std::string::npos) << outcome.err;
+  EXPECT_EQ(probe_rows(folder), 1u) << "the row of step 0 is kept";
+}
+
+TEST(BlowUpGuard, RunawayKineticEnergyStopsTheRunBeforeTheTravelCheckWould) {
+  // Lagged, each step's forces raise the next step's overlaps: within a few steps the kinetic
+  // energy is ten times the initial elastic energy (the only source: gravity has done next to
+  // nothing, no wall moves) while every grain still moves under half a radius per step. The
+  // run driver's energy budget, checked at each probe row, stops the run.
+  Folder folder("runaway");
+  const std::vector<Vec3> centres = write_block(folder, "runaway.toml", "lagged", 1);
+  const Outcome outcome = run_mcdem(folder, "runaway.toml");
+  ASSERT_EQ(outcome.status, 3) << outcome.err;
+  EXPECT_NE(outcome.err.find("kinetic energy"), std::string::npos) << outcome.err;
+  EXPECT_EQ(outcome.err.find("radii in one step"), std::string::npos) << outcome.err;
+  const NamedGrains named = parse_blow_up(outcome.err);
+  ASSERT_GE(named.grain, 1u);
+  ASSERT_LE(named.grain, centres.size());
+  ASSERT_GE(named.step, 1);
+  EXPECT_FALSE(named.neighbours.empty());
+  for (std::size_t tag : named.neighbours)
+    EXPECT_TRUE(tag >= 1 && tag <= centres.size() && tag != named.grain) << tag;
+  // A row every step, the last one the row of the step that stopped the run.
+  EXPECT_EQ(probe_rows(folder), static_cast<std::size_t>(named.step) + 1);
 }
 
 } // namespace
