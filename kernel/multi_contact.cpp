@@ -6,6 +6,7 @@
 #include "pair_geometry.hpp"
 #include "parallel.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mcdem {
@@ -81,6 +82,7 @@ struct GrainContacts {
   }
   std::size_t size() const { return count; }
   std::size_t count = 0;
+  std::size_t pushing = 0; // the first `pushing` contacts carry force, the others none
 };
 
 // The terms between contact c and every later contact k of a grain, both directions at once:
@@ -122,7 +124,9 @@ void sweep_later_contacts(std::size_t c, std::size_t n, double nu, const double*
 void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
   const std::size_t n = g.size();
   const double floor_test = laws::Boussinesq::denominator_floor;
-  for (std::size_t c = 0; c + 1 < n; ++c) {
+  // Contacts after the pushing ones meet only non-pushing partners later in the list.
+  const std::size_t last_source = std::min(g.pushing, n > 0 ? n - 1 : 0);
+  for (std::size_t c = 0; c < last_source; ++c) {
     sweep_later_contacts(c, n, nu, g.px.data(), g.py.data(), g.pz.data(), g.mx.data(), g.my.data(),
                          g.mz.data(), g.source_scale.data(), g.inverse_floor.data(), g.sum.data(),
                          g.term_on_target.data(), g.inverse_distance.data(), g.u_dot_target.data(),
@@ -152,20 +156,26 @@ void induced_sums(const MultiContactInputs& in, const MultiContactSettings& sett
     const Material& material = in.materials.material(p.material[i]);
     const double compliance = laws::Boussinesq::compliance(
         settings.geometric_factor, material.youngs_modulus, material.poisson_ratio);
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      if (!(rows.overlap[s] > -gap)) continue;
-      const double force = rows.elastic_force[s] > 0.0 ? rows.elastic_force[s] : 0.0;
-      const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
-      contacts.add(contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
-                   compliance * force, r_star * rows.effective_overlap[s], &rows.induced_sum[s]);
-    }
-    for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
-      if (!(rows.wall_overlap[w] > -gap)) continue;
-      const double force = rows.wall_elastic_force[w] > 0.0 ? rows.wall_elastic_force[w] : 0.0;
-      const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
-      contacts.add(contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
-                   compliance * force, ri * rows.wall_effective_overlap[w],
-                   &rows.wall_induced_sum[w]);
+    // Contacts that push come first: a pair of two that do not contributes nothing, and with
+    // this order the sweep never visits one.
+    for (const bool pushing : {true, false}) {
+      for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+        if (!(rows.overlap[s] > -gap) || (rows.elastic_force[s] > 0.0) != pushing) continue;
+        const double force = pushing ? rows.elastic_force[s] : 0.0;
+        const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
+        contacts.add(contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
+                     compliance * force, r_star * rows.effective_overlap[s], &rows.induced_sum[s]);
+      }
+      for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
+        if (!(rows.wall_overlap[w] > -gap) || (rows.wall_elastic_force[w] > 0.0) != pushing)
+          continue;
+        const double force = pushing ? rows.wall_elastic_force[w] : 0.0;
+        const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
+        contacts.add(contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
+                     compliance * force, ri * rows.wall_effective_overlap[w],
+                     &rows.wall_induced_sum[w]);
+      }
+      if (pushing) contacts.pushing = contacts.size();
     }
     accumulate_induced_sums(contacts, material.poisson_ratio, t);
     for (std::size_t c = 0; c < contacts.size(); ++c)
