@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <random>
 #include <string>
 
@@ -26,6 +27,12 @@ inline constexpr Model multi_iterated{"multi_contact_iterated", true, Coupling::
 
 inline std::string model_name(const ::testing::TestParamInfo<Model>& info) {
   return info.param.name;
+}
+
+// gtest_discover_tests names each test after its printed parameter; the default print of a
+// struct holding a pointer differs from run to run, so ctest would not find the tests again.
+inline void PrintTo(const Model& model, std::ostream* out) {
+  *out << model.name;
 }
 
 #define MCDEM_ALL_MODELS ::testing::Values(classical, multi_lagged, multi_iterated), model_name
