@@ -10,6 +10,7 @@ namespace mcdem::bench {
 namespace {
 
 constexpr double mean_radius = 1e-3;
+constexpr double rolling_friction = 0.05;
 
 support::PackingScene scene_with(const EffectFlags& effects, double restitution) {
   support::PackingScene scene;
@@ -47,7 +48,10 @@ SimulationSetup settled_setup(std::size_t grain_count, const EffectFlags& effect
                               const MultiContactSettings& multi_contact) {
   support::PackingOptions options = support::PackingOptions::dense(grain_count, 2015);
   options.mean_radius = mean_radius;
-  SimulationSetup setup = support::packing_setup(options, scene_with(effects, 0.5));
+  const support::PackingScene scene = scene_with(effects, 0.5);
+  SimulationSetup setup = support::packing_setup(options, scene);
+  setup.materials = MaterialTable({scene.material},
+                                  {{0, 0, scene.restitution, scene.friction, rolling_friction}});
   setup.particles = settled_particles(grain_count);
   setup.multi_contact = multi_contact;
   return setup;

@@ -9,8 +9,7 @@
 namespace mcdem::bench {
 
 // A set-up on the settled packing: grains at rest at their settled positions, the given
-// effects, restitution 0.5 and friction 0.5 (hydrogel-like contact parameters on a stiffer
-// material, so the step is short and the packing dense).
+// effects, restitution 0.5, friction 0.5 and rolling friction 0.05.
 SimulationSetup settled_setup(std::size_t grain_count, const EffectFlags& effects,
                               const MultiContactSettings& multi_contact = {});
 

@@ -42,6 +42,61 @@ def scene_variant(base, out_dir, name, replacements):
     return path
 
 
+def contacts_at(frames_file, time_s):
+    """Grain pairs carrying force in the frame at time_s: tags, point, unit normal, |F_n|, δ_L,
+    δ_eff (δ_L again for the classical model)."""
+    import h5py
+    import numpy as np
+    with h5py.File(frames_file, "r") as f:
+        frame = int(np.argmin(np.abs(f["time"][: len(f["step"])] - time_s)))
+        start = int(f["contacts/frame_start"][frame])
+        end = start + int(f["contacts/frame_count"][frame])
+        c = f["contacts"]
+        force = c["normal_force"][start:end]
+        magnitude = np.linalg.norm(force, axis=1)
+        overlap = c["overlap"][start:end]
+        effective = c["effective_overlap"][start:end] if "effective_overlap" in c else overlap
+        keep = magnitude > 0
+        return {"pair": c["pair"][start:end][keep], "point": c["point"][start:end][keep],
+                "normal": force[keep] / magnitude[keep, None], "force": magnitude[keep],
+                "overlap": overlap[keep], "effective_overlap": effective[keep],
+                "time": float(f["time"][frame])}
+
+
+def write_contacts(contacts, path):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["tag_a", "tag_b", "x", "y", "z", "nx", "ny", "nz", "normal_force_N",
+                    "overlap_m", "effective_overlap_m"])
+        for k in range(len(contacts["force"])):
+            w.writerow([*contacts["pair"][k], *(f"{v:.9g}" for v in contacts["point"][k]),
+                        *(f"{v:.9g}" for v in contacts["normal"][k]),
+                        f"{contacts['force'][k]:.9g}", f"{contacts['overlap'][k]:.9g}",
+                        f"{contacts['effective_overlap'][k]:.9g}"])
+
+
+def plot_force_distribution(by_model, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    bins = np.linspace(0, 5, 26)
+    for name, contacts in by_model.items():
+        f = contacts["force"] / contacts["force"].mean()
+        density, edges = np.histogram(f, bins=bins, density=True)
+        centres = 0.5 * (edges[1:] + edges[:-1])
+        ax.semilogy(centres[density > 0], density[density > 0], "o-",
+                    label=f"{name} ({len(f)} contacts)")
+    ax.set_xlabel("f / <f>")
+    ax.set_ylabel("P(f / <f>)")
+    ax.set_title("grain contact forces at the largest compression (t = 0.3 s)")
+    ax.legend()
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
 def run(mcdem, scene, out_dir, threads):
     start = time.monotonic()
     subprocess.run([mcdem, "run", scene, "--out", out_dir, "--threads", str(threads)], check=True,
@@ -112,9 +167,13 @@ def main():
         runs["iterated"] = ("multicontact.toml",
                             [(r"^coupling = .*$", 'coupling = "iterated"\ntolerance = 1e-6')])
     curves, wall_times = {}, {}
+    # Frames at every quarter of the program, so the largest compressions (0.3 s, 0.9 s) are in.
+    frames = [(r"^(every = 200)$", '\\1\n\n[output.frames]\nevery = 30000\n'
+                                 'fields = ["contacts", "walls"]')] if args.contacts else []
     for name, (base, replacements) in runs.items():
         folder = os.path.join(args.out, name)
-        scene = scene_variant(base, args.out, name, replacements + ([(r"^every = .*$", "every = 200")]))
+        scene = scene_variant(base, args.out, name,
+                              replacements + [(r"^every = .*$", "every = 200")] + frames)
         wall_times[name] = run(args.mcdem, scene, folder, args.threads)
         curves[name] = read_probes(os.path.join(folder, "probes.csv"))
         print(f"{name}: {wall_times[name]:.1f} s", file=sys.stderr)
@@ -141,6 +200,16 @@ def main():
                      + ", ".join(f"{f:.3f}" for f in at_largest[name]) + " | "
                      + ", ".join(f"{1e3 * hysteresis(curves[name], c):.2f}" for c in (1, 2))
                      + f" | {wall_times[name]:.1f} |")
+    if args.contacts:
+        by_model = {}
+        for name in ("classical", "multicontact"):
+            by_model[name] = contacts_at(os.path.join(args.out, name, "frames.h5"), 0.3)
+            write_contacts(by_model[name], os.path.join(args.out, f"contacts_{name}.csv"))
+        plot_force_distribution(by_model, os.path.join(args.out, "force_distribution.png"))
+        for name, c in by_model.items():
+            lines.append(f"\n{name} at t = {c['time']:.3g} s: {len(c['force'])} grain contacts, "
+                         f"<f> = {c['force'].mean():.4g} N, max f/<f> = "
+                         f"{c['force'].max() / c['force'].mean():.2f}")
     summary = "\n".join(lines) + f"\n\n{args.threads} thread(s); `{' '.join(sys.argv)}`\n"
     open(os.path.join(args.out, "summary.md"), "w").write(summary)
     print(summary)

@@ -3,6 +3,7 @@ mcdem_add_test_suite(kernel_tests
   action_reaction_test.cpp
   blow_up_test.cpp
   neighbor_list_test.cpp
+  neutral_effects_test.cpp
   packing_test.cpp
   reorder_test.cpp
   serial_environment.cpp

@@ -1,0 +1,5 @@
+# Small scenes end to end. The hydrogel compression takes half a minute in Release and far longer
+# under AddressSanitizer, so the sanitizer run leaves out the label cases_tests.
+mcdem_add_test_suite(cases_tests hydrogel_compression_test.cpp)
+target_link_libraries(cases_tests PRIVATE mcdem::io)
+target_compile_definitions(cases_tests PRIVATE MCDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
