@@ -87,8 +87,9 @@ struct GrainContacts {
 
 // The terms between contact c and every later contact k of a grain, both directions at once:
 // the pair shares its distance and direction, so one square root and one reciprocal serve two
-// terms. No branches, and writes only to arrays indexed by k, so the loop vectorises; the arrays
-// are restrict parameters because GCC honours restrict only there.
+// terms, and one reciprocal both denominators. No branches, and writes only to arrays indexed by
+// k, so the loop vectorises; the arrays are restrict parameters because GCC honours restrict
+// only there.
 void sweep_later_contacts(std::size_t c, std::size_t n, double nu, const double* __restrict px,
                           const double* __restrict py, const double* __restrict pz,
                           const double* __restrict mx, const double* __restrict my,
@@ -111,8 +112,14 @@ void sweep_later_contacts(std::size_t c, std::size_t n, double nu, const double*
     const double floor_k = inverse_floor[k];
     const double from_k = inverse < floor_k ? inverse : floor_k;
     const double from_c = inverse < inverse_floor_c ? inverse : inverse_floor_c;
-    term_on_target[k] = laws::Boussinesq::term(u_q, u_p, normals, from_k, scale[k], nu);
-    sum[k] += laws::Boussinesq::term(-u_p, -u_q, normals, from_c, scale_c, nu);
+    // One reciprocal for both denominators: each lies in [10⁻³, 2], so their product is safe.
+    const double denominator_k = laws::Boussinesq::floored_denominator(u_q);
+    const double denominator_c = laws::Boussinesq::floored_denominator(-u_p);
+    const double reciprocal = 1.0 / (denominator_k * denominator_c);
+    term_on_target[k] =
+        laws::Boussinesq::term(u_q, u_p, normals, from_k, denominator_c * reciprocal, scale[k], nu);
+    sum[k] += laws::Boussinesq::term(-u_p, -u_q, normals, from_c, denominator_k * reciprocal,
+                                     scale_c, nu);
     inverse_distance[k] = inverse;
     u_dot_target[k] = u_p;
     u_dot_source[k] = u_q;

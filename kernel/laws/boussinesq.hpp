@@ -33,15 +33,21 @@ struct Boussinesq {
     bool denominator = false;
   };
 
-  // −scale / d · bracket with the denominator floored, free of branches so that a loop over the
-  // contact pairs of a grain vectorises. u·m_k, u·m_c and m_k·m_c are given; inverse_distance is
-  // 1/d, already lowered to 1/floor where d is below the floor; scale = γ(1+ν)F_k/(2πE).
-  static double term(double u_dot_source, double u_dot_target, double normals_dot,
-                     double inverse_distance, double source_scale, double poisson_ratio) {
+  // 1 + u·m_k raised to its floor.
+  static double floored_denominator(double u_dot_source) {
     const double shifted = 1.0 + u_dot_source;
-    const double denominator = shifted > denominator_floor ? shifted : denominator_floor;
-    const double bracket = u_dot_source * u_dot_target + (3.0 - 4.0 * poisson_ratio) * normals_dot -
-                           (1.0 - 2.0 * poisson_ratio) * (normals_dot + u_dot_target) / denominator;
+    return shifted > denominator_floor ? shifted : denominator_floor;
+  }
+
+  // −scale / d · bracket, given u·m_k, u·m_c, m_k·m_c, 1/d (already lowered to 1/floor where d is
+  // below the floor) and 1/floored_denominator; scale = γ(1+ν)F_k/(2πE). Free of branches and
+  // divisions, so that a loop over the contact pairs of a grain vectorises and shares them.
+  static double term(double u_dot_source, double u_dot_target, double normals_dot,
+                     double inverse_distance, double inverse_denominator, double source_scale,
+                     double poisson_ratio) {
+    const double bracket =
+        u_dot_source * u_dot_target + (3.0 - 4.0 * poisson_ratio) * normals_dot -
+        (1.0 - 2.0 * poisson_ratio) * (normals_dot + u_dot_target) * inverse_denominator;
     return -source_scale * inverse_distance * bracket;
   }
 
@@ -63,7 +69,8 @@ struct Boussinesq {
     const double u_dot_source = dot(u, source_normal);
     regularised.denominator = 1.0 + u_dot_source < denominator_floor;
     return term(u_dot_source, dot(u, target_normal), dot(source_normal, target_normal),
-                inverse_distance, compliance * source_force, poisson_ratio);
+                inverse_distance, 1.0 / floored_denominator(u_dot_source),
+                compliance * source_force, poisson_ratio);
   }
 
 private:
