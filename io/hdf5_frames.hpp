@@ -1,5 +1,5 @@
 #pragma once
-// Frames of a run in DIR/frames.h5 with DIR/frames.xdmf beside it (layout: io/HDF5_LAYOUT.md).
+// Frames of a run in DIR/frames.h5 with DIR/frames.xdmf beside it (layout: README.md, "Frames").
 // Every dataset that changes during a run grows by one frame at a time and the file is flushed
 // after each frame, so a run that stops keeps every frame written before it stopped. Grains are
 // written in tag order, so row j of every frame is the same grain although the engine reorders

@@ -58,7 +58,7 @@ struct SnapshotInputs {
 };
 
 // Forces equal the engine's to rounding, except for sliding contacts with tangential damping,
-// whose direction is recomputed from the spring the Coulomb cap left (see HDF5_LAYOUT.md).
+// whose direction is recomputed from the spring the Coulomb cap left (README.md, "Contact forces").
 ContactSnapshot take_contact_snapshot(const SnapshotInputs& in, bool contacts, bool stress);
 
 } // namespace mcdem

@@ -123,7 +123,7 @@ def check_xdmf(directory, frames, count):
 
 
 def documented_example(file_name):
-    # The five lines of io/HDF5_LAYOUT.md.
+    # The five lines of README.md, section "Frames, the contact network and checkpoints".
     with h5py.File(file_name, "r") as f:
         frames = len(f["step"])                     # complete frames
         x = f["particles/position"][frames - 1]     # (grains, 3), rows in tag order

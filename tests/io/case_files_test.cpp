@@ -83,7 +83,7 @@ TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
 }
 
 TEST(SceneFormat, TheDocumentedExampleIsAValidScene) {
-  std::ifstream in(source_dir / "io/SCENE_FORMAT.md");
+  std::ifstream in(source_dir / "README.md"); // its first toml block is the complete example
   std::string text, line;
   bool inside = false;
   while (std::getline(in, line)) {
