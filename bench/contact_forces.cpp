@@ -1,5 +1,7 @@
-// Stage two of the classical model: the Hertz–Mindlin forces of every contact, each grain
-// summing its own row. Items are grain-steps; the counter gives contacts per grain.
+// Stage two (with, for the multiple-contact model, its geometry and induced sums): the forces of
+// every contact on one fixed settled state, each grain summing its own row. The effects are added
+// one at a time, so each row's time over the row above is what that effect costs; nothing moves,
+// so no row pays for neighbour rebuilds the others do not. Items are grain-steps.
 #include "settled_packing.hpp"
 #include "stage_arguments.hpp"
 
@@ -10,15 +12,16 @@
 
 namespace {
 
-void classical_contact_forces(benchmark::State& state) {
+void contact_forces(benchmark::State& state, mcdem::EffectFlags effects) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
-  const mcdem::EffectFlags effects{true, true, false, false};
-  const mcdem::Simulation sim = mcdem::bench::settled_simulation(grains, effects);
+  mcdem::MultiContactSettings mc;
+  mc.gap = mcdem::bench::benchmark_gap();
+  const mcdem::Simulation sim = mcdem::bench::settled_simulation(grains, effects, mc);
   mcdem::Particles particles = sim.particles();
   std::vector<mcdem::Wall> walls = sim.walls();
   mcdem::ContactState contacts = sim.contact_state();
-  const mcdem::ForceSettings settings{{}, sim.dt(), {}};
+  const mcdem::ForceSettings settings{{}, sim.dt(), sim.multi_contact()};
   auto loop = mcdem::select_contact_forces(effects);
   for (auto _ : state) {
     std::visit(
@@ -32,7 +35,19 @@ void classical_contact_forces(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grains));
   state.counters["contacts_per_grain"] =
       2.0 * static_cast<double>(sim.contact_count()) / static_cast<double>(grains);
+  state.counters["bytes_per_grain"] =
+      static_cast<double>(sim.memory().total()) / static_cast<double>(grains);
 }
-BENCHMARK(classical_contact_forces)->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(contact_forces, hertz, mcdem::EffectFlags{false, false, false, false})
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(contact_forces, hertz_damping, mcdem::EffectFlags{true, false, false, false})
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(contact_forces, hertz_mindlin, mcdem::EffectFlags{true, true, false, false})
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(contact_forces, hertz_mindlin_rolling,
+                  mcdem::EffectFlags{true, true, true, false})
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(contact_forces, multi_contact_lagged, mcdem::EffectFlags{true, true, true, true})
+    ->Apply(mcdem::bench::grains_and_threads);
 
 } // namespace

@@ -21,17 +21,9 @@ void step(benchmark::State& state, mcdem::EffectFlags effects) {
   state.counters["bytes_per_contact"] = bytes / static_cast<double>(sim.contact_count());
   state.counters["rebuilds"] = static_cast<double>(sim.rebuild_count());
 }
-// The effects one at a time, each row adding one to the row above (README: "What each effect
-// costs"), on the settled packing with e = 0.5, μ = 0.5 and μ_r = 0.05.
-BENCHMARK_CAPTURE(step, hertz, mcdem::EffectFlags{false, false, false, false})
-    ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(step, hertz_damping, mcdem::EffectFlags{true, false, false, false})
-    ->Apply(mcdem::bench::grains_and_threads);
 BENCHMARK_CAPTURE(step, hertz_mindlin, mcdem::EffectFlags{true, true, false, false})
     ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(step, hertz_mindlin_rolling, mcdem::EffectFlags{true, true, true, false})
-    ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(step, multi_contact_lagged, mcdem::EffectFlags{true, true, true, true})
+BENCHMARK_CAPTURE(step, multi_contact_lagged, mcdem::EffectFlags{true, true, false, true})
     ->Apply(mcdem::bench::grains_and_threads);
 
 } // namespace
