@@ -22,7 +22,25 @@ Simulation::Simulation(SimulationSetup setup)
   for (Wall& w : walls_)
     w.move_to(0.0);
   rebuild();
+  if (effects_.multi_contact && force_settings_.multi_contact.coupling == Coupling::lagged)
+    start_lagging_from_the_fixed_point();
   evaluate_forces();
+}
+
+// Lagged coupling takes the induced overlaps from the previous step's forces; at the start there
+// are none, and a packing that starts compressed would feel the model switch on in one step.
+// Solving the coupling of the initial state first makes step 0 what it would be mid-run. Where
+// that fixed point does not exist (γ far too large), the run starts from no induced overlaps
+// instead, and lagging shows the divergence step by step, where the guards can name it.
+void Simulation::start_lagging_from_the_fixed_point() {
+  MultiContactSettings settings = force_settings_.multi_contact;
+  settings.coupling = Coupling::iterated;
+  const MultiContactInputs in{particles_, walls_, materials_, list_};
+  const MultiContactRows unsolved = state_.multi;
+  MultiContactReport solved;
+  multi_contact_geometry(in, state_.multi, solved);
+  multi_contact_overlaps(in, settings, state_.multi, solved);
+  if (!(solved.residual <= settings.tolerance)) state_.multi = unsolved;
 }
 
 namespace {

@@ -68,6 +68,7 @@ private:
   void rebuild();
   void check_stability() const;
   void check_gap();
+  void start_lagging_from_the_fixed_point();
 
   Particles particles_;
   std::vector<Wall> walls_;

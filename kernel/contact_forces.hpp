@@ -61,9 +61,8 @@ private:
   // Lagged coupling: δ_eff from the sums of this step's geometry and last step's forces.
   static void track_lagged_change(double& effective, const TargetOverlap& target, double radius,
                                   Tally& t) {
-    const double change = std::abs(target.overlap - effective) / radius;
-    if (change > t.maxima[residual]) t.maxima[residual] = change;
-    if (target.induced > t.maxima[induced]) t.maxima[induced] = target.induced;
+    t.note_maximum(residual, std::abs(target.overlap - effective) / radius);
+    t.note_maximum(induced, target.induced);
     effective = target.overlap;
   }
 

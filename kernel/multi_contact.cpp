@@ -207,8 +207,9 @@ Tally effective_overlaps(const MultiContactInputs& in, const MultiContactSetting
       const double previous = effective;
       effective = relax ? previous + omega * (target - previous) : target;
       const double change = std::abs(effective - previous) / ri;
-      if (!(change <= t.maxima[residual])) t.maxima[residual] = change; // NaN propagates
-      if (induced > t.maxima[MaxSlot::induced]) t.maxima[MaxSlot::induced] = induced;
+      // A diverging sweep must not read as converged: a NaN change counts as infinite.
+      t.note_maximum(residual, change);
+      t.note_maximum(MaxSlot::induced, induced);
       force = effective > 0.0 ? laws::Hertz::elastic_force(effective_modulus,
                                                            std::sqrt(r_star * effective), effective)
                               : 0.0;

@@ -3,6 +3,7 @@
 // exactly one thread and lets it write only what that index owns, so results never depend on the
 // thread count or the schedule.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -85,6 +86,11 @@ template <class Value> double deterministic_sum(std::size_t count, Value&& value
 struct Tally {
   std::array<std::uint64_t, 4> counts{};
   std::array<double, 2> maxima{};
+
+  // A non-finite value is recorded as +∞ (see note_maximum) and survives every merge.
+  void note_maximum(std::size_t slot, double value) {
+    if (!(value <= maxima[slot])) maxima[slot] = std::isnan(value) ? HUGE_VAL : value;
+  }
 
   void merge(const Tally& other) {
     for (std::size_t k = 0; k < counts.size(); ++k)

@@ -279,7 +279,6 @@ TEST(Coupling, TheGapGrowsWithTheInducedOverlapsOrReportsThem) {
     s.dt = 1e-6;
     s.skin = 0.1 * r;
     Simulation sim(std::move(s));
-    sim.step(); // the first evaluation had no forces to induce anything; this one has
     const MultiContactReport report = sim.last_report().multi;
     ASSERT_GT(report.largest_induced, 1e-9);
     EXPECT_TRUE(report.gap_exceeded);
@@ -287,7 +286,7 @@ TEST(Coupling, TheGapGrowsWithTheInducedOverlapsOrReportsThem) {
     const std::uint64_t rebuilds = sim.rebuild_count();
     sim.step();
     if (grow) {
-      EXPECT_EQ(sim.multi_contact().gap,
+      EXPECT_EQ(sim.last_report().multi.gap,
                 MultiContactSettings::gap_headroom * report.largest_induced);
       EXPECT_EQ(sim.rebuild_count(), rebuilds + 1) << "the wider gap needs a wider list";
     } else {
@@ -295,4 +294,27 @@ TEST(Coupling, TheGapGrowsWithTheInducedOverlapsOrReportsThem) {
       EXPECT_EQ(sim.rebuild_count(), rebuilds);
     }
   }
+}
+
+TEST(Coupling, LaggedStartsFromTheFixedPointOfTheInitialState) {
+  // The plate squeeze of plate_squeeze_test: lagged, the very first evaluation already carries
+  // the induced overlaps an iterated solve gives, instead of plain Hertz.
+  const double r = 0.01, overlap = 5e-4;
+  const auto squeezed = [&](Coupling coupling) {
+    SimulationSetup s;
+    s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.9, 0.0);
+    s.particles.add({{0, 0, r - overlap}, {}, {}, r, hydrogel_density, 0, 1});
+    s.walls = {plane("bottom", {0, 0, 0}, {0, 0, 1}),
+               plane("top", {0, 0, 2 * (r - overlap)}, {0, 0, -1})};
+    s.effects = {false, false, false, true};
+    s.multi_contact = iterated(1.125, 0.05 * r, 1e-12);
+    s.multi_contact.coupling = coupling;
+    s.dt = 1e-6;
+    s.skin = 0.1 * r;
+    return Simulation(std::move(s));
+  };
+  const double lagged_force = squeezed(Coupling::lagged).walls()[1].force.z;
+  const double iterated_force = squeezed(Coupling::iterated).walls()[1].force.z;
+  // The lagged evaluation is one sweep past a state converged to 1e-12 r: the same to ~1e-11.
+  EXPECT_NEAR(lagged_force, iterated_force, 1e-9 * iterated_force);
 }
