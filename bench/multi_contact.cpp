@@ -22,7 +22,6 @@ void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling) {
                                      sim.neighbor_list()};
   mcdem::MultiContactReport report;
   for (auto _ : state) {
-    mcdem::multi_contact_geometry(in, rows, report);
     mcdem::multi_contact_overlaps(in, mc, rows, report);
     benchmark::ClobberMemory();
   }

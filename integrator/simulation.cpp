@@ -38,7 +38,6 @@ void Simulation::start_lagging_from_the_fixed_point() {
   const MultiContactInputs in{particles_, walls_, materials_, list_};
   const MultiContactRows unsolved = state_.multi;
   MultiContactReport solved;
-  multi_contact_geometry(in, state_.multi, solved);
   multi_contact_overlaps(in, settings, state_.multi, solved);
   if (!(solved.residual <= settings.tolerance)) state_.multi = unsolved;
 }

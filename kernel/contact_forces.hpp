@@ -39,7 +39,6 @@ public:
     ContactReport report;
     if constexpr (Effects::multi_contact) {
       const MultiContactInputs in{p, walls, materials, list};
-      multi_contact_geometry(in, state.multi, report.multi);
       multi_contact_overlaps(in, settings.multi_contact, state.multi, report.multi);
     }
     const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {

@@ -26,28 +26,6 @@ double effective_radius(double a, double b) {
 
 } // namespace
 
-void multi_contact_geometry(const MultiContactInputs& in, MultiContactRows& rows,
-                            MultiContactReport& report) {
-  const Particles& p = in.particles;
-  const NeighborList& list = in.list;
-  const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
-    const Vec3 xi = p.position(i);
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      const std::uint32_t j = list.partners[s];
-      const bool i_is_a = i < j;
-      const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
-      const PairGeometry g =
-          pair_geometry(p.position(b) - p.position(a), p.radius[a] + p.radius[b]);
-      rows.normal[s] = i_is_a ? g.normal : -g.normal;
-      rows.overlap[s] = g.overlap;
-      t.counts[coincident] += g.coincident_centres;
-    }
-    for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w)
-      rows.wall_overlap[w] = p.radius[i] - in.walls[list.walls[w]].signed_distance(xi);
-  });
-  report.coincident_centres = tally.counts[coincident];
-}
-
 namespace {
 
 // One grain's candidate contacts as structure of arrays, seen from the grain: where each is
@@ -150,46 +128,72 @@ void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
   }
 }
 
+// Stage one of this model, when with_geometry: the geometry of every row entry, touching or not,
+// in canonical order; then the sums. Each grain reads and writes only its own rows.
 void induced_sums(const MultiContactInputs& in, const MultiContactSettings& settings,
-                  MultiContactRows& rows, Tally& totals) {
+                  MultiContactRows& rows, Tally& totals, bool with_geometry) {
   const Particles& p = in.particles;
   const NeighborList& list = in.list;
   const double gap = settings.gap;
   const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
     thread_local GrainContacts contacts;
+    thread_local std::vector<std::uint32_t> idle_pairs, idle_walls;
     contacts.start(list.offsets[i + 1] - list.offsets[i] + list.wall_offsets[i + 1] -
                    list.wall_offsets[i]);
+    idle_pairs.clear(), idle_walls.clear();
+    const Vec3 xi = p.position(i);
     const double ri = p.radius[i];
     const Material& material = in.materials.material(p.material[i]);
     const double compliance = laws::Boussinesq::compliance(
         settings.geometric_factor, material.youngs_modulus, material.poisson_ratio);
+    const auto add_pair = [&](std::uint32_t s, double force) {
+      const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
+      contacts.add(contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
+                   compliance * force, r_star * rows.effective_overlap[s], &rows.induced_sum[s]);
+    };
+    const auto add_wall = [&](std::uint32_t w, double force) {
+      const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
+      contacts.add(contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
+                   compliance * force, ri * rows.wall_effective_overlap[w],
+                   &rows.wall_induced_sum[w]);
+    };
     // Contacts that push come first: a pair of two that do not contributes nothing, and with
     // this order the sweep never visits one.
-    for (const bool pushing : {true, false}) {
-      for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-        if (!(rows.overlap[s] > -gap) || (rows.elastic_force[s] > 0.0) != pushing) continue;
-        const double force = pushing ? rows.elastic_force[s] : 0.0;
-        const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
-        contacts.add(contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
-                     compliance * force, r_star * rows.effective_overlap[s], &rows.induced_sum[s]);
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      if (with_geometry) {
+        const std::uint32_t j = list.partners[s];
+        const bool i_is_a = i < j;
+        const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
+        const PairGeometry g =
+            pair_geometry(p.position(b) - p.position(a), p.radius[a] + p.radius[b]);
+        rows.normal[s] = i_is_a ? g.normal : -g.normal;
+        rows.overlap[s] = g.overlap;
+        t.counts[coincident] += g.coincident_centres;
       }
-      for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
-        if (!(rows.wall_overlap[w] > -gap) || (rows.wall_elastic_force[w] > 0.0) != pushing)
-          continue;
-        const double force = pushing ? rows.wall_elastic_force[w] : 0.0;
-        const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
-        contacts.add(contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
-                     compliance * force, ri * rows.wall_effective_overlap[w],
-                     &rows.wall_induced_sum[w]);
-      }
-      if (pushing) contacts.pushing = contacts.size();
+      if (!(rows.overlap[s] > -gap)) continue;
+      if (rows.elastic_force[s] > 0.0)
+        add_pair(s, rows.elastic_force[s]);
+      else
+        idle_pairs.push_back(s);
     }
+    for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
+      if (with_geometry) rows.wall_overlap[w] = ri - in.walls[list.walls[w]].signed_distance(xi);
+      if (!(rows.wall_overlap[w] > -gap)) continue;
+      if (rows.wall_elastic_force[w] > 0.0)
+        add_wall(w, rows.wall_elastic_force[w]);
+      else
+        idle_walls.push_back(w);
+    }
+    contacts.pushing = contacts.size();
+    for (std::uint32_t s : idle_pairs)
+      add_pair(s, 0.0);
+    for (std::uint32_t w : idle_walls)
+      add_wall(w, 0.0);
     accumulate_induced_sums(contacts, material.poisson_ratio, t);
     for (std::size_t c = 0; c < contacts.size(); ++c)
       *contacts.destination[c] = contacts.sum[c];
   });
-  totals.counts[distance_floor] += tally.counts[distance_floor];
-  totals.counts[denominator_floor] += tally.counts[denominator_floor];
+  totals.merge(tally);
 }
 
 // δ_eff = δ_L + S_a + S_b (canonical order), relaxed towards that target, and its Hertz force.
@@ -249,13 +253,13 @@ void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSett
   Tally totals;
   int sweeps = 0;
   if (settings.coupling == Coupling::lagged) {
-    induced_sums(in, settings, rows, totals);
+    induced_sums(in, settings, rows, totals, true);
     sweeps = 1;
   } else {
     const bool relax = settings.relaxation != 1.0;
     Tally last;
     do {
-      induced_sums(in, settings, rows, totals);
+      induced_sums(in, settings, rows, totals, sweeps == 0);
       last = effective_overlaps(in, settings, rows, relax);
       ++sweeps;
     } while (sweeps < settings.max_sweeps && !(last.maxima[residual] <= settings.tolerance));
@@ -263,6 +267,7 @@ void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSett
     report.largest_induced = last.maxima[induced];
   }
   report.sweeps = sweeps;
+  report.coincident_centres = totals.counts[coincident];
   report.distance_floors = totals.counts[distance_floor];
   report.denominator_floors = totals.counts[denominator_floor];
 }

@@ -69,10 +69,8 @@ inline TargetOverlap wall_target_overlap(const MultiContactRows& rows, std::uint
   return {rows.wall_overlap[entry] + rows.wall_induced_sum[entry], rows.wall_induced_sum[entry]};
 }
 
-// Stage one for this model: the geometry of every neighbour entry, touching or not.
-void multi_contact_geometry(const MultiContactInputs& in, MultiContactRows& rows,
-                            MultiContactReport& report);
-
+// Stage one for this model (the geometry of every row entry, touching or not, from the current
+// positions) fused into the first sweep of sums, then:
 // Iterated: sweeps of sums and δ_eff until converged, leaving δ_eff and F_el in the rows.
 // Lagged: the sums from the last step's forces only; the force pass then sets δ_eff and F_el
 // as it goes, which saves a pass over the rows and a square root per contact.
