@@ -3,8 +3,8 @@
 #include "checkpoint.hpp"
 #include "hdf5_frames.hpp"
 #include "input_error.hpp"
-#include "interrupt.hpp"
 #include "integrator/blow_up.hpp"
+#include "interrupt.hpp"
 #include "kernel/laws/hertz.hpp"
 #include "kernel/parallel.hpp"
 #include "probes.hpp"
@@ -215,8 +215,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const std::filesystem::path probes_file = directory / "probes.csv";
   // ProbeWriter starts its file afresh; the rows of the run being continued are kept aside.
   if (restart_state && std::filesystem::exists(probes_file))
-    std::filesystem::rename(probes_file, directory / fmt::format("probes-until-step-{}.csv",
-                                                                 restart_state->step));
+    std::filesystem::rename(
+        probes_file, directory / fmt::format("probes-until-step-{}.csv", restart_state->step));
   std::optional<ProbeWriter> probes;
   try {
     probes.emplace(probes_file, scene.output.probes, scene.setup.walls);
@@ -274,8 +274,9 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       if (InterruptGuard::requested() && step < steps) {
         write_checkpoint(checkpoint_file, simulation);
         progress.finish();
-        fmt::print(stderr, "mcdem: stopped by signal {} after step {}; continue with\nmcdem run {} "
-                           "--restart {}\n",
+        fmt::print(stderr,
+                   "mcdem: stopped by signal {} after step {}; continue with\nmcdem run {} "
+                   "--restart {}\n",
                    InterruptGuard::signal_number(), step, scene_file.string(),
                    checkpoint_file.string());
         return ExitStatus::interrupted;

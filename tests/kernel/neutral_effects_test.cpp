@@ -22,9 +22,9 @@ Simulation run(EffectFlags effects, Parameters parameters, std::uint64_t steps =
   support::PackingScene scene;
   scene.effects = effects;
   SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(500, 11), scene);
-  setup.materials = MaterialTable({scene.material}, {{0, 0, parameters.restitution,
-                                                      parameters.friction,
-                                                      parameters.rolling_friction}});
+  setup.materials = MaterialTable(
+      {scene.material},
+      {{0, 0, parameters.restitution, parameters.friction, parameters.rolling_friction}});
   Simulation sim(std::move(setup));
   sim.run(steps);
   return sim;
