@@ -4,6 +4,7 @@
 // own force, torque, springs and counts. With the multiple-contact model the overlaps come from
 // the induced-displacement stage (kernel/multi_contact); otherwise they are computed here from
 // the positions, so the classical model reads nothing it does not use.
+#include "contact_batch.hpp"
 #include "contact_law.hpp"
 #include "contact_lever.hpp"
 #include "contact_state.hpp"
@@ -41,9 +42,26 @@ public:
       const MultiContactInputs in{p, walls, materials, list};
       multi_contact_overlaps(in, settings.multi_contact, state.multi, report.multi);
     }
-    const Tally tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
-      grain_forces(i, p, walls, materials, list, state, settings, t);
-    });
+    Tally tally;
+    if constexpr (Effects::multi_contact) {
+      tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
+        GrainSums sums;
+        multi_contact_grain_forces(i, p, materials, list, state, settings, sums, t);
+        finish_grain(i, sums, p, walls, materials, list, state, settings, t);
+      });
+    } else {
+      tally = parallel_tally_ranges(
+          p.size(), batch_grains, [&](std::size_t first, std::size_t last, Tally& t) {
+            static thread_local ContactBatch batch;
+            evaluate_batch<Effects>(first, last, p, materials, list, state.grain_springs,
+                                    settings.dt, batch);
+            for (std::size_t i = first; i < last; ++i) {
+              GrainSums sums;
+              add_batch_entries(i, list, list.offsets[first], batch, sums, t);
+              finish_grain(i, sums, p, walls, materials, list, state, settings, t);
+            }
+          });
+    }
     report.coincident_centres = tally.counts[coincident];
     if (Effects::multi_contact && settings.multi_contact.coupling == Coupling::lagged) {
       report.multi.residual = tally.maxima[residual];
@@ -55,6 +73,27 @@ public:
 
 private:
   enum TallySlot { coincident = 0 };
+  // Grains per classical batch: a few thousand row entries, whose batch arrays stay in cache.
+  static constexpr std::size_t batch_grains = 256;
+
+  struct GrainSums {
+    Vec3 force, torque;
+    std::uint32_t touching_grains = 0;
+  };
+
+  // Adds a grain's batch entries in row order, so the sums are those of a scalar loop.
+  static void add_batch_entries(std::size_t i, const NeighborList& list, std::uint32_t first_entry,
+                                const ContactBatch& batch, GrainSums& sums, Tally& t) {
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      const std::uint32_t k = s - first_entry;
+      if (!batch.touching[k]) continue;
+      t.counts[coincident] += batch.coincident[k];
+      sums.force += Vec3{batch.fx[k], batch.fy[k], batch.fz[k]};
+      sums.torque += Vec3{batch.tx[k], batch.ty[k], batch.tz[k]};
+      if constexpr (Effects::rolling) sums.torque += Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
+      ++sums.touching_grains;
+    }
+  }
   enum MaxSlot { residual = 0, induced = 1 }; // lagged multiple-contact only
 
   // Lagged coupling: δ_eff from the sums of this step's geometry and last step's forces.
@@ -72,93 +111,91 @@ private:
     return m;
   }
 
+  // Without friction there are no springs, and the law gets a scratch one it ignores.
+  static Vec3& spring_at(AlignedVector<Vec3>& springs, std::uint32_t entry, Vec3& unused) {
+    if constexpr (Effects::friction) return springs[entry];
+    return unused;
+  }
+
   static void forget(Vec3& spring) {
     if constexpr (Effects::friction) spring = Vec3{};
   }
 
-  static void grain_forces(std::size_t i, Particles& p, const std::vector<Wall>& walls,
-                           const MaterialTable& materials, const NeighborList& list,
-                           ContactState& state, const ForceSettings& settings, Tally& t) {
+  // The grain–grain contacts of the multiple-contact model, on the overlaps of its stage.
+  static void multi_contact_grain_forces(std::size_t i, const Particles& p,
+                                         const MaterialTable& materials, const NeighborList& list,
+                                         ContactState& state, const ForceSettings& settings,
+                                         GrainSums& sums, Tally& t) {
     Vec3 unused_spring;
-    const auto spring_at = [&](AlignedVector<Vec3>& springs, std::uint32_t entry) -> Vec3& {
-      if constexpr (Effects::friction) return springs[entry];
-      return unused_spring;
-    };
-    const Vec3 xi = p.position(i);
     const double ri = p.radius[i];
     const BodyMotion motion_i = motion_of(p, i);
-    Vec3 force{}, torque{};
-    std::uint32_t touching_grains = 0, touching_walls = 0;
-    [[maybe_unused]] MultiContactRows& rows = state.multi;
-    [[maybe_unused]] const bool lagged = settings.multi_contact.coupling == Coupling::lagged;
-    [[maybe_unused]] const double gap = settings.multi_contact.gap;
+    MultiContactRows& rows = state.multi;
+    const bool lagged = settings.multi_contact.coupling == Coupling::lagged;
+    const double gap = settings.multi_contact.gap;
 
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
       const std::uint32_t j = list.partners[s];
       const bool i_is_a = i < j;
       const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
       const double ra = p.radius[a], rb = p.radius[b];
-      Vec3& spring = spring_at(state.grain_springs, s);
-      ContactGeometry g;
-      if constexpr (Effects::multi_contact) {
-        const double geometric = rows.overlap[s];
-        if (lagged) {
-          if (!(geometric > -gap)) {
-            rows.effective_overlap[s] = geometric;
-            rows.elastic_force[s] = 0.0;
-            forget(spring);
-            continue;
-          }
-          track_lagged_change(rows.effective_overlap[s], pair_target_overlap(rows, s, i_is_a), ri,
-                              t);
-          rows.elastic_force[s] = 0.0; // set below when the pair touches
-        }
-        const double overlap = rows.effective_overlap[s];
-        if (!(overlap > 0.0)) {
+      Vec3& spring = spring_at(state.grain_springs, s, unused_spring);
+      const double geometric = rows.overlap[s];
+      if (lagged) {
+        if (!(geometric > -gap)) {
+          rows.effective_overlap[s] = geometric;
+          rows.elastic_force[s] = 0.0;
           forget(spring);
           continue;
         }
-        const Vec3& normal_from_i = rows.normal[s];
-        g = {i_is_a ? normal_from_i : -normal_from_i, overlap, contact_lever(ra, geometric),
-             contact_lever(rb, geometric)};
-      } else {
-        const Vec3 separation = p.position(b) - p.position(a);
-        const double radius_sum = ra + rb;
-        if (!pair_within(separation, radius_sum)) {
-          forget(spring);
-          continue;
-        }
-        const PairGeometry pg = pair_geometry(separation, radius_sum);
-        if (!(pg.overlap > 0.0)) {
-          forget(spring);
-          continue;
-        }
-        t.counts[coincident] += pg.coincident_centres;
-        g = {pg.normal, pg.overlap, contact_lever(ra, pg.overlap), contact_lever(rb, pg.overlap)};
+        track_lagged_change(rows.effective_overlap[s], pair_target_overlap(rows, s, i_is_a), ri, t);
+        rows.elastic_force[s] = 0.0; // set below when the pair touches
       }
+      const double overlap = rows.effective_overlap[s];
+      if (!(overlap > 0.0)) {
+        forget(spring);
+        continue;
+      }
+      const Vec3& normal_from_i = rows.normal[s];
+      const ContactGeometry g{i_is_a ? normal_from_i : -normal_from_i, overlap,
+                              contact_lever(ra, geometric), contact_lever(rb, geometric)};
       const BodyMotion motion_j = motion_of(p, j);
       const double r_star = ra * rb / (ra + rb);
       const double m_star = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
       const ContactForce cf = contact_force<Effects>(
           g, i_is_a ? motion_i : motion_j, i_is_a ? motion_j : motion_i, r_star, m_star,
           materials.pair(p.material[a], p.material[b]), spring, settings.dt);
-      if constexpr (Effects::multi_contact)
-        if (lagged) rows.elastic_force[s] = cf.elastic_normal_force;
+      if (lagged) rows.elastic_force[s] = cf.elastic_normal_force;
       if (i_is_a) {
-        force += cf.force_on_a;
-        torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
-        if constexpr (Effects::rolling) torque += cf.rolling_torque_on_a;
+        sums.force += cf.force_on_a;
+        sums.torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
+        if constexpr (Effects::rolling) sums.torque += cf.rolling_torque_on_a;
       } else {
-        force -= cf.force_on_a;
-        torque += cross(g.lever_b * g.normal, cf.tangential_on_a);
-        if constexpr (Effects::rolling) torque -= cf.rolling_torque_on_a;
+        sums.force -= cf.force_on_a;
+        sums.torque += cross(g.lever_b * g.normal, cf.tangential_on_a);
+        if constexpr (Effects::rolling) sums.torque -= cf.rolling_torque_on_a;
       }
-      ++touching_grains;
+      ++sums.touching_grains;
     }
+  }
+
+  // The grain's wall contacts, then its totals: written only by this grain.
+  static void finish_grain(std::size_t i, const GrainSums& sums, Particles& p,
+                           const std::vector<Wall>& walls, const MaterialTable& materials,
+                           const NeighborList& list, ContactState& state,
+                           const ForceSettings& settings, Tally& t) {
+    Vec3 unused_spring;
+    const Vec3 xi = p.position(i);
+    const double ri = p.radius[i];
+    const BodyMotion motion_i = motion_of(p, i);
+    Vec3 force = sums.force, torque = sums.torque;
+    std::uint32_t touching_walls = 0;
+    [[maybe_unused]] MultiContactRows& rows = state.multi;
+    [[maybe_unused]] const bool lagged = settings.multi_contact.coupling == Coupling::lagged;
+    [[maybe_unused]] const double gap = settings.multi_contact.gap;
 
     for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
       const Wall& wall = walls[list.walls[w]];
-      Vec3& spring = spring_at(state.wall_springs, w);
+      Vec3& spring = spring_at(state.wall_springs, w, unused_spring);
       double geometric, overlap;
       if constexpr (Effects::multi_contact) {
         geometric = rows.wall_overlap[w];
@@ -198,7 +235,7 @@ private:
     p.fy[i] = force.y + mass * settings.gravity.y;
     p.fz[i] = force.z + mass * settings.gravity.z;
     p.tx[i] = torque.x, p.ty[i] = torque.y, p.tz[i] = torque.z;
-    state.grain_contacts[i] = touching_grains;
+    state.grain_contacts[i] = sums.touching_grains;
     state.wall_contacts[i] = touching_walls;
   }
 

@@ -78,11 +78,15 @@ inline ContactForce contact_force(const ContactGeometry& g, const BodyMotion& a,
     if constexpr (Effects::damping)
       tangential_damping =
           laws::ViscousDamping::coefficient(pair.damping_factor, stiffness, effective_mass);
-    const auto tangential =
+    const Vec3 tangential =
         laws::Mindlin::force(spring, tangential_velocity, stiffness, tangential_damping,
-                             pair.friction, std::abs(normal_magnitude), dt);
-    out.tangential_on_a = tangential.force;
-    out.force_on_a += tangential.force;
+                             pair.friction, std::abs(normal_magnitude), dt)
+            .force;
+    // Component by component: a whole-struct copy here stops GCC vectorising contact batches.
+    out.tangential_on_a.x = tangential.x;
+    out.tangential_on_a.y = tangential.y;
+    out.tangential_on_a.z = tangential.z;
+    out.force_on_a += tangential;
   } else {
     (void)spring;
     (void)dt;

@@ -124,4 +124,34 @@ template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
   return total;
 }
 
+// parallel_tally over [0, count) cut into ranges of `range` indices: body(first, last, tally).
+// The cut is fixed, so a body whose result per index does not depend on the range gives the same
+// result for any thread count; whether to go parallel is judged on count, not on the ranges.
+template <class Body>
+Tally parallel_tally_ranges(std::size_t count, std::size_t range, Body&& body) {
+  struct alignas(64) Slot {
+    Tally tally;
+  };
+  std::vector<Slot> slots(static_cast<std::size_t>(thread_count()));
+  const auto ranges = static_cast<long long>((count + range - 1) / range);
+  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
+#pragma omp parallel if (parallel)
+  {
+#ifdef _OPENMP
+    Tally& mine = slots[static_cast<std::size_t>(omp_get_thread_num())].tally;
+#else
+    Tally& mine = slots[0].tally;
+#endif
+#pragma omp for schedule(static)
+    for (long long r = 0; r < ranges; ++r) {
+      const std::size_t first = static_cast<std::size_t>(r) * range;
+      body(first, first + range < count ? first + range : count, mine);
+    }
+  }
+  Tally total;
+  for (const auto& slot : slots)
+    total.merge(slot.tally);
+  return total;
+}
+
 } // namespace mcdem

@@ -15,14 +15,17 @@ struct Mindlin {
   }
 
   // Turns the spring into the current tangent plane, keeping its length, so that a pair turning
-  // rigidly keeps its stored force instead of losing the part along the new normal.
+  // rigidly keeps its stored force instead of losing the part along the new normal. Written with
+  // selects, not branches, so that batches of contacts vectorise (kernel/contact_batch.hpp).
   static Vec3 rotate_into_tangent_plane(const Vec3& spring, const Vec3& normal) {
     const double length_squared = squared_norm(spring);
-    if (length_squared == 0.0) return spring;
     const Vec3 projected = spring - dot(spring, normal) * normal;
     const double projected_squared = squared_norm(projected);
-    if (projected_squared == 0.0) return {};
-    return std::sqrt(length_squared / projected_squared) * projected;
+    const double scale = std::sqrt(length_squared / projected_squared);
+    const auto pick = [&](double kept, double rotated) {
+      return length_squared == 0.0 ? kept : projected_squared == 0.0 ? 0.0 : scale * rotated;
+    };
+    return {pick(spring.x, projected.x), pick(spring.y, projected.y), pick(spring.z, projected.z)};
   }
 
   struct Result {
@@ -36,15 +39,16 @@ struct Mindlin {
   static Result force(Vec3& spring, const Vec3& tangential_velocity, double stiffness,
                       double damping, double friction, double normal_force_magnitude, double dt) {
     spring += dt * tangential_velocity;
-    Vec3 trial = -stiffness * spring - damping * tangential_velocity;
+    const Vec3 trial = -stiffness * spring - damping * tangential_velocity;
     const double limit = friction * normal_force_magnitude;
     const double trial_squared = squared_norm(trial);
-    if (trial_squared <= limit * limit) return {trial, false};
-    const double trial_magnitude = std::sqrt(trial_squared);
-    trial *= limit / trial_magnitude;
+    const bool sliding = !(trial_squared <= limit * limit);
+    // Multiplying by exactly 1 leaves a sticking contact's values unchanged to the bit.
+    const double force_scale = sliding ? limit / std::sqrt(trial_squared) : 1.0;
     const double spring_force = stiffness * norm(spring);
-    if (spring_force > limit) spring *= limit / spring_force;
-    return {trial, true};
+    const double spring_scale = sliding && spring_force > limit ? limit / spring_force : 1.0;
+    spring *= spring_scale;
+    return {force_scale * trial, sliding};
   }
 };
 

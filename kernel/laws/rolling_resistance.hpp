@@ -14,8 +14,9 @@ struct RollingResistance {
                      double effective_radius, double normal_force_magnitude) {
     const Vec3 rolling = relative_spin - dot(relative_spin, normal) * normal;
     const double rate = norm(rolling);
-    if (rate <= 1e-12) return {};
-    return (-rolling_friction * effective_radius * normal_force_magnitude / rate) * rolling;
+    const double scale = -rolling_friction * effective_radius * normal_force_magnitude / rate;
+    const auto pick = [&](double component) { return rate <= 1e-12 ? 0.0 : scale * component; };
+    return {pick(rolling.x), pick(rolling.y), pick(rolling.z)};
   }
 };
 
