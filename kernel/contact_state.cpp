@@ -33,6 +33,28 @@ void carry(AlignedVector<T>& values, const std::vector<std::int64_t>& old_entry,
     });
   values.swap(carried);
 }
+
+// A spring is ξ of its pair in canonical order (the lower index first, kernel/contact_law.hpp).
+// When a reorder gives the other grain of a pair the lower index, ξ_ba = −ξ_ab is carried.
+void carry_springs(AlignedVector<Vec3>& springs, const std::vector<std::int64_t>& old_entry,
+                   const NeighborList& new_list, const std::vector<std::uint32_t>& new_to_old,
+                   bool wanted) {
+  if (!wanted || springs.empty()) {
+    carry(springs, old_entry, wanted);
+    return;
+  }
+  AlignedVector<Vec3> carried(old_entry.size(), Vec3{});
+  parallel_for(new_list.size(), [&](std::size_t i) {
+    for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
+      if (old_entry[s] < 0) continue;
+      const std::uint32_t j = new_list.partners[s];
+      const bool swapped = (i < j) != (new_to_old[i] < new_to_old[j]);
+      const Vec3& old = springs[static_cast<std::size_t>(old_entry[s])];
+      carried[s] = swapped ? -old : old;
+    }
+  });
+  springs.swap(carried);
+}
 } // namespace
 
 void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new_list,
@@ -51,7 +73,7 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
   });
 
-  carry(grain_springs, old_grain_entry, effects.friction);
+  carry_springs(grain_springs, old_grain_entry, new_list, new_to_old, effects.friction);
   carry(wall_springs, old_wall_entry, effects.friction);
   wall_forces.assign(new_list.walls.size(), Vec3{});
   grain_contacts.assign(n, 0);

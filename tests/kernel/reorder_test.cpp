@@ -122,6 +122,9 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   // Move every fifth grain by half a radius so some pairs end and others begin, then reorder.
   for (std::size_t i = 0; i < p.size(); i += 5)
     p.x[i] += 0.5e-3;
+  std::map<std::uint32_t, std::size_t> old_index;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    old_index[p.tag[i]] = i;
   const std::vector<std::uint32_t> order = space_filling_order(p);
   p.permute(order);
   const NeighborList new_list = build_neighbor_list(p, packing.walls, margin, grid);
@@ -129,12 +132,18 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   ASSERT_EQ(state.grain_springs.size(), new_list.partners.size());
   ASSERT_EQ(state.wall_springs.size(), new_list.walls.size());
 
-  std::size_t carried = 0, fresh = 0;
+  // A spring is ξ of the pair with the lower index first: a pair whose order the reorder swaps
+  // carries −ξ, so that the tangential force it exerts does not change.
+  std::size_t carried = 0, fresh = 0, swapped = 0;
   for (std::size_t i = 0; i < new_list.size(); ++i) {
     for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
-      const std::uint32_t ti = p.tag[i], tj = p.tag[new_list.partners[s]];
+      const std::size_t j = new_list.partners[s];
+      const std::uint32_t ti = p.tag[i], tj = p.tag[j];
       if (old_pairs.count({ti, tj})) {
-        EXPECT_EQ(state.grain_springs[s], (Vec3{double(ti), double(tj), 1.0}));
+        const bool order_swapped = (i < j) != (old_index[ti] < old_index[tj]);
+        const double sign = order_swapped ? -1.0 : 1.0;
+        EXPECT_EQ(state.grain_springs[s], (sign * Vec3{double(ti), double(tj), 1.0}));
+        swapped += order_swapped;
         ++carried;
       } else {
         EXPECT_EQ(state.grain_springs[s], Vec3{}) << "a new pair starts unloaded";
@@ -151,4 +160,5 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   }
   EXPECT_GT(carried, 1000u);
   EXPECT_GT(fresh, 10u);
+  EXPECT_GT(swapped, 100u) << "the scrambled start makes the reorder swap many pairs";
 }
