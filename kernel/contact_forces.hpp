@@ -17,6 +17,7 @@
 #include "particles.hpp"
 #include "walls.hpp"
 
+#include <algorithm>
 #include <vector>
 
 namespace mcdem {
@@ -51,15 +52,18 @@ public:
       });
     } else {
       tally = parallel_tally_ranges(
-          p.size(), batch_grains, [&](std::size_t first, std::size_t last, Tally& t) {
+          p.size(), block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
             static thread_local ContactBatch batch;
-            evaluate_batch<Effects>(first, last, p, materials, list, state.grain_springs,
-                                    settings.dt, batch);
-            for (std::size_t i = first; i < last; ++i) {
-              GrainSums sums;
-              add_batch_entries(i, list, list.offsets[first], batch, sums, t);
-              finish_grain(i, sums, p, walls, materials, list, state, settings, t);
+            static thread_local std::vector<GrainSums> block;
+            block.assign(last - first, GrainSums{});
+            for (std::size_t run = first; run < last; run += batch_grains) {
+              const std::size_t run_end = std::min(run + batch_grains, last);
+              evaluate_batch<Effects>(run, run_end, first, p, materials, list, state.grain_springs,
+                                      settings.dt, batch);
+              add_batch(batch, first, last, block, t);
             }
+            for (std::size_t i = first; i < last; ++i)
+              finish_grain(i, block[i - first], p, walls, materials, list, state, settings, t);
           });
     }
     report.coincident_centres = tally.counts[coincident];
@@ -73,7 +77,13 @@ public:
 
 private:
   enum TallySlot { coincident = 0 };
-  // Grains per classical batch: a few thousand row entries, whose batch arrays stay in cache.
+  enum MaxSlot { residual = 0, induced = 1 }; // lagged multiple-contact only
+  // Grains per block of the classical loop, whose inner pairs are evaluated once: large enough
+  // that most pairs are inner (a block of Morton-ordered grains is a compact lump), small enough
+  // that a few dozen blocks share the cores of a 10⁵-grain run. Fixed, so results do not depend
+  // on the thread count.
+  static constexpr std::size_t block_grains = 2048;
+  // Grains per batch: a few thousand items, whose arrays stay in cache.
   static constexpr std::size_t batch_grains = 256;
 
   struct GrainSums {
@@ -81,20 +91,30 @@ private:
     std::uint32_t touching_grains = 0;
   };
 
-  // Adds a grain's batch entries in row order, so the sums are those of a scalar loop.
-  static void add_batch_entries(std::size_t i, const NeighborList& list, std::uint32_t first_entry,
-                                const ContactBatch& batch, GrainSums& sums, Tally& t) {
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      const std::uint32_t k = s - first_entry;
+  // Adds the batch's contacts to the block's grains in item order (so in a fixed order for each
+  // grain): the row's grain gets what the item holds, a partner in the block the opposite force,
+  // its own tangential torque and the opposite rolling torque.
+  static void add_batch(const ContactBatch& batch, std::size_t block_first, std::size_t block_last,
+                        std::vector<GrainSums>& block, Tally& t) {
+    for (std::size_t k = 0; k < batch.size; ++k) {
       if (!batch.touching[k]) continue;
+      const Vec3 force{batch.fx[k], batch.fy[k], batch.fz[k]};
+      GrainSums& row = block[batch.row_grain[k] - block_first];
+      row.force += force;
+      row.torque += Vec3{batch.tx[k], batch.ty[k], batch.tz[k]};
+      if constexpr (Effects::rolling) row.torque += Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
+      ++row.touching_grains;
       t.counts[coincident] += batch.coincident[k];
-      sums.force += Vec3{batch.fx[k], batch.fy[k], batch.fz[k]};
-      sums.torque += Vec3{batch.tx[k], batch.ty[k], batch.tz[k]};
-      if constexpr (Effects::rolling) sums.torque += Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
-      ++sums.touching_grains;
+      const std::size_t j = batch.partner[k];
+      if (j < block_first || j >= block_last) continue;
+      GrainSums& partner = block[j - block_first];
+      partner.force -= force;
+      partner.torque += Vec3{batch.px[k], batch.py[k], batch.pz[k]};
+      if constexpr (Effects::rolling) partner.torque -= Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
+      ++partner.touching_grains;
+      t.counts[coincident] += batch.coincident[k];
     }
   }
-  enum MaxSlot { residual = 0, induced = 1 }; // lagged multiple-contact only
 
   // Lagged coupling: δ_eff from the sums of this step's geometry and last step's forces.
   static void track_lagged_change(double& effective, const TargetOverlap& target, double radius,

@@ -34,11 +34,13 @@ void carry(AlignedVector<T>& values, const std::vector<std::int64_t>& old_entry,
   values.swap(carried);
 }
 
-// A spring is ξ of its pair in canonical order (the lower index first, kernel/contact_law.hpp).
-// When a reorder gives the other grain of a pair the lower index, ξ_ba = −ξ_ab is carried.
+// A spring is ξ of its pair in canonical order (the lower index first, kernel/contact_law.hpp),
+// and only the lower grain's copy is sure to be current: the classical loop evaluates a pair
+// inside a block once, at that grain's entry. Both new entries get that copy, and −ξ when the
+// reorder gives the other grain of the pair the lower index (ξ_ba = −ξ_ab).
 void carry_springs(AlignedVector<Vec3>& springs, const std::vector<std::int64_t>& old_entry,
-                   const NeighborList& new_list, const std::vector<std::uint32_t>& new_to_old,
-                   bool wanted) {
+                   const NeighborList& old_list, const NeighborList& new_list,
+                   const std::vector<std::uint32_t>& new_to_old, bool wanted) {
   if (!wanted || springs.empty()) {
     carry(springs, old_entry, wanted);
     return;
@@ -48,8 +50,12 @@ void carry_springs(AlignedVector<Vec3>& springs, const std::vector<std::int64_t>
     for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
       if (old_entry[s] < 0) continue;
       const std::uint32_t j = new_list.partners[s];
-      const bool swapped = (i < j) != (new_to_old[i] < new_to_old[j]);
-      const Vec3& old = springs[static_cast<std::size_t>(old_entry[s])];
+      const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
+      const std::int64_t lower_entry =
+          old_i < old_j ? old_entry[s]
+                        : find_entry(old_list.offsets, old_list.partners, old_j, old_i, true);
+      const bool swapped = (i < j) != (old_i < old_j);
+      const Vec3& old = springs[static_cast<std::size_t>(lower_entry)];
       carried[s] = swapped ? -old : old;
     }
   });
@@ -73,7 +79,7 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
   });
 
-  carry_springs(grain_springs, old_grain_entry, new_list, new_to_old, effects.friction);
+  carry_springs(grain_springs, old_grain_entry, old_list, new_list, new_to_old, effects.friction);
   carry(wall_springs, old_wall_entry, effects.friction);
   wall_forces.assign(new_list.walls.size(), Vec3{});
   grain_contacts.assign(n, 0);

@@ -1,9 +1,10 @@
 #pragma once
 // What the contact loop keeps per neighbour-list entry between steps, allocated only for the
 // effects a run uses: the Mindlin springs (friction), and the geometry, forces and induced sums
-// of the multiple-contact model. Each side of a pair keeps its own copy, updated by the same
-// canonical arithmetic, so both copies stay bit-identical and no thread reads what another
-// writes in the same stage.
+// of the multiple-contact model. Each side of a pair has its own copy, updated by the same
+// canonical arithmetic, so no thread reads what another writes in the same stage. The classical
+// loop evaluates a pair inside one block of grains once (kernel/contact_batch.hpp), so there
+// only the lower grain's spring is current: read a pair's spring at that grain's entry.
 #include "aligned_vector.hpp"
 #include "effects.hpp"
 #include "neighbor_list.hpp"

@@ -1,6 +1,7 @@
 # cell grid and neighbour lists against a brute-force oracle, reordering, invariances
 mcdem_add_test_suite(kernel_tests
   action_reaction_test.cpp
+  contact_blocks_test.cpp
   blow_up_test.cpp
   neighbor_list_test.cpp
   neutral_effects_test.cpp

@@ -105,12 +105,14 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   ASSERT_EQ(state.grain_springs.size(), old_list.partners.size());
   ASSERT_EQ(state.wall_springs.size(), old_list.walls.size());
 
-  // Each spring remembers who owns it: (row tag, partner tag) or (row tag, wall index).
+  // Each spring remembers its pair: (lower grain's tag, upper grain's tag) at the lower grain's
+  // entry, the only copy the classical loop keeps current; the upper grain's copy is stale.
   std::set<std::pair<std::uint32_t, std::uint32_t>> old_pairs, old_walls;
   for (std::size_t i = 0; i < old_list.size(); ++i) {
     for (std::uint32_t s = old_list.offsets[i]; s < old_list.offsets[i + 1]; ++s) {
       const std::uint32_t j = old_list.partners[s];
-      state.grain_springs[s] = {double(p.tag[i]), double(p.tag[j]), 1.0};
+      state.grain_springs[s] =
+          i < j ? Vec3{double(p.tag[i]), double(p.tag[j]), 1.0} : Vec3{-7.0, -7.0, -7.0};
       old_pairs.insert({p.tag[i], p.tag[j]});
     }
     for (std::uint32_t w = old_list.wall_offsets[i]; w < old_list.wall_offsets[i + 1]; ++w) {
@@ -140,9 +142,12 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
       const std::size_t j = new_list.partners[s];
       const std::uint32_t ti = p.tag[i], tj = p.tag[j];
       if (old_pairs.count({ti, tj})) {
-        const bool order_swapped = (i < j) != (old_index[ti] < old_index[tj]);
+        const bool i_was_lower = old_index[ti] < old_index[tj];
+        const bool order_swapped = (i < j) != i_was_lower;
         const double sign = order_swapped ? -1.0 : 1.0;
-        EXPECT_EQ(state.grain_springs[s], (sign * Vec3{double(ti), double(tj), 1.0}));
+        const Vec3 lower_copy =
+            i_was_lower ? Vec3{double(ti), double(tj), 1.0} : Vec3{double(tj), double(ti), 1.0};
+        EXPECT_EQ(state.grain_springs[s], sign * lower_copy);
         swapped += order_swapped;
         ++carried;
       } else {

@@ -12,14 +12,15 @@
 using namespace mcdem;
 
 namespace {
-// Under AddressSanitizer (CI builds it unoptimised) a step costs ~40 times more; the smaller run
-// still starts dense and still rebuilds and reorders about every fourth step.
+// More grains than two blocks of the classical loop (2048, kernel/contact_forces.hpp), so pairs
+// inside and across blocks both occur. Under AddressSanitizer (CI builds it unoptimised) a step
+// costs ~40 times more; the shorter run still starts dense and still rebuilds and reorders.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr std::size_t grain_count = 1000;
-constexpr std::uint64_t steps = 50;
+constexpr std::size_t grain_count = 4500;
+constexpr std::uint64_t steps = 12;
 #else
-constexpr std::size_t grain_count = 2000;
-constexpr std::uint64_t steps = 200;
+constexpr std::size_t grain_count = 4500;
+constexpr std::uint64_t steps = 100;
 #endif
 
 template <class T> bool same_bits(const AlignedVector<T>& a, const AlignedVector<T>& b) {

@@ -111,8 +111,12 @@ class NearJamming : public ::testing::TestWithParam<Model> {};
 
 TEST_P(NearJamming, CompressedPackingGainsContactsAndStaysStable) {
   // Lattice distance 2 r̄ with radii ±20%: about half the neighbour pairs touch, the packing is
-  // at the edge of rigidity and the lid's travel jams it further.
-  Simulation sim(dense_box(108, 1.0, 0.3, GetParam(), 1.125));
+  // at the edge of rigidity and the lid's travel jams it further. At 50 mm/s the lid goes down
+  // about 0.2 r̄ in the run (at dense_box's 5 mm/s, 0.02 r̄, the count moved by a contact or two
+  // either way with rounding).
+  SimulationSetup setup = dense_box(108, 1.0, 0.3, GetParam(), 1.125);
+  setup.walls[5].motion = WallMotion::constant_velocity({0, 0, -5e-2});
+  Simulation sim(std::move(setup));
   const std::uint64_t contacts_before = sim.contact_count();
   StabilityAudit audit(sim, {{0, 0, -9.81}});
   run_audited(sim, audit, 1500);
