@@ -155,13 +155,20 @@ def hydrogel_case(quick):
     # The first loading at the case's plate speed; the quick mode stops after a tenth of it.
     duration = load_time / 10 if quick else load_time
     depth = (start[2] - lowest[2]) * duration / load_time
-    top["motion"] = {"times": [0.0, duration],
-                     "points": [start, [start[0], start[1], start[2] - depth]]}
+    top["motion"] = steady_descent(start, depth, duration)
     for key in ("time", "output"):
         scene.pop(key, None)
     title = (f"hydrogel, 514 grains, plate {1e3 * depth:.1f} mm down in {duration:g} s")
     case_dt = tomllib.load(open(os.path.join(HYDROGEL, "multicontact.toml"), "rb"))["time"]["dt"]
     return Case("hydrogel", title, scene, duration, 0.010745, *grid_for(quick, case_dt))
+
+
+def steady_descent(start, depth, duration):
+    """A plate program that goes on past the end of the run at the same speed: were the last knot
+    at the last step, the plate would stop there or not depending on how t = n dt rounds, and the
+    damping force it feels would jump with it."""
+    return {"times": [0.0, 2 * duration],
+            "points": [list(start), [start[0], start[1], start[2] - 2 * depth]]}
 
 
 def grid_for(quick, case_dt=None):
@@ -307,8 +314,7 @@ def packing_case(mcdem, runs_dir, quick, threads):
     scene = packing_materials(PACKING["friction"], PACKING["restitution"])
     scene["particles"] = {"file": settled, "material": "grain"}
     scene["walls"] = box_walls(width, top)
-    scene["walls"][-1]["motion"] = {"times": [0.0, duration],
-                                    "points": [[0.0, 0.0, top], [0.0, 0.0, top - depth]]}
+    scene["walls"][-1]["motion"] = steady_descent([0.0, 0.0, top], depth, duration)
     del scene["walls"][-1]["point"]
     title = (f"dense packing, {count} grains, radii 3:1, φ = {fill:.2f}, plate "
              f"{1e3 * depth:.1f} mm down in {duration:g} s")
@@ -488,7 +494,7 @@ def pareto(points):
 def front_of(case, measure):
     """Labels on the Pareto front of one error measure (the reference and its rerun left out:
     they define the errors)."""
-    runs = [r for r in case["runs"] if r["errors"] and r["family"] != "reference"]
+    runs = [r for r in case["runs"] if r["errors"] and r["family"] != "reference" and on_front(r)]
     return {runs[k]["label"] for k in pareto([(r["wall"], r["errors"][measure]) for r in runs])}
 
 
@@ -592,56 +598,82 @@ FAMILY_STYLE = {
 }
 
 
-def plot(study, path, smallest=1e-6):
+def short_label(label):
+    """A label short enough to print beside a point in the figure."""
+    if label.startswith("case file"):
+        return "case file"
+    for long, short in (("dt ", ""), (" lagged", " lag"), ("iterated ", "it "),
+                        (" 2 sweeps", " 2 sweeps"), ("relax ", "ω "), ("classical", "classical")):
+        label = label.replace(long, short)
+    return label
+
+
+def on_front(run):
+    """The classical model is another model, not a cheaper setting of this one: it is drawn but
+    kept off the front."""
+    return run["family"] != "classical model"
+
+
+def plot(study, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     cases = study["cases"]
     fig, axes = plt.subplots(len(cases), len(MEASURES), squeeze=False,
-                             figsize=(4.8 * len(MEASURES), 4.6 * len(cases) + 0.6))
+                             figsize=(4.8 * len(MEASURES), 4.5 * len(cases) + 0.8))
     for row, case in enumerate(cases):
         runs = [r for r in case["runs"] if r["errors"] and r["family"] != "reference"]
         for col, (measure, title) in enumerate(MEASURES):
             ax = axes[row][col]
             t = np.array([r["wall"] for r in runs])
-            e = np.maximum([r["errors"][measure] for r in runs], smallest)
+            # An error of exactly zero has no place on a log axis; none occurs off the reference.
+            e = np.maximum([r["errors"][measure] for r in runs], 1e-15)
             for family in FAMILY_STYLE:
                 pick = [k for k, r in enumerate(runs) if r["family"] == family]
                 if pick:
                     colour, marker = FAMILY_STYLE[family]
                     ax.loglog(t[pick], e[pick], marker, color=colour, markersize=6, alpha=0.85,
                               linestyle="none", label=family)
-            front = pareto(list(zip(t, e)))
+            eligible = [k for k, r in enumerate(runs) if on_front(r)]
+            front = [eligible[k] for k in pareto([(t[k], e[k]) for k in eligible])]
             # Drawn as a staircase: no setting lies below and to the left of it.
             ax.step(t[front], e[front], where="post", color="k", linewidth=1.0, alpha=0.7,
-                    label="Pareto front")
+                    label="Pareto front (multiple-contact settings)")
             ax.loglog(t[front], e[front], "o", markerfacecolor="none", markeredgecolor="k",
                       markersize=11, linestyle="none")
+            labelled = []
             for k in front:
-                ax.annotate(runs[k]["label"], (t[k], e[k]), fontsize=6.5, xytext=(5, -9),
+                # Points of the front that nearly coincide get one label between them.
+                x, y = math.log10(t[k]), math.log10(e[k])
+                if any(abs(x - u) < 0.2 and abs(y - v) < 0.35 for u, v in labelled):
+                    continue
+                labelled.append((x, y))
+                ax.annotate(short_label(runs[k]["label"]), (t[k], e[k]), fontsize=6.5,
+                            xytext=(6, -10 if len(labelled) % 2 else 4),
                             textcoords="offset points")
-            if case["floor"]:
-                lo, hi = case["floor"][measure]
-                ax.axhspan(max(lo, smallest), max(hi, smallest), color="0.85", zorder=0,
-                           label="rounding floor (skin variants)")
             ax.axvline(reference_wall(case), color="k", linestyle=":", linewidth=1,
                        label="the reference's wall time")
+            if case["reference_check"]:
+                ax.axhline(case["reference_check"][measure], color="0.4", linestyle="--",
+                           linewidth=1, label="the reference against itself at twice its dt")
+            if case["floor"]:
+                ax.text(0.98, 0.02, f"rounding floor {case['floor'][measure][1]:.0e}",
+                        transform=ax.transAxes, ha="right", va="bottom", fontsize=7,
+                        color="0.35")
             ax.set_title(f"{case['name']}: {title}", fontsize=10)
             ax.set_xlabel("wall time [s], one thread")
-            if col == 0:
-                ax.set_ylabel("relative error against the reference"
-                              if measure != "ks" else "KS distance")
             ax.set_ylabel("error against the reference" if col == 0 else "")
             ax.grid(alpha=0.3, which="both")
-    handles, labels = axes[0][0].get_legend_handles_labels()
+    handles, labels = [], []
     for ax in axes.flat:
         for h, label in zip(*ax.get_legend_handles_labels()):
             if label not in labels:
                 handles.append(h)
                 labels.append(label)
-    fig.legend(handles, labels, loc="lower center", ncol=7, fontsize=8, frameon=False)
-    fig.suptitle("What accuracy costs: " + "; ".join(c["title"] for c in cases), fontsize=11)
-    fig.tight_layout(rect=(0, 0.06, 1, 0.97))
+    fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=8, frameon=False)
+    fig.suptitle("What accuracy costs. " + "; ".join(c["title"] for c in cases)
+                 + ". Labels: dt as a fraction of the safe bound, coupling.", fontsize=10)
+    fig.tight_layout(rect=(0, 0.07, 1, 0.97))
     fig.savefig(path, dpi=100)
     plt.close(fig)
 
