@@ -27,6 +27,10 @@ struct ContactBatch {
   std::size_t size = 0;
   AlignedVector<std::size_t> row_grain, partner;
   AlignedVector<std::uint32_t> entry, touching, coincident;
+  // The row grain's own values, copied per item so the vector loop gathers only the partner's.
+  AlignedVector<double> own_x, own_y, own_z, own_vx, own_vy, own_vz, own_wx, own_wy, own_wz;
+  AlignedVector<double> own_radius, own_inv_mass;
+  AlignedVector<std::uint32_t> own_material;
   AlignedVector<double> sx, sy, sz;
   AlignedVector<double> fx, fy, fz;
   AlignedVector<double> tx, ty, tz;
@@ -37,9 +41,12 @@ struct ContactBatch {
     if (row_grain.size() >= items) return;
     for (auto* v : {&row_grain, &partner})
       v->resize(items);
-    for (auto* v : {&entry, &touching, &coincident})
+    for (auto* v : {&entry, &touching, &coincident, &own_material})
       v->resize(items);
-    for (auto* v : {&sx, &sy, &sz, &fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz})
+    for (auto* v :
+         {&own_x,      &own_y,        &own_z, &own_vx, &own_vy, &own_vz, &own_wx, &own_wy, &own_wz,
+          &own_radius, &own_inv_mass, &sx,    &sy,     &sz,     &fx,     &fy,     &fz,     &tx,
+          &ty,         &tz,           &px,    &py,     &pz,     &rx,     &ry,     &rz})
       v->resize(items);
   }
 };
@@ -55,6 +62,17 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t
       const std::size_t j = list.partners[s];
       if (j >= block_first && j < i) continue; // done at j's entry, for both
       batch.row_grain[items] = i, batch.partner[items] = j, batch.entry[items] = s;
+      batch.own_x[items] = p.x[i], batch.own_y[items] = p.y[i], batch.own_z[items] = p.z[i];
+      if constexpr (Effects::reads_velocity) {
+        batch.own_vx[items] = p.vx[i], batch.own_vy[items] = p.vy[i];
+        batch.own_vz[items] = p.vz[i];
+      }
+      if constexpr (Effects::reads_spin) {
+        batch.own_wx[items] = p.wx[i], batch.own_wy[items] = p.wy[i];
+        batch.own_wz[items] = p.wz[i];
+      }
+      batch.own_radius[items] = p.radius[i], batch.own_inv_mass[items] = p.inv_mass[i];
+      batch.own_material[items] = p.material[i];
       if constexpr (Effects::friction) {
         const Vec3& spring = springs[s];
         batch.sx[items] = spring.x, batch.sy[items] = spring.y, batch.sz[items] = spring.z;
@@ -77,6 +95,18 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t
   const double* __restrict radius = p.radius.data();
   const double* __restrict inv_mass = p.inv_mass.data();
   const std::uint32_t* __restrict material = p.material.data();
+  const double* __restrict own_x = batch.own_x.data();
+  const double* __restrict own_y = batch.own_y.data();
+  const double* __restrict own_z = batch.own_z.data();
+  const double* __restrict own_vx = batch.own_vx.data();
+  const double* __restrict own_vy = batch.own_vy.data();
+  const double* __restrict own_vz = batch.own_vz.data();
+  const double* __restrict own_wx = batch.own_wx.data();
+  const double* __restrict own_wy = batch.own_wy.data();
+  const double* __restrict own_wz = batch.own_wz.data();
+  const double* __restrict own_radius = batch.own_radius.data();
+  const double* __restrict own_inv_mass = batch.own_inv_mass.data();
+  const std::uint32_t* __restrict own_material = batch.own_material.data();
   double* __restrict sx = batch.sx.data();
   double* __restrict sy = batch.sy.data();
   double* __restrict sz = batch.sz.data();
@@ -99,11 +129,16 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t
   // and gives up; the entries are independent, which is all ivdep asserts.
 #pragma GCC ivdep
   for (std::size_t k = 0; k < items; ++k) {
-    const std::uint32_t i = row_grain[k], j = partner[k];
+    const std::size_t i = row_grain[k], j = partner[k];
     const bool i_is_a = i < j;
-    const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
-    const double ra = radius[a], rb = radius[b];
-    const Vec3 separation{x[b] - x[a], y[b] - y[a], z[b] - z[a]};
+    // Canonical order by lane: a is the lower index of the row grain and its partner.
+    const auto pick_a = [&](double own, double partners) { return i_is_a ? own : partners; };
+    const auto pick_b = [&](double own, double partners) { return i_is_a ? partners : own; };
+    const double ra = pick_a(own_radius[k], radius[j]), rb = pick_b(own_radius[k], radius[j]);
+    const double xj = x[j], yj = y[j], zj = z[j];
+    const Vec3 separation{pick_b(own_x[k], xj) - pick_a(own_x[k], xj),
+                          pick_b(own_y[k], yj) - pick_a(own_y[k], yj),
+                          pick_b(own_z[k], zj) - pick_a(own_z[k], zj)};
     const double radius_sum = ra + rb;
     // pair_geometry() of pair_geometry.hpp, written out so that both branches become selects.
     const double squared_distance = squared_norm(separation);
@@ -121,20 +156,25 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t
                             contact_lever(rb, law_overlap)};
     BodyMotion motion_a, motion_b;
     if constexpr (Effects::reads_velocity) {
-      motion_a.velocity = {vx[a], vy[a], vz[a]};
-      motion_b.velocity = {vx[b], vy[b], vz[b]};
+      const double vxj = vx[j], vyj = vy[j], vzj = vz[j];
+      motion_a.velocity = {pick_a(own_vx[k], vxj), pick_a(own_vy[k], vyj), pick_a(own_vz[k], vzj)};
+      motion_b.velocity = {pick_b(own_vx[k], vxj), pick_b(own_vy[k], vyj), pick_b(own_vz[k], vzj)};
     }
     if constexpr (Effects::reads_spin) {
-      motion_a.spin = {wx[a], wy[a], wz[a]};
-      motion_b.spin = {wx[b], wy[b], wz[b]};
+      const double wxj = wx[j], wyj = wy[j], wzj = wz[j];
+      motion_a.spin = {pick_a(own_wx[k], wxj), pick_a(own_wy[k], wyj), pick_a(own_wz[k], wzj)};
+      motion_b.spin = {pick_b(own_wx[k], wxj), pick_b(own_wy[k], wyj), pick_b(own_wz[k], wzj)};
     }
     const double r_star = ra * rb / radius_sum;
-    const double m_star = 1.0 / (inv_mass[a] + inv_mass[b]);
+    const double inv_mass_j = inv_mass[j];
+    const double m_star =
+        1.0 / (pick_a(own_inv_mass[k], inv_mass_j) + pick_b(own_inv_mass[k], inv_mass_j));
     Vec3 spring{};
     if constexpr (Effects::friction) spring = {sx[k], sy[k], sz[k]};
-    const ContactForce cf =
-        contact_force<Effects>(g, motion_a, motion_b, r_star, m_star,
-                               materials.pair(material[a], material[b]), spring, dt);
+    const std::uint32_t material_a = i_is_a ? own_material[k] : material[j];
+    const std::uint32_t material_b = i_is_a ? material[j] : own_material[k];
+    const ContactForce cf = contact_force<Effects>(
+        g, motion_a, motion_b, r_star, m_star, materials.pair(material_a, material_b), spring, dt);
     if constexpr (Effects::friction) {
       sx[k] = touches ? spring.x : 0.0;
       sy[k] = touches ? spring.y : 0.0;
