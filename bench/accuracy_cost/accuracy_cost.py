@@ -4,8 +4,8 @@ compressions with the multiple-contact model, measures each run's wall time and 
 the reference, and writes a table and a log-log figure of error against wall time with the Pareto
 front marked.
 
-    bench/accuracy_cost/accuracy_cost.py [--quick] [--out DIR] [--mcdem PATH] [--threads N]
-        [--cases hydrogel,packing]
+    bench/accuracy_cost/accuracy_cost.py [--quick] [--out DIR] [--runs RUNS] [--mcdem PATH]
+        [--threads N] [--cases hydrogel,packing] [--replot]
 
 Cases: `hydrogel`, the first loading of cases/hydrogel-compression/multicontact.toml (514 grains,
 the plate 30.1 mm down in 0.3 s); `packing`, a dense polydisperse packing (radii 3:1) poured and
@@ -20,11 +20,17 @@ on the reference's displacement samples), the contact forces at the largest comp
 by grain pair (relative L2, a pair missing on one side counts as force zero) and the
 Kolmogorov-Smirnov distance between the distributions of f/<f>.
 
+How far the errors can be trusted: the skin variants differ from their base run only in the
+order of their sums (the skin decides when rebuilds reorder the grains), which gives the rounding
+floor; the same coupling as the reference at twice its dt estimates the reference's own error.
+
 Writes into DIR (default bench/accuracy_cost/results, with --quick out/accuracy_cost-quick):
-accuracy_cost.csv, accuracy_cost.md and accuracy_cost.png; the runs themselves go to DIR/runs
-unless --runs says otherwise. --quick runs tiny versions of both cases and exits non-zero when the
-pipeline is wrong: the reference against a rerun of itself must give zero error, every error must
-be finite, and a finer time step must beat a much coarser one. Needs numpy, h5py, matplotlib.
+accuracy_cost.csv, accuracy_cost.md and accuracy_cost.png; the runs themselves go to RUNS
+(default out/accuracy_cost/runs or out/accuracy_cost-quick/runs) with study.json, from which
+--replot redraws the table and the figure. --quick runs tiny versions of both cases and exits
+non-zero when the pipeline is wrong: the reference against a rerun of itself must give zero
+error, every error must be finite, a time step four times finer must be at least twice as
+accurate, and the classical model must be far from the reference. Needs numpy, h5py, matplotlib.
 """
 import argparse
 import csv
@@ -66,7 +72,7 @@ class Case:
     title: str
     scene: dict  # the scene without time, output and the knobs under study
     duration: float  # [s] of the compression
-    mean_radius: float
+    mean_radius: float  # [m], the unit of skin and gap
     reference: Setting
     grid: list
     safe_dt: float = 0.0
@@ -137,13 +143,16 @@ def steps_for(case, setting):
     return math.ceil(case.duration / dt * (1 - 1e-12))
 
 
-def safe_time_step(mcdem, scene_path):
+def resolved_setup(mcdem, scene_path):
+    """The safe time step and the mean radius, as `mcdem check` resolves them."""
     text = subprocess.run([mcdem, "check", scene_path], check=True, capture_output=True,
                           text=True).stdout
-    found = re.search(r"of the safe bound ([0-9.eE+-]+) s", text)
-    if not found:
-        sys.exit(f"accuracy_cost: no safe bound in `mcdem check {scene_path}`:\n{text}")
-    return float(found.group(1))
+    bound = re.search(r"of the safe bound ([0-9.eE+-]+) s", text)
+    mean = re.search(r"\(mean ([0-9.eE+-]+) m\)", text)
+    if not bound or not mean:
+        sys.exit(f"accuracy_cost: no safe bound or mean radius in `mcdem check {scene_path}`:"
+                 f"\n{text}")
+    return float(bound.group(1)), float(mean.group(1))
 
 
 def hydrogel_case(quick):
@@ -160,7 +169,7 @@ def hydrogel_case(quick):
         scene.pop(key, None)
     title = (f"hydrogel, 514 grains, plate {1e3 * depth:.1f} mm down in {duration:g} s")
     case_dt = tomllib.load(open(os.path.join(HYDROGEL, "multicontact.toml"), "rb"))["time"]["dt"]
-    return Case("hydrogel", title, scene, duration, 0.010745, *grid_for(quick, case_dt))
+    return Case("hydrogel", title, scene, duration, 0.0, *grid_for(quick, case_dt))
 
 
 def steady_descent(start, depth, duration):
@@ -202,7 +211,7 @@ def grid_for(quick, case_dt=None):
     # A fixed number of sweeps: the tolerance is out of reach, so the cap decides.
     grid += [Setting(f"dt {n} 2 sweeps", "2 sweeps", fractions[n], "iterated", 1e-15, 2)
              for n in ("1", "1/4")]
-    grid += [Setting("dt 1/2 iterated 1e-6 relax 0.7", "relaxation", 0.5, "iterated", 1e-6,
+    grid += [Setting("dt 1/4 iterated 1e-6 relax 0.7", "relaxation", 0.25, "iterated", 1e-6,
                      relaxation=0.7)]
     grid += [Setting(f"dt 1/4 skin {k:g}", "skin", 0.25, skin=k) for k in (0.02, 0.05, 0.3, 1.0)]
     grid += [Setting(f"dt 1/4 gap {g:g}", "gap (fixed)", 0.25, gap=g) for g in (0.01, 0.05, 0.2)]
@@ -286,9 +295,8 @@ def packing_case(mcdem, runs_dir, quick, threads):
     scene["particles"] = {"file": loose, "material": "grain"}
     scene["walls"] = box_walls(width, height + PACKING["radii"][1])
     pour_time = PACKING["quick_pour_time" if quick else "pour_time"]
-    case = Case("packing", "", scene, pour_time, float(np.mean(radii)),
-                Setting("pour", "pour", 0.5), [])
-    case.safe_dt = check_safe(mcdem, case, folder)
+    case = Case("packing", "", scene, pour_time, 0.0, Setting("pour", "pour", 0.5), [])
+    resolve(mcdem, case, folder)
     pour, steps = scene_for(case, case.reference, probe_rows=20)
     pour["output"]["frames"]["fields"] = ["position"]
     scene_path = os.path.join(folder, "scene.toml")
@@ -318,7 +326,7 @@ def packing_case(mcdem, runs_dir, quick, threads):
     del scene["walls"][-1]["point"]
     title = (f"dense packing, {count} grains, radii 3:1, φ = {fill:.2f}, plate "
              f"{1e3 * depth:.1f} mm down in {duration:g} s")
-    return Case("packing", title, scene, duration, float(np.mean(r)), *grid_for(quick)), fill
+    return Case("packing", title, scene, duration, 0.0, *grid_for(quick))
 
 
 def solid_fraction(x, r, width, top, samples=20000):
@@ -334,15 +342,15 @@ def solid_fraction(x, r, width, top, samples=20000):
     return float(inside.mean())
 
 
-def check_safe(mcdem, case, folder):
-    """The safe bound of the case's scene, read from `mcdem check` at a time step safely below
-    any bound the case can have."""
+def resolve(mcdem, case, folder):
+    """Sets the case's safe time step and mean radius from `mcdem check` of its scene, given a
+    time step below any bound the case can have."""
     probe = json.loads(json.dumps(case.scene))
     probe["time"] = {"dt": 1e-9, "steps": 1}
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, "check.toml")
     open(path, "w").write(toml_text(probe) + "\n")
-    return safe_time_step(mcdem, path)
+    case.safe_dt, case.mean_radius = resolved_setup(mcdem, path)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -532,8 +540,9 @@ def case_table(case):
 
 
 SUMMARY = ["reference", "case file: dt 1e-05 s lagged", "dt 1/16 lagged", "dt 1/4 lagged",
-           "dt 1/2 lagged", "dt 1 lagged", "dt 1/8 iterated 1e-8", "dt 1/4 iterated 1e-4",
-           "dt 1 iterated 1e-4", "dt 1 2 sweeps", "dt 1/4 gap 0.01", "dt 1 classical"]
+           "dt 1/2 lagged", "dt 1 lagged", "dt 1/8 iterated 1e-8", "dt 1/8 iterated 1e-4",
+           "dt 1/4 iterated 1e-4", "dt 1 iterated 1e-4", "dt 1/4 iterated 1e-06", "dt 1 2 sweeps",
+           "dt 1/4 gap 0.01", "dt 1 classical"]
 
 
 def summary_table(study):
@@ -585,6 +594,11 @@ def write_outputs(study, out):
     for c in study["cases"]:
         text += [case_table(c), ""]
     text.append(study["context"])
+    ratios = sorted(r["wall"] / r["cpu"] for c in study["cases"] for r in c["runs"] if r["cpu"])
+    if ratios:
+        text.append(f"\nWall time over CPU time: median {ratios[len(ratios) // 2]:.2f}, from "
+                    f"{ratios[0]:.2f} to {ratios[-1]:.2f} (about 1 where mcdem had a core to "
+                    f"itself).")
     open(os.path.join(out, "accuracy_cost.md"), "w").write("\n".join(text) + "\n")
     plot(study, os.path.join(out, "accuracy_cost.png"))
 
@@ -748,10 +762,10 @@ def main():
         if name == "hydrogel":
             case = hydrogel_case(args.quick)
         elif name == "packing":
-            case, _ = packing_case(args.mcdem, runs_dir, args.quick, args.threads)
+            case = packing_case(args.mcdem, runs_dir, args.quick, args.threads)
         else:
             sys.exit(f"accuracy_cost: no case {name!r}")
-        case.safe_dt = check_safe(args.mcdem, case, os.path.join(runs_dir, name))
+        resolve(args.mcdem, case, os.path.join(runs_dir, name))
         cases.append(case)
 
     records = []
@@ -774,7 +788,7 @@ def main():
         if c["reference_check"]:
             e = c["reference_check"]
             notes.append(f"{c['name']}: the reference against the same coupling at twice its dt "
-                         f"(an upper bound of the reference's own error): peak {e['peak']:.2g}, "
+                         f"(which bounds the reference's own error where errors shrink with dt): peak {e['peak']:.2g}, "
                          f"curve {e['curve']:.2g}, contacts {e['contacts']:.2g}, KS "
                          f"{e['ks']:.2g}.")
     command = " ".join(["bench/accuracy_cost/accuracy_cost.py"] + sys.argv[1:])
