@@ -5,8 +5,12 @@ target_link_libraries(mcdem_bench_support PUBLIC mcdem_packing)
 
 # One Google Benchmark file per stage of the step, in one program.
 add_executable(mcdem_stages cell_grid.cpp neighbor_list.cpp contact_forces.cpp multi_contact.cpp
-                            step.cpp)
+                            integration.cpp step.cpp)
 target_link_libraries(mcdem_stages PRIVATE mcdem_bench_support benchmark::benchmark_main)
+
+# This machine's streaming bandwidth and arithmetic rates: the bound the stages are compared with.
+add_executable(machine_bounds machine_bounds.cpp)
+target_link_libraries(machine_bounds PRIVATE mcdem_kernel benchmark::benchmark_main)
 
 # What the multiple-contact model costs against the classical step, as a table of ratios.
 add_executable(multi_contact_cost multi_contact_cost.cpp)

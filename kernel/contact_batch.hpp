@@ -51,10 +51,13 @@ struct ContactBatch {
   }
 };
 
+// The three phases are kept out of line so that a profile shows each: copying the items in,
+// the vector loop, writing the springs back.
 template <class Effects>
-void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t block_first,
-                    const Particles& p, const MaterialTable& materials, const NeighborList& list,
-                    AlignedVector<Vec3>& springs, double dt, ContactBatch& batch) {
+[[gnu::noinline]] void gather_items(std::size_t first_grain, std::size_t last_grain,
+                                    std::size_t block_first, const Particles& p,
+                                    const NeighborList& list, const AlignedVector<Vec3>& springs,
+                                    ContactBatch& batch) {
   batch.reserve(list.offsets[last_grain] - list.offsets[first_grain]);
   std::size_t items = 0;
   for (std::size_t i = first_grain; i < last_grain; ++i)
@@ -80,7 +83,12 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t
       ++items;
     }
   batch.size = items;
+}
 
+template <class Effects>
+[[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
+                                      ContactBatch& batch) {
+  const std::size_t items = batch.size;
   const std::size_t* __restrict row_grain = batch.row_grain.data();
   const std::size_t* __restrict partner = batch.partner.data();
   const double* __restrict x = p.x.data();
@@ -197,6 +205,18 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t
       rx[k] = rolling.x, ry[k] = rolling.y, rz[k] = rolling.z;
     }
   }
+}
+
+template <class Effects>
+void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t block_first,
+                    const Particles& p, const MaterialTable& materials, const NeighborList& list,
+                    AlignedVector<Vec3>& springs, double dt, ContactBatch& batch) {
+  gather_items<Effects>(first_grain, last_grain, block_first, p, list, springs, batch);
+  evaluate_items<Effects>(p, materials, dt, batch);
+  const std::size_t items = batch.size;
+  const double* __restrict sx = batch.sx.data();
+  const double* __restrict sy = batch.sy.data();
+  const double* __restrict sz = batch.sz.data();
   if constexpr (Effects::friction)
     for (std::size_t k = 0; k < items; ++k)
       springs[batch.entry[k]] = {sx[k], sy[k], sz[k]};
