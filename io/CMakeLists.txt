@@ -13,7 +13,9 @@ add_library(mcdem_io
   input_error.cpp
   interrupt.cpp
   lammps_data.cpp
+  lammps_data_writer.cpp
   lattice_particles.cpp
+  pack_command.cpp
   probes.cpp
   progress.cpp
   run_driver.cpp

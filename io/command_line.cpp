@@ -1,9 +1,90 @@
-// The `mcdem` executable: `mcdem run SCENE`, `mcdem check SCENE`, --help, --version.
+// The `mcdem` executable: `mcdem run SCENE`, `mcdem check SCENE`, `mcdem pack`, --help,
+// --version.
+#include "io/pack_command.hpp"
 #include "io/run_driver.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+
+namespace {
+
+CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
+  CLI::App* pack = app.add_subcommand(
+      "pack", "make a dense, settled packing of polydisperse spheres in a box and write it as a "
+              "LAMMPS data file (atom style sphere) for [particles] file = ...");
+  pack->footer(
+      "The grains start at random centres, are pushed apart by a frictionless Hertz energy\n"
+      "minimisation (FIRE), and the box is resized until the touching pairs overlap by\n"
+      "--overlap on average; the engine then runs the packing with the material and strong\n"
+      "damping for --settle-steps steps. The walls of a scene that loads the file go on the\n"
+      "box bounds of its header (xlo xhi, ylo yhi, zlo zhi), normals inwards, with the same\n"
+      "material. The same options and seed give the same file, byte for byte, on any number\n"
+      "of threads.\n\n"
+      "Example: mcdem pack --count 100000 --distribution lognormal --sigma 0.25 -o pack.data");
+  pack->add_option("--count", a.count, "number of grains (at least 2)")->required();
+  pack->add_option("-o,--output", a.output, "the LAMMPS data file to write")->required();
+  pack->add_option("--distribution", a.distribution,
+                   "radius distribution: uniform, lognormal or bidisperse")
+      ->check(CLI::IsMember(mcdem::io::pack_distributions))
+      ->capture_default_str();
+  const auto radius = [&](const char* name, std::optional<double>& value, const char* what) {
+    pack->add_option(name, value, what)->check(CLI::PositiveNumber);
+  };
+  radius("--radius-min", a.radius_min, "uniform: smallest radius [m] (default 0.8e-3)");
+  radius("--radius-max", a.radius_max, "uniform: largest radius [m] (default 1.2e-3)");
+  radius("--median-radius", a.median_radius, "lognormal: median radius [m] (default 1e-3)");
+  pack->add_option("--sigma", a.sigma,
+                   "lognormal: standard deviation of ln r, in [0, 2] (default 0.2)")
+      ->check(CLI::Range(0.0, 2.0));
+  pack->add_option("--clip", a.clip,
+                   "lognormal: radii kept within median * exp(+-clip * sigma), clip in [0.5, "
+                   "10] (default 3)")
+      ->check(CLI::Range(0.5, 10.0));
+  radius("--small-radius", a.small_radius,
+         "bidisperse: radius of the small grains [m] "
+         "(default 0.7e-3)");
+  pack->add_option("--size-ratio", a.size_ratio,
+                   "bidisperse: large over small radius, in [1, 100] (default 1.4)")
+      ->check(CLI::Range(1.0, 100.0));
+  pack->add_option("--small-fraction", a.small_fraction,
+                   "bidisperse: number fraction of small grains, in [0, 1] (default 0.5)")
+      ->check(CLI::Range(0.0, 1.0));
+  pack->add_option("--material", a.material,
+                   "glass (E = 63 GPa, nu = 0.22, 2500 kg/m^3) or hydrogel (E = 23.3 kPa, "
+                   "nu = 0.5, 11.5 kg/m^3, the reference case's)")
+      ->check(CLI::IsMember(mcdem::io::pack_materials))
+      ->capture_default_str();
+  pack->add_option("--youngs-modulus", a.youngs_modulus, "E [Pa], instead of the material's")
+      ->check(CLI::PositiveNumber);
+  pack->add_option("--poisson-ratio", a.poisson_ratio, "nu in [0, 0.5], instead of the material's")
+      ->check(CLI::Range(0.0, 0.5));
+  pack->add_option("--density", a.density, "[kg/m^3], instead of the material's")
+      ->check(CLI::PositiveNumber);
+  pack->add_option("--seed", a.seed, "seed of the random radii and centres")->capture_default_str();
+  pack->add_option("--aspect", a.aspect, "box proportions along x, y, z (within a factor 100)")
+      ->expected(3)
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  pack->add_option("--overlap", a.overlap,
+                   "mean overlap of touching pairs over their mean radius, in [1e-5, 0.1]")
+      ->check(CLI::Range(1e-5, 0.1))
+      ->capture_default_str();
+  pack->add_option("--tolerance", a.tolerance,
+                   "rms net force over the mean contact force at which the minimisation stops, "
+                   "in [1e-8, 0.1]")
+      ->check(CLI::Range(1e-8, 0.1))
+      ->capture_default_str();
+  pack->add_option("--settle-steps", a.settle_steps,
+                   "engine steps with the material at the end (0: none)")
+      ->capture_default_str();
+  pack->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  return pack;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
   using mcdem::io::ExitStatus;
@@ -31,6 +112,9 @@ int main(int argc, char** argv) {
   check->add_option("--threads", options.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::PositiveNumber);
 
+  mcdem::io::PackArguments pack_arguments;
+  CLI::App* pack = add_pack_command(app, pack_arguments);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -40,6 +124,7 @@ int main(int argc, char** argv) {
   }
   if (!output_directory.empty()) options.output_directory = output_directory;
   if (!restart.empty()) options.restart = restart;
+  if (pack->parsed()) return static_cast<int>(mcdem::io::pack_to_file(pack_arguments, std::cout));
   const ExitStatus status = run->parsed()
                                 ? mcdem::io::run_scene_file(scene_file, options)
                                 : mcdem::io::check_scene_file(scene_file, options, std::cout);

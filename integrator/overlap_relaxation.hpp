@@ -1,0 +1,48 @@
+#pragma once
+// Brings frictionless spheres inside fixed walls to rest at a minimum of their Hertz contact
+// energy, U = Σ √R* δ^{5/2} up to the material's factor (8/15) E*, with FIRE, the "fast inertial
+// relaxation engine" (Bitzek et al., Phys. Rev. Lett. 97, 170201, 2006, with the FIRE 2.0
+// corrections of Guénolé et al., Comput. Mater. Sci. 175, 109584, 2020): damped dynamics that
+// mixes the velocity towards the force and lengthens its step while the energy keeps falling.
+// For a static packing this converges far sooner than inertial DEM, whose step must resolve the
+// contact oscillation and whose damping removes energy only at a restitution-given rate.
+//
+// Grains and walls share one material, so E* is the same for every contact and drops out of the
+// minimum: the positions found are the static equilibrium of any Hertz material. Each grain gets
+// a fictitious mass proportional to its radius, which makes every grain's contact frequency the
+// same (Hertz stiffness grows like r at a given δ/r), so a small grain does not set the step of
+// all. The result is the same for any thread count: each grain sums its own forces in the order
+// of its neighbour row, and the global sums go through fixed blocks.
+#include "kernel/particles.hpp"
+#include "kernel/walls.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mcdem {
+
+struct RelaxationSettings {
+  // Converged when the root mean square of the grains' net forces is below this fraction of
+  // the mean contact force.
+  double force_tolerance = 1e-4;
+  // Converged, as a loose packing, when no contact overlaps by more than this fraction of
+  // r_i + r_j: there is nothing left to balance.
+  double loose_overlap = 1e-7;
+  std::uint64_t max_iterations = 200000;
+  double skin = 0.0; // [m] neighbour-list margin; rebuilt when a grain has moved half of it
+};
+
+struct RelaxationReport {
+  std::uint64_t iterations = 0;
+  std::uint64_t rebuilds = 0;
+  double residual = 0.0; // last rms net force over the mean contact force (0 when loose)
+  bool converged = false;
+  bool loose = false; // converged with no overlap left
+};
+
+// Moves the grains (velocities are used as FIRE's and left at zero, forces left as the last
+// evaluation's, memory reordered along a space-filling curve at the start).
+RelaxationReport relax_overlaps(Particles& particles, const std::vector<Wall>& walls,
+                                const RelaxationSettings& settings);
+
+} // namespace mcdem
