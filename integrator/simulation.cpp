@@ -68,8 +68,12 @@ void check_state_fits(const SimulationSetup& setup, const SimulationState& state
   if (list.offsets.back() != list.partners.size() || list.wall_offsets.back() != list.walls.size())
     fail("a neighbour list whose offsets do not match its entries");
   if (c.wall_forces.size() != list.walls.size()) fail("wall forces not aligned with the list");
-  if (setup.effects.friction && (c.grain_springs.size() != list.partners.size() ||
-                                 c.wall_springs.size() != list.walls.size()))
+  ContactState layout;
+  layout.index_springs(list, setup.effects);
+  const std::size_t spring_slots =
+      layout.spring_offsets.empty() ? list.partners.size() : layout.spring_offsets.back();
+  if (setup.effects.friction &&
+      (c.grain_springs.size() != spring_slots || c.wall_springs.size() != list.walls.size()))
     fail("springs not aligned with the list (was friction on?)");
   if (setup.effects.multi_contact && (c.multi.effective_overlap.size() != list.partners.size() ||
                                       c.multi.wall_effective_overlap.size() != list.walls.size()))
@@ -91,6 +95,7 @@ Simulation::Simulation(SimulationSetup setup, SimulationState state)
       z_at_rebuild_(std::move(state.z_at_rebuild)),
       wall_points_at_rebuild_(std::move(state.wall_points_at_rebuild)),
       rebuild_pending_(state.rebuild_pending) {
+  state_.index_springs(list_, effects_); // a checkpoint keeps the springs, not their layout
   force_settings_.multi_contact.gap = effects_.multi_contact ? state.multi_contact_gap : 0.0;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const WallState& saved = state.walls[w];

@@ -9,8 +9,10 @@
 // the caller adds each batch's items in order, so the sums are the same for any thread count or
 // vector width. The multiple-contact model keeps its own loop (contact_forces.hpp).
 #include "aligned_vector.hpp"
+#include "contact_blocks.hpp"
 #include "contact_law.hpp"
 #include "contact_lever.hpp"
+#include "contact_state.hpp"
 #include "materials.hpp"
 #include "neighbor_list.hpp"
 #include "particles.hpp"
@@ -19,14 +21,14 @@
 
 namespace mcdem {
 
-// One item per evaluated row entry: the row's grain, its partner, the entry (whose spring the
-// item carries), and what the contact gives the row's grain (force, torque of the tangential
-// force, rolling torque kept apart because a grain adds it separately) and, for a partner in
-// the block, the partner's torque of the tangential force.
+// One item per evaluated row entry: the row's grain, its partner, the entry's spring (items are
+// in slot order, kernel/contact_blocks.hpp), and what the contact gives the row's grain (force,
+// torque of the tangential force, rolling torque kept apart because a grain adds it separately)
+// and, for a partner in the block, the partner's torque of the tangential force.
 struct ContactBatch {
   std::size_t size = 0;
   AlignedVector<std::size_t> row_grain, partner;
-  AlignedVector<std::uint32_t> entry, touching, coincident;
+  AlignedVector<std::uint32_t> touching, coincident;
   // The row grain's own values, copied per item so the vector loop gathers only the partner's.
   AlignedVector<double> own_x, own_y, own_z, own_vx, own_vy, own_vz, own_wx, own_wy, own_wz;
   AlignedVector<double> own_radius, own_inv_mass;
@@ -41,7 +43,7 @@ struct ContactBatch {
     if (row_grain.size() >= items) return;
     for (auto* v : {&row_grain, &partner})
       v->resize(items);
-    for (auto* v : {&entry, &touching, &coincident, &own_material})
+    for (auto* v : {&touching, &coincident, &own_material})
       v->resize(items);
     for (auto* v :
          {&own_x,      &own_y,        &own_z, &own_vx, &own_vy, &own_vz, &own_wx, &own_wy, &own_wz,
@@ -55,16 +57,15 @@ struct ContactBatch {
 // the vector loop, writing the springs back.
 template <class Effects>
 [[gnu::noinline]] void gather_items(std::size_t first_grain, std::size_t last_grain,
-                                    std::size_t block_first, const Particles& p,
-                                    const NeighborList& list, const AlignedVector<Vec3>& springs,
-                                    ContactBatch& batch) {
+                                    const Particles& p, const NeighborList& list,
+                                    const Vec3* first_spring, ContactBatch& batch) {
   batch.reserve(list.offsets[last_grain] - list.offsets[first_grain]);
   std::size_t items = 0;
   for (std::size_t i = first_grain; i < last_grain; ++i)
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
       const std::size_t j = list.partners[s];
-      if (j >= block_first && j < i) continue; // done at j's entry, for both
-      batch.row_grain[items] = i, batch.partner[items] = j, batch.entry[items] = s;
+      if (evaluated_by_partner(i, j)) continue;
+      batch.row_grain[items] = i, batch.partner[items] = j;
       batch.own_x[items] = p.x[i], batch.own_y[items] = p.y[i], batch.own_z[items] = p.z[i];
       if constexpr (Effects::reads_velocity) {
         batch.own_vx[items] = p.vx[i], batch.own_vy[items] = p.vy[i];
@@ -77,7 +78,7 @@ template <class Effects>
       batch.own_radius[items] = p.radius[i], batch.own_inv_mass[items] = p.inv_mass[i];
       batch.own_material[items] = p.material[i];
       if constexpr (Effects::friction) {
-        const Vec3& spring = springs[s];
+        const Vec3& spring = first_spring[items];
         batch.sx[items] = spring.x, batch.sy[items] = spring.y, batch.sz[items] = spring.z;
       }
       ++items;
@@ -207,19 +208,23 @@ template <class Effects>
   }
 }
 
+// The grains [first_grain, last_grain) of the block that starts at their block_start(); their
+// springs, when the effects have them, are the slots from state.spring_offsets[first_grain] on.
 template <class Effects>
-void evaluate_batch(std::size_t first_grain, std::size_t last_grain, std::size_t block_first,
-                    const Particles& p, const MaterialTable& materials, const NeighborList& list,
-                    AlignedVector<Vec3>& springs, double dt, ContactBatch& batch) {
-  gather_items<Effects>(first_grain, last_grain, block_first, p, list, springs, batch);
+void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Particles& p,
+                    const MaterialTable& materials, const NeighborList& list, ContactState& state,
+                    double dt, ContactBatch& batch) {
+  Vec3* first_spring = nullptr;
+  if constexpr (Effects::friction)
+    first_spring = state.grain_springs.data() + state.spring_offsets[first_grain];
+  gather_items<Effects>(first_grain, last_grain, p, list, first_spring, batch);
   evaluate_items<Effects>(p, materials, dt, batch);
-  const std::size_t items = batch.size;
   const double* __restrict sx = batch.sx.data();
   const double* __restrict sy = batch.sy.data();
   const double* __restrict sz = batch.sz.data();
   if constexpr (Effects::friction)
-    for (std::size_t k = 0; k < items; ++k)
-      springs[batch.entry[k]] = {sx[k], sy[k], sz[k]};
+    for (std::size_t k = 0; k < batch.size; ++k)
+      first_spring[k] = {sx[k], sy[k], sz[k]};
 }
 
 } // namespace mcdem

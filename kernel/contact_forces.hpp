@@ -52,14 +52,13 @@ public:
       });
     } else {
       tally = parallel_tally_ranges(
-          p.size(), block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
+          p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
             static thread_local ContactBatch batch;
             static thread_local std::vector<GrainSums> block;
             block.assign(last - first, GrainSums{});
             for (std::size_t run = first; run < last; run += batch_grains) {
               const std::size_t run_end = std::min(run + batch_grains, last);
-              evaluate_batch<Effects>(run, run_end, first, p, materials, list, state.grain_springs,
-                                      settings.dt, batch);
+              evaluate_batch<Effects>(run, run_end, p, materials, list, state, settings.dt, batch);
               add_batch(batch, first, last, block, t);
             }
             for (std::size_t i = first; i < last; ++i)
@@ -78,11 +77,6 @@ public:
 private:
   enum TallySlot { coincident = 0 };
   enum MaxSlot { residual = 0, induced = 1 }; // lagged multiple-contact only
-  // Grains per block of the classical loop, whose inner pairs are evaluated once: large enough
-  // that most pairs are inner (a block of Morton-ordered grains is a compact lump), small enough
-  // that a few dozen blocks share the cores of a 10⁵-grain run. Fixed, so results do not depend
-  // on the thread count.
-  static constexpr std::size_t block_grains = 2048;
   // Grains per batch: a few thousand items, whose arrays stay in cache.
   static constexpr std::size_t batch_grains = 256;
 

@@ -40,8 +40,13 @@ ContactSnapshot snapshot(const SnapshotInputs& in, bool want_contacts, bool want
       m.spin = {p.wx[i] - b * p.tx[i], p.wy[i] - b * p.ty[i], p.wz[i] - b * p.tz[i]};
     return m;
   };
-  const auto spring_of = [&](const AlignedVector<Vec3>& springs, std::uint32_t entry) {
-    if constexpr (Effects::friction) return springs[entry];
+  const auto grain_spring = [&](std::size_t a, std::uint32_t s) {
+    if constexpr (Effects::friction)
+      return state.grain_springs[state.grain_spring_slot(list, a, s)];
+    return Vec3{};
+  };
+  const auto wall_spring = [&](std::uint32_t w) {
+    if constexpr (Effects::friction) return state.wall_springs[w];
     return Vec3{};
   };
 
@@ -70,7 +75,7 @@ ContactSnapshot snapshot(const SnapshotInputs& in, bool want_contacts, bool want
         geometric = pg.overlap;
         g = {pg.normal, pg.overlap, contact_lever(ra, pg.overlap), contact_lever(rb, pg.overlap)};
       }
-      Vec3 spring = spring_of(state.grain_springs, s);
+      Vec3 spring = grain_spring(a, s);
       const double r_star = ra * rb / (ra + rb);
       const double m_star = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
       const ContactForce cf =
@@ -97,7 +102,7 @@ ContactSnapshot snapshot(const SnapshotInputs& in, bool want_contacts, bool want
       }
       if (!(overlap > 0.0)) continue;
       const ContactGeometry g{-wall.normal, overlap, contact_lever(ra, geometric), 0.0};
-      Vec3 spring = spring_of(state.wall_springs, w);
+      Vec3 spring = wall_spring(w);
       const ContactForce cf = contact_force<Effects>(
           g, motion_a, BodyMotion{wall.velocity, Vec3{}}, ra, 1.0 / p.inv_mass[a],
           in.materials.pair(p.material[a], wall.material), spring, 0.0);

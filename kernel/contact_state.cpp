@@ -35,31 +35,40 @@ void carry(AlignedVector<T>& values, const std::vector<std::int64_t>& old_entry,
 }
 
 // A spring is ξ of its pair in canonical order (the lower index first, kernel/contact_law.hpp),
-// and only the lower grain's copy is sure to be current: the classical loop evaluates a pair
-// inside a block once, at that grain's entry. Both new entries get that copy, and −ξ when the
-// reorder gives the other grain of the pair the lower index (ξ_ba = −ξ_ab).
-void carry_springs(AlignedVector<Vec3>& springs, const std::vector<std::int64_t>& old_entry,
-                   const NeighborList& old_list, const NeighborList& new_list,
-                   const std::vector<std::uint32_t>& new_to_old, bool wanted) {
-  if (!wanted || springs.empty()) {
-    carry(springs, old_entry, wanted);
-    return;
-  }
-  AlignedVector<Vec3> carried(old_entry.size(), Vec3{});
+// and the lower grain's entry always holds a current copy (its grain evaluates the pair). Every
+// new slot gets that copy, and −ξ when the reorder gives the other grain of the pair the lower
+// index (ξ_ba = −ξ_ab).
+AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
+                                  const AlignedVector<std::uint32_t>& old_offsets,
+                                  const std::vector<std::int64_t>& old_entry,
+                                  const NeighborList& old_list, const NeighborList& new_list,
+                                  const AlignedVector<std::uint32_t>& new_offsets,
+                                  const std::vector<std::uint32_t>& new_to_old) {
+  const std::size_t slots = new_offsets.empty() ? new_list.partners.size() : new_offsets.back();
+  AlignedVector<Vec3> carried(slots, Vec3{});
+  if (springs.empty()) return carried;
+  const auto slot_of = [](const NeighborList& list, const AlignedVector<std::uint32_t>& offsets,
+                          std::size_t i, std::uint32_t s) {
+    return offsets.empty() ? std::size_t{s} : spring_slot(list, offsets, i, s);
+  };
   parallel_for(new_list.size(), [&](std::size_t i) {
     for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
       if (old_entry[s] < 0) continue;
+      const std::size_t slot = slot_of(new_list, new_offsets, i, s);
+      if (slot == no_spring) continue;
       const std::uint32_t j = new_list.partners[s];
       const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
-      const std::int64_t lower_entry =
-          old_i < old_j ? old_entry[s]
-                        : find_entry(old_list.offsets, old_list.partners, old_j, old_i, true);
+      const std::uint32_t old_lower = std::min(old_i, old_j), old_upper = std::max(old_i, old_j);
+      const auto lower_entry =
+          static_cast<std::uint32_t>(old_i < old_j ? old_entry[s]
+                                                   : find_entry(old_list.offsets, old_list.partners,
+                                                                old_lower, old_upper, true));
+      const Vec3& old = springs[slot_of(old_list, old_offsets, old_lower, lower_entry)];
       const bool swapped = (i < j) != (old_i < old_j);
-      const Vec3& old = springs[static_cast<std::size_t>(lower_entry)];
-      carried[s] = swapped ? -old : old;
+      carried[slot] = swapped ? -old : old;
     }
   });
-  springs.swap(carried);
+  return carried;
 }
 } // namespace
 
@@ -79,7 +88,16 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
   });
 
-  carry_springs(grain_springs, old_grain_entry, old_list, new_list, new_to_old, effects.friction);
+  if (effects.friction) {
+    AlignedVector<std::uint32_t> new_offsets =
+        effects.multi_contact ? AlignedVector<std::uint32_t>{} : mcdem::spring_offsets(new_list);
+    grain_springs = carry_springs(grain_springs, spring_offsets, old_grain_entry, old_list,
+                                  new_list, new_offsets, new_to_old);
+    spring_offsets.swap(new_offsets);
+  } else {
+    AlignedVector<Vec3>().swap(grain_springs);
+    AlignedVector<std::uint32_t>().swap(spring_offsets);
+  }
   carry(wall_springs, old_wall_entry, effects.friction);
   wall_forces.assign(new_list.walls.size(), Vec3{});
   grain_contacts.assign(n, 0);
@@ -103,15 +121,27 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
   }
 }
 
+void ContactState::index_springs(const NeighborList& list, const EffectFlags& effects) {
+  if (effects.friction && !effects.multi_contact)
+    spring_offsets = mcdem::spring_offsets(list);
+  else
+    AlignedVector<std::uint32_t>().swap(spring_offsets);
+}
+
+std::size_t ContactState::grain_spring_slot(const NeighborList& list, std::size_t i,
+                                            std::uint32_t s) const {
+  return spring_offsets.empty() ? std::size_t{s} : spring_slot(list, spring_offsets, i, s);
+}
+
 std::size_t ContactState::bytes() const {
-  return capacity_bytes(grain_springs) + capacity_bytes(wall_springs) +
-         capacity_bytes(wall_forces) + capacity_bytes(grain_contacts) +
-         capacity_bytes(wall_contacts) + capacity_bytes(multi.mirror) +
-         capacity_bytes(multi.normal) + capacity_bytes(multi.overlap) +
-         capacity_bytes(multi.induced_sum) + capacity_bytes(multi.effective_overlap) +
-         capacity_bytes(multi.elastic_force) + capacity_bytes(multi.wall_overlap) +
-         capacity_bytes(multi.wall_induced_sum) + capacity_bytes(multi.wall_effective_overlap) +
-         capacity_bytes(multi.wall_elastic_force);
+  return capacity_bytes(grain_springs) + capacity_bytes(spring_offsets) +
+         capacity_bytes(wall_springs) + capacity_bytes(wall_forces) +
+         capacity_bytes(grain_contacts) + capacity_bytes(wall_contacts) +
+         capacity_bytes(multi.mirror) + capacity_bytes(multi.normal) +
+         capacity_bytes(multi.overlap) + capacity_bytes(multi.induced_sum) +
+         capacity_bytes(multi.effective_overlap) + capacity_bytes(multi.elastic_force) +
+         capacity_bytes(multi.wall_overlap) + capacity_bytes(multi.wall_induced_sum) +
+         capacity_bytes(multi.wall_effective_overlap) + capacity_bytes(multi.wall_elastic_force);
 }
 
 } // namespace mcdem

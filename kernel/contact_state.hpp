@@ -1,11 +1,13 @@
 #pragma once
 // What the contact loop keeps per neighbour-list entry between steps, allocated only for the
 // effects a run uses: the Mindlin springs (friction), and the geometry, forces and induced sums
-// of the multiple-contact model. Each side of a pair has its own copy, updated by the same
-// canonical arithmetic, so no thread reads what another writes in the same stage. The classical
-// loop evaluates a pair inside one block of grains once (kernel/contact_batch.hpp), so there
-// only the lower grain's spring is current: read a pair's spring at that grain's entry.
+// of the multiple-contact model. A pair evaluated by both grains has a copy on each side,
+// updated by the same canonical arithmetic, so no thread reads what another writes in the same
+// stage. The classical loop evaluates a pair inside a block of grains once
+// (kernel/contact_blocks.hpp), and keeps a spring only for the entries it evaluates; read a
+// pair's spring at the lower grain's entry through grain_spring_slot().
 #include "aligned_vector.hpp"
+#include "contact_blocks.hpp"
 #include "effects.hpp"
 #include "neighbor_list.hpp"
 #include "vec3.hpp"
@@ -29,9 +31,12 @@ struct MultiContactRows {
 };
 
 struct ContactState {
-  AlignedVector<Vec3> grain_springs; // aligned with NeighborList::partners, friction only
-  AlignedVector<Vec3> wall_springs;  // aligned with NeighborList::walls, friction only
-  AlignedVector<Vec3> wall_forces;   // on the grain from the wall, aligned with NeighborList::walls
+  // Friction only: one per evaluated row entry in the classical loop (slots by spring_offsets,
+  // kernel/contact_blocks.hpp), one per row entry with the multiple-contact model (offsets empty).
+  AlignedVector<Vec3> grain_springs;
+  AlignedVector<std::uint32_t> spring_offsets;
+  AlignedVector<Vec3> wall_springs; // aligned with NeighborList::walls, friction only
+  AlignedVector<Vec3> wall_forces;  // on the grain from the wall, aligned with NeighborList::walls
   AlignedVector<std::uint32_t> grain_contacts; // per grain: touching grains, last evaluation
   AlignedVector<std::uint32_t> wall_contacts;  // per grain: touching walls, last evaluation
   MultiContactRows multi;
@@ -40,6 +45,11 @@ struct ContactState {
   // lists; new_to_old maps the new grain indices to those of the old list.
   void rebuild(const NeighborList& old_list, const NeighborList& new_list,
                const std::vector<std::uint32_t>& new_to_old, const EffectFlags& effects);
+  // Lays the grain springs out for `list` (classical friction: by block) without values: for a
+  // state restored from a checkpoint, whose springs are already in that layout.
+  void index_springs(const NeighborList& list, const EffectFlags& effects);
+  // Where row i's entry s keeps its spring, or no_spring (kernel/contact_blocks.hpp).
+  std::size_t grain_spring_slot(const NeighborList& list, std::size_t i, std::uint32_t s) const;
   std::size_t bytes() const;
 };
 

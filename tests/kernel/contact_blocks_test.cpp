@@ -63,7 +63,7 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
       const double ra = p.radius[a], rb = p.radius[b];
       const PairGeometry pg = pair_geometry(p.position(b) - p.position(a), ra + rb);
       if (!(pg.overlap > 0.0)) {
-        EXPECT_EQ(state.grain_springs[s], Vec3{});
+        EXPECT_EQ(state.grain_springs[state.grain_spring_slot(list, a, s)], Vec3{});
         continue;
       }
       const ContactGeometry g{pg.normal, pg.overlap, contact_lever(ra, pg.overlap),
@@ -72,7 +72,8 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
       const ContactForce cf = contact_force<AllEffects>(
           g, {p.velocity(a), p.spin(a)}, {p.velocity(b), p.spin(b)}, ra * rb / (ra + rb),
           1.0 / (p.inv_mass[a] + p.inv_mass[b]), sim.materials().pair(0, 0), spring, sim.dt());
-      EXPECT_EQ(state.grain_springs[s], spring) << "pair " << a << "–" << b;
+      EXPECT_EQ(state.grain_springs[state.grain_spring_slot(list, a, s)], spring)
+          << "pair " << a << "–" << b;
       forces[a].push_back(cf.force_on_a);
       forces[b].push_back(-cf.force_on_a);
       torques[a].push_back(cross(g.lever_a * g.normal, cf.tangential_on_a) +

@@ -89,11 +89,14 @@ TEST(NeutralEffects, RollingOffIsZeroRollingFriction) {
 TEST(NeutralEffects, SwitchedOffEffectsAllocateNothing) {
   const Simulation plain = run({false, false, false, false}, {}, 1);
   EXPECT_TRUE(plain.contact_state().grain_springs.empty());
+  EXPECT_TRUE(plain.contact_state().spring_offsets.empty());
   EXPECT_TRUE(plain.contact_state().wall_springs.empty());
   EXPECT_TRUE(plain.contact_state().multi.induced_sum.empty());
   EXPECT_TRUE(plain.contact_state().multi.mirror.empty());
   const Simulation frictional = run({false, true, false, false}, {}, 1);
-  EXPECT_EQ(frictional.contact_state().grain_springs.size(),
+  // One spring per pair: these grains are one block of the classical loop, whose pairs are
+  // evaluated once (kernel/contact_blocks.hpp).
+  EXPECT_EQ(2 * frictional.contact_state().grain_springs.size(),
             frictional.neighbor_list().partners.size());
   EXPECT_LT(plain.memory().total(), frictional.memory().total());
 }

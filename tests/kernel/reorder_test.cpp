@@ -102,18 +102,22 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   std::iota(identity.begin(), identity.end(), 0u);
   ContactState state;
   state.rebuild(NeighborList{}, old_list, identity, flags);
-  ASSERT_EQ(state.grain_springs.size(), old_list.partners.size());
+  ASSERT_EQ(state.grain_springs.size(), state.spring_offsets.back());
+  ASSERT_LT(state.grain_springs.size(), old_list.partners.size()) << "pairs in a block keep one";
   ASSERT_EQ(state.wall_springs.size(), old_list.walls.size());
 
   // Each spring remembers its pair: (lower grain's tag, upper grain's tag) at the lower grain's
-  // entry, the only copy the classical loop keeps current; the upper grain's copy is stale.
+  // entry, which always has a current copy; a copy at the upper grain's entry (a pair across
+  // blocks) is marked, to show that the carry does not read it.
   std::set<std::pair<std::uint32_t, std::uint32_t>> old_pairs, old_walls;
   for (std::size_t i = 0; i < old_list.size(); ++i) {
     for (std::uint32_t s = old_list.offsets[i]; s < old_list.offsets[i + 1]; ++s) {
       const std::uint32_t j = old_list.partners[s];
-      state.grain_springs[s] =
-          i < j ? Vec3{double(p.tag[i]), double(p.tag[j]), 1.0} : Vec3{-7.0, -7.0, -7.0};
       old_pairs.insert({p.tag[i], p.tag[j]});
+      const std::size_t slot = state.grain_spring_slot(old_list, i, s);
+      if (slot == no_spring) continue;
+      state.grain_springs[slot] =
+          i < j ? Vec3{double(p.tag[i]), double(p.tag[j]), 1.0} : Vec3{-7.0, -7.0, -7.0};
     }
     for (std::uint32_t w = old_list.wall_offsets[i]; w < old_list.wall_offsets[i + 1]; ++w) {
       state.wall_springs[w] = {double(p.tag[i]), double(old_list.walls[w]), 2.0};
@@ -131,7 +135,7 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   p.permute(order);
   const NeighborList new_list = build_neighbor_list(p, packing.walls, margin, grid);
   state.rebuild(old_list, new_list, order, flags);
-  ASSERT_EQ(state.grain_springs.size(), new_list.partners.size());
+  ASSERT_EQ(state.grain_springs.size(), state.spring_offsets.back());
   ASSERT_EQ(state.wall_springs.size(), new_list.walls.size());
 
   // A spring is ξ of the pair with the lower index first: a pair whose order the reorder swaps
@@ -141,17 +145,19 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
     for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
       const std::size_t j = new_list.partners[s];
       const std::uint32_t ti = p.tag[i], tj = p.tag[j];
+      const std::size_t slot = state.grain_spring_slot(new_list, i, s);
+      if (slot == no_spring) continue;
       if (old_pairs.count({ti, tj})) {
         const bool i_was_lower = old_index[ti] < old_index[tj];
         const bool order_swapped = (i < j) != i_was_lower;
         const double sign = order_swapped ? -1.0 : 1.0;
         const Vec3 lower_copy =
             i_was_lower ? Vec3{double(ti), double(tj), 1.0} : Vec3{double(tj), double(ti), 1.0};
-        EXPECT_EQ(state.grain_springs[s], sign * lower_copy);
+        EXPECT_EQ(state.grain_springs[slot], sign * lower_copy);
         swapped += order_swapped;
         ++carried;
       } else {
-        EXPECT_EQ(state.grain_springs[s], Vec3{}) << "a new pair starts unloaded";
+        EXPECT_EQ(state.grain_springs[slot], Vec3{}) << "a new pair starts unloaded";
         ++fresh;
       }
     }

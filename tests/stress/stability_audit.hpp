@@ -64,7 +64,7 @@ inline Energies energies(const Simulation& sim) {
       add_contact(multi ? rows.effective_overlap[s] : geometric, geometric,
                   effective_radius(p.radius[i], p.radius[j]), 1.0 / (p.inv_mass[i] + p.inv_mass[j]),
                   sim.materials().pair(p.material[i], p.material[j]),
-                  friction ? &state.grain_springs[s] : nullptr);
+                  friction ? &state.grain_springs[state.grain_spring_slot(list, i, s)] : nullptr);
     }
     for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
       const Wall& wall = sim.walls()[list.walls[w]];

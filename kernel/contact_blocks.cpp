@@ -1,0 +1,41 @@
+#include "contact_blocks.hpp"
+
+#include "parallel.hpp"
+
+#include <algorithm>
+
+namespace mcdem {
+
+namespace {
+// Row i's entries evaluated by their partners: partners in [block_start(i), i), a run of the
+// sorted row.
+std::uint32_t entries_evaluated_by_partners(const NeighborList& list, std::size_t i) {
+  const auto first = list.partners.begin() + list.offsets[i];
+  const auto last = list.partners.begin() + list.offsets[i + 1];
+  const auto run_begin = std::lower_bound(first, last, static_cast<std::uint32_t>(block_start(i)));
+  const auto run_end = std::lower_bound(run_begin, last, static_cast<std::uint32_t>(i));
+  return static_cast<std::uint32_t>(run_end - run_begin);
+}
+} // namespace
+
+AlignedVector<std::uint32_t> spring_offsets(const NeighborList& list) {
+  const std::size_t n = list.size();
+  AlignedVector<std::uint32_t> offsets(n + 1, 0);
+  parallel_for(n, [&](std::size_t i) {
+    offsets[i + 1] = list.offsets[i + 1] - list.offsets[i] - entries_evaluated_by_partners(list, i);
+  });
+  for (std::size_t k = 1; k <= n; ++k)
+    offsets[k] += offsets[k - 1];
+  return offsets;
+}
+
+std::size_t spring_slot(const NeighborList& list, const AlignedVector<std::uint32_t>& offsets,
+                        std::size_t i, std::uint32_t s) {
+  const std::size_t j = list.partners[s];
+  if (evaluated_by_partner(i, j)) return no_spring;
+  const std::size_t position = s - list.offsets[i];
+  if (j < block_start(i)) return offsets[i] + position;
+  return offsets[i] + position - entries_evaluated_by_partners(list, i);
+}
+
+} // namespace mcdem

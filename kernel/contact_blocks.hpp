@@ -1,0 +1,38 @@
+#pragma once
+// The blocks of the classical contact loop (kernel/contact_batch.hpp): grains cut by index into
+// runs of contact_block_grains. A pair inside a block is evaluated once, at the lower grain's
+// row entry, for both grains; a pair across blocks by each side. So only the evaluated entries
+// keep a Mindlin spring, and the springs of grain i are the slots
+// spring_offsets[i] .. spring_offsets[i+1], one per evaluated entry of its row, in row order. The
+// cut depends on the grain index only, never on the thread count.
+#include "aligned_vector.hpp"
+#include "neighbor_list.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+namespace mcdem {
+
+// Large enough that most pairs are inside a block (Morton-ordered grains make a compact lump),
+// small enough that a few dozen blocks share the cores of a 10⁵-grain run.
+inline constexpr std::size_t contact_block_grains = 2048;
+
+inline std::size_t block_start(std::size_t grain) {
+  return grain - grain % contact_block_grains;
+}
+
+// Row i's entry of partner j is evaluated at j's entry instead: same block, j the lower.
+inline bool evaluated_by_partner(std::size_t i, std::size_t j) {
+  return j < i && j >= block_start(i);
+}
+
+AlignedVector<std::uint32_t> spring_offsets(const NeighborList& list);
+
+inline constexpr std::size_t no_spring = std::numeric_limits<std::size_t>::max();
+
+// The slot of row i's entry s in that layout, or no_spring for an entry evaluated by its partner.
+std::size_t spring_slot(const NeighborList& list, const AlignedVector<std::uint32_t>& offsets,
+                        std::size_t i, std::uint32_t s);
+
+} // namespace mcdem
