@@ -1,7 +1,7 @@
 #pragma once
-// The packing every benchmark measures on: the shared seeded generator's dense polydisperse
-// packing (tests/support/random_packing), relaxed with strong damping until it is nearly at rest,
-// as a quasi-static compression would leave it. Made once per grain count and kept for the run.
+// The packing every benchmark measures on: a dense, settled polydisperse packing from the
+// generator of `mcdem pack` (integrator/packing_generator), the state a quasi-static compression
+// leaves behind. Made once per grain count and kept for the run.
 #include "integrator/simulation.hpp"
 
 #include <cstddef>
