@@ -25,6 +25,8 @@ constexpr std::uint64_t delay_iterations = 5;
 constexpr double largest_move = 0.1;
 // Grains per block of the sums: fixed, so the sums have the same bits for any thread count.
 constexpr std::size_t block = 1024;
+// Row entries evaluated before they are summed.
+constexpr std::uint32_t chunk = 16;
 
 // What FIRE needs of one force evaluation, summed over the grains.
 struct Sums {
@@ -36,11 +38,14 @@ struct Sums {
   double contact_force = 0.0;        // Σ |f| over contacts, each pair twice
   double contacts = 0.0;             // contacts, each pair twice
   double largest_overlap = 0.0;      // max δ / (r_i + r_j), walls as δ / 2r
+  double pair_contacts = 0.0;        // grain pairs in contact, each twice
+  double pair_overlap = 0.0;         // Σ δ / r̄ over them, r̄ = (r_i + r_j) / 2
 
   void add(const Sums& o) {
     power += o.power, force_squared += o.force_squared, speed_squared += o.speed_squared;
     power_per_mass += o.power_per_mass, acceleration_squared += o.acceleration_squared;
     contact_force += o.contact_force, contacts += o.contacts;
+    pair_contacts += o.pair_contacts, pair_overlap += o.pair_overlap;
     largest_overlap = std::max(largest_overlap, o.largest_overlap);
   }
 };
@@ -60,23 +65,35 @@ Sums evaluate_forces(Particles& p, const std::vector<Wall>& walls, const Neighbo
     for (std::size_t i = b * block; i < std::min(n, b * block + block); ++i) {
       const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
       double fx = 0.0, fy = 0.0, fz = 0.0;
-      for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-        const std::uint32_t j = list.partners[s];
-        const double dx = p.x[j] - xi, dy = p.y[j] - yi, dz = p.z[j] - zi;
-        const double reach = ri + p.radius[j];
-        const double squared = dx * dx + dy * dy + dz * dz;
-        if (squared >= reach * reach) continue;
-        const double distance = std::sqrt(squared);
-        const double overlap = reach - distance;
-        const double force = overlap * std::sqrt(ri * p.radius[j] / reach * overlap);
-        // Coincident centres have no normal; the other contacts move them apart.
-        if (distance > 0.0) {
-          const double scale = force / distance;
-          fx -= scale * dx, fy -= scale * dy, fz -= scale * dz;
+      // The row goes in chunks: first every entry's force, independent of the others, then the
+      // sums in row order, with no branch on whether a partner touches (about half do, at
+      // random, and the mispredictions cost more than evaluating all). A partner out of reach
+      // gives zeros, which add nothing, so the sums are those of the touching pairs alone.
+      for (std::uint32_t start = list.offsets[i]; start < list.offsets[i + 1]; start += chunk) {
+        const std::uint32_t count = std::min<std::uint32_t>(chunk, list.offsets[i + 1] - start);
+        double along_x[chunk], along_y[chunk], along_z[chunk], magnitude[chunk], depth[chunk];
+        for (std::uint32_t k = 0; k < count; ++k) {
+          const std::uint32_t j = list.partners[start + k];
+          const double dx = p.x[j] - xi, dy = p.y[j] - yi, dz = p.z[j] - zi;
+          const double reach = ri + p.radius[j];
+          const double squared = dx * dx + dy * dy + dz * dz;
+          const double distance = std::sqrt(squared);
+          const double overlap = squared < reach * reach ? reach - distance : 0.0;
+          const double force = overlap * std::sqrt(ri * p.radius[j] / reach * overlap);
+          // Coincident centres have no normal; the other contacts move them apart.
+          const double scale = distance > 0.0 ? force / distance : 0.0;
+          along_x[k] = scale * dx, along_y[k] = scale * dy, along_z[k] = scale * dz;
+          magnitude[k] = force, depth[k] = overlap / reach;
         }
-        sums.contact_force += force;
-        sums.contacts += 1.0;
-        sums.largest_overlap = std::max(sums.largest_overlap, overlap / reach);
+        for (std::uint32_t k = 0; k < count; ++k) {
+          const double touching = depth[k] > 0.0 ? 1.0 : 0.0;
+          fx -= along_x[k], fy -= along_y[k], fz -= along_z[k];
+          sums.contact_force += magnitude[k];
+          sums.contacts += touching;
+          sums.largest_overlap = std::max(sums.largest_overlap, depth[k]);
+          sums.pair_contacts += touching;
+          sums.pair_overlap += 2.0 * depth[k];
+        }
       }
       for (std::uint32_t s = list.wall_offsets[i]; s < list.wall_offsets[i + 1]; ++s) {
         const Wall& wall = walls[list.walls[s]];
@@ -194,6 +211,8 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& walls,
     if (moved > half_skin_squared) list = rebuild();
     sums = evaluate_forces(p, walls, list);
   }
+  report.coordination = sums.pair_contacts / static_cast<double>(n);
+  report.mean_overlap = sums.pair_contacts > 0.0 ? sums.pair_overlap / sums.pair_contacts : 0.0;
   for (auto* v : {&p.vx, &p.vy, &p.vz})
     std::fill(v->begin(), v->end(), 0.0);
   return report;

@@ -60,11 +60,12 @@ constexpr double starting_fraction = 0.70;
 // grains), and the box search corrects the rest.
 constexpr double stage_tolerance = 5e-2;
 constexpr double accepted_error = 0.15; // relative, on the mean overlap
-// Neighbour-list skins in mean radii: the first minimisation moves every grain by about a
+// Neighbour-list skins in mean radii. The first minimisation moves every grain by about a
 // radius while it pushes the random centres apart, and a wide skin saves rebuilds there (a
-// rebuild costs about ten force evaluations, and one came every 4 iterations at 0.5); later
-// ones move grains by a fraction of the overlap.
-constexpr double first_skin = 1.0, skin = 0.2;
+// rebuild costs five to ten force evaluations, and one came every 4 iterations at 0.5). Later
+// ones rearrange grains by up to ten times the overlap the box step removed, so the skin
+// follows the overlap down to 0.2.
+constexpr double first_skin = 1.0, skin = 0.2, skin_per_overlap = 10.0;
 // Candidate positions per grain in the random start (integrator/random_placement): 8 take a
 // fifth off the first minimisation's time, more gain nothing measurable.
 constexpr int placement_candidates = 8;
@@ -208,12 +209,11 @@ std::pair<double, double> settle(Particles& p, const std::vector<Wall>& walls,
   return {kinetic, largest};
 }
 
-std::string describe_stage(int stage, double fraction, const ContactMeasures& m,
-                           const RelaxationReport& r, double seconds) {
+std::string describe_stage(int stage, double fraction, const RelaxationReport& r, double seconds) {
   std::ostringstream out;
   out.precision(4);
-  out << "stage " << stage << ": solid fraction " << fraction << ", coordination " << m.coordination
-      << ", mean overlap " << m.mean_overlap << " r, " << r.iterations << " iterations, "
+  out << "stage " << stage << ": solid fraction " << fraction << ", coordination " << r.coordination
+      << ", mean overlap " << r.mean_overlap << " r, " << r.iterations << " iterations, "
       << r.rebuilds << " list rebuilds (" << (r.converged ? "converged" : "not converged")
       << ", residual " << r.residual << "), " << seconds << " s";
   return out.str();
@@ -250,15 +250,17 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
   RelaxationSettings relaxation;
   GeneratedPacking result;
   BoxSearch search(recipe.overlap);
-  double log_scale = 0.0;
+  double log_scale = 0.0, last_overlap = 0.0;
   bool done = false;
   for (int stage = 1; stage <= max_stages && !done; ++stage) {
     const Clock::time_point stage_start = Clock::now();
-    relaxation.skin = (stage == 1 ? first_skin : skin) * mean_radius(particles);
+    relaxation.skin =
+        (stage == 1 ? first_skin : std::clamp(skin_per_overlap * last_overlap, skin, first_skin)) *
+        mean_radius(particles);
     relaxation.force_tolerance = std::max(stage_tolerance, recipe.force_tolerance);
     RelaxationReport report = relax_overlaps(particles, box_walls(box), relaxation);
-    ContactMeasures measures = measure_contacts(particles, box_walls(box));
-    const double error = std::abs((report.loose ? 0.0 : measures.mean_overlap) - recipe.overlap);
+    last_overlap = report.loose ? 0.0 : report.mean_overlap;
+    const double error = std::abs(last_overlap - recipe.overlap);
     done = report.converged && error <= accepted_error * recipe.overlap;
     if (report.converged && error <= 2.0 * accepted_error * recipe.overlap &&
         recipe.force_tolerance < relaxation.force_tolerance) {
@@ -268,17 +270,18 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
       const RelaxationReport tight = relax_overlaps(particles, box_walls(box), relaxation);
       report.iterations += tight.iterations, report.rebuilds += tight.rebuilds;
       report.residual = tight.residual, report.converged = tight.converged;
-      measures = measure_contacts(particles, box_walls(box));
+      report.loose = tight.loose;
+      report.coordination = tight.coordination, report.mean_overlap = tight.mean_overlap;
       done = tight.converged && !tight.loose &&
-             std::abs(measures.mean_overlap - recipe.overlap) <= accepted_error * recipe.overlap;
+             std::abs(tight.mean_overlap - recipe.overlap) <= accepted_error * recipe.overlap;
     }
     result.relaxation_iterations += report.iterations;
     result.stages = static_cast<std::uint64_t>(stage);
     result.residual = report.residual;
-    note(describe_stage(stage, solid_fraction(particles, box.low, box.high), measures, report,
+    note(describe_stage(stage, solid_fraction(particles, box.low, box.high), report,
                         seconds_since(stage_start)));
     if (done) break;
-    const double next = search.next(log_scale, report.loose ? 0.0 : measures.mean_overlap);
+    const double next = search.next(log_scale, report.loose ? 0.0 : report.mean_overlap);
     scale_box(particles, box, std::exp(next - log_scale));
     log_scale = next;
   }
