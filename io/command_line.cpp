@@ -16,8 +16,9 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
   pack->footer(
       "The grains start at random centres, are pushed apart by a frictionless Hertz energy\n"
       "minimisation (FIRE), and the box is resized until the touching pairs overlap by\n"
-      "--overlap on average; the engine then runs the packing with the material and strong\n"
-      "damping for --settle-steps steps. The walls of a scene that loads the file go on the\n"
+      "--overlap on average; the engine then runs the packing with the material, friction\n"
+      "0.5 and restitution 0.1 for --settle-steps steps. The walls of a scene that loads the file "
+      "go on the\n"
       "box bounds of its header (xlo xhi, ylo yhi, zlo zhi), normals inwards, with the same\n"
       "material. The same options and seed give the same file, byte for byte, on any number\n"
       "of threads.\n\n"
@@ -77,7 +78,7 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
       ->check(CLI::Range(1e-8, 0.1))
       ->capture_default_str();
   pack->add_option("--settle-steps", a.settle_steps,
-                   "engine steps with the material at the end (0: none)")
+                   "engine steps with the material, friction and damping at the end (0: none)")
       ->capture_default_str();
   pack->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::PositiveNumber);

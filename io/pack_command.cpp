@@ -115,11 +115,16 @@ void print_summary(std::ostream& out, const PackingRecipe& recipe, const Generat
   fmt::print(out, "grains          {}\n", describe_recipe(recipe));
   fmt::print(out, "box             [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] m\n",
              g.box_low.x, g.box_high.x, g.box_low.y, g.box_high.y, g.box_low.z, g.box_high.z);
-  fmt::print(out,
-             "solid fraction  {:.4f} of the box; {:.4f} more than 4 largest radii ({:.3g} m) "
-             "from the walls\n",
-             solid_fraction(p, g.box_low, g.box_high),
-             bulk_solid_fraction(p, g.box_low, g.box_high, margin), margin);
+  const double bulk = bulk_solid_fraction(p, g.box_low, g.box_high, margin);
+  if (bulk > 0.0)
+    fmt::print(out,
+               "solid fraction  {:.4f} of the box; {:.4f} more than 4 largest radii ({:.3g} m) "
+               "from the walls\n",
+               solid_fraction(p, g.box_low, g.box_high), bulk, margin);
+  else
+    fmt::print(out,
+               "solid fraction  {:.4f} of the box (no grain lies 4 largest radii from the walls)\n",
+               solid_fraction(p, g.box_low, g.box_high));
   fmt::print(out,
              "coordination    {:.3f} grain contacts per grain ({} touching pairs), {} wall "
              "contacts; {:.1f} % rattlers (fewer than 4 contacts)\n",
