@@ -33,7 +33,6 @@ struct ContactBatch {
   AlignedVector<double> own_x, own_y, own_z, own_vx, own_vy, own_vz, own_wx, own_wy, own_wz;
   AlignedVector<double> own_radius, own_inv_mass;
   AlignedVector<std::uint32_t> own_material;
-  AlignedVector<double> sx, sy, sz;
   AlignedVector<double> fx, fy, fz;
   AlignedVector<double> tx, ty, tz;
   AlignedVector<double> px, py, pz;
@@ -46,9 +45,9 @@ struct ContactBatch {
     for (auto* v : {&touching, &coincident, &own_material})
       v->resize(items);
     for (auto* v :
-         {&own_x,      &own_y,        &own_z, &own_vx, &own_vy, &own_vz, &own_wx, &own_wy, &own_wz,
-          &own_radius, &own_inv_mass, &sx,    &sy,     &sz,     &fx,     &fy,     &fz,     &tx,
-          &ty,         &tz,           &px,    &py,     &pz,     &rx,     &ry,     &rz})
+         {&own_x,  &own_y,      &own_z,        &own_vx, &own_vy, &own_vz, &own_wx, &own_wy,
+          &own_wz, &own_radius, &own_inv_mass, &fx,     &fy,     &fz,     &tx,     &ty,
+          &tz,     &px,         &py,           &pz,     &rx,     &ry,     &rz})
       v->resize(items);
   }
 };
@@ -58,7 +57,7 @@ struct ContactBatch {
 template <class Effects>
 [[gnu::noinline]] void gather_items(std::size_t first_grain, std::size_t last_grain,
                                     const Particles& p, const NeighborList& list,
-                                    const Vec3* first_spring, ContactBatch& batch) {
+                                    ContactBatch& batch) {
   batch.reserve(list.offsets[last_grain] - list.offsets[first_grain]);
   std::size_t items = 0;
   for (std::size_t i = first_grain; i < last_grain; ++i)
@@ -77,10 +76,6 @@ template <class Effects>
       }
       batch.own_radius[items] = p.radius[i], batch.own_inv_mass[items] = p.inv_mass[i];
       batch.own_material[items] = p.material[i];
-      if constexpr (Effects::friction) {
-        const Vec3& spring = first_spring[items];
-        batch.sx[items] = spring.x, batch.sy[items] = spring.y, batch.sz[items] = spring.z;
-      }
       ++items;
     }
   batch.size = items;
@@ -88,7 +83,7 @@ template <class Effects>
 
 template <class Effects>
 [[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
-                                      ContactBatch& batch) {
+                                      Vec3* first_spring, ContactBatch& batch) {
   const std::size_t items = batch.size;
   const std::size_t* __restrict row_grain = batch.row_grain.data();
   const std::size_t* __restrict partner = batch.partner.data();
@@ -116,9 +111,8 @@ template <class Effects>
   const double* __restrict own_radius = batch.own_radius.data();
   const double* __restrict own_inv_mass = batch.own_inv_mass.data();
   const std::uint32_t* __restrict own_material = batch.own_material.data();
-  double* __restrict sx = batch.sx.data();
-  double* __restrict sy = batch.sy.data();
-  double* __restrict sz = batch.sz.data();
+  // The springs are in slot order, which is item order: read and written in place.
+  Vec3* __restrict springs = first_spring;
   std::uint32_t* __restrict touching = batch.touching.data();
   std::uint32_t* __restrict coincident = batch.coincident.data();
   double* __restrict fx = batch.fx.data();
@@ -179,15 +173,15 @@ template <class Effects>
     const double m_star =
         1.0 / (pick_a(own_inv_mass[k], inv_mass_j) + pick_b(own_inv_mass[k], inv_mass_j));
     Vec3 spring{};
-    if constexpr (Effects::friction) spring = {sx[k], sy[k], sz[k]};
+    if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
     const std::uint32_t material_a = i_is_a ? own_material[k] : material[j];
     const std::uint32_t material_b = i_is_a ? material[j] : own_material[k];
     const ContactForce cf = contact_force<Effects>(
         g, motion_a, motion_b, r_star, m_star, materials.pair(material_a, material_b), spring, dt);
     if constexpr (Effects::friction) {
-      sx[k] = touches ? spring.x : 0.0;
-      sy[k] = touches ? spring.y : 0.0;
-      sz[k] = touches ? spring.z : 0.0;
+      springs[k].x = touches ? spring.x : 0.0;
+      springs[k].y = touches ? spring.y : 0.0;
+      springs[k].z = touches ? spring.z : 0.0;
     }
 
     touching[k] = touches;
@@ -217,14 +211,8 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   Vec3* first_spring = nullptr;
   if constexpr (Effects::friction)
     first_spring = state.grain_springs.data() + state.spring_offsets[first_grain];
-  gather_items<Effects>(first_grain, last_grain, p, list, first_spring, batch);
-  evaluate_items<Effects>(p, materials, dt, batch);
-  const double* __restrict sx = batch.sx.data();
-  const double* __restrict sy = batch.sy.data();
-  const double* __restrict sz = batch.sz.data();
-  if constexpr (Effects::friction)
-    for (std::size_t k = 0; k < batch.size; ++k)
-      first_spring[k] = {sx[k], sy[k], sz[k]};
+  gather_items<Effects>(first_grain, last_grain, p, list, batch);
+  evaluate_items<Effects>(p, materials, dt, first_spring, batch);
 }
 
 } // namespace mcdem
