@@ -100,30 +100,6 @@ struct Tally {
   }
 };
 
-template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
-  struct alignas(64) Slot {
-    Tally tally;
-  };
-  std::vector<Slot> slots(static_cast<std::size_t>(thread_count()));
-  const auto n = static_cast<long long>(count);
-  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-#pragma omp parallel if (parallel)
-  {
-#ifdef _OPENMP
-    Tally& mine = slots[static_cast<std::size_t>(omp_get_thread_num())].tally;
-#else
-    Tally& mine = slots[0].tally;
-#endif
-#pragma omp for schedule(static)
-    for (long long index = 0; index < n; ++index)
-      body(static_cast<std::size_t>(index), mine);
-  }
-  Tally total;
-  for (const auto& slot : slots)
-    total.merge(slot.tally);
-  return total;
-}
-
 // parallel_tally over [0, count) cut into ranges of `range` indices: body(first, last, tally).
 // The cut is fixed, so a body whose result per index does not depend on the range gives the same
 // result for any thread count; whether to go parallel is judged on count, not on the ranges.
@@ -152,6 +128,12 @@ Tally parallel_tally_ranges(std::size_t count, std::size_t range, Body&& body) {
   for (const auto& slot : slots)
     total.merge(slot.tally);
   return total;
+}
+
+// body(index, tally) for every index of [0, count): ranges of one index.
+template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
+  return parallel_tally_ranges(count, 1,
+                               [&](std::size_t first, std::size_t, Tally& t) { body(first, t); });
 }
 
 } // namespace mcdem
