@@ -42,31 +42,27 @@ void multiply_add(benchmark::State& state) {
 }
 BENCHMARK(multiply_add);
 
-void square_root(benchmark::State& state) {
+// q[i] += op(p[i]) over the block, 64 times: the throughput of one vectorised operation.
+template <class Operation> void accumulate(benchmark::State& state, Operation op) {
   mcdem::AlignedVector<double> x(block, 2.0), y(block, 0.0);
   for (auto _ : state) {
     const double* __restrict p = x.data();
     double* __restrict q = y.data();
     for (int repeat = 0; repeat < 64; ++repeat)
       for (std::size_t i = 0; i < block; ++i)
-        q[i] += std::sqrt(p[i]);
+        q[i] += op(p[i]);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 64 * block));
 }
+
+void square_root(benchmark::State& state) {
+  accumulate(state, [](double v) { return std::sqrt(v); });
+}
 BENCHMARK(square_root);
 
 void division(benchmark::State& state) {
-  mcdem::AlignedVector<double> x(block, 2.0), y(block, 0.0);
-  for (auto _ : state) {
-    const double* __restrict p = x.data();
-    double* __restrict q = y.data();
-    for (int repeat = 0; repeat < 64; ++repeat)
-      for (std::size_t i = 0; i < block; ++i)
-        q[i] += 1.0 / p[i];
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 64 * block));
+  accumulate(state, [](double v) { return 1.0 / v; });
 }
 BENCHMARK(division);
 
