@@ -1,42 +1,19 @@
 // The `mcdem` executable end to end: exit statuses, --help and --version, and the probes of a
 // grain that falls onto a floor and comes to rest.
 #include "base_scene.hpp"
-#include "scratch_folder.hpp"
+#include "mcdem_process.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 using namespace mcdem::io::testing;
 
 namespace {
 
 const std::filesystem::path source_dir = MCDEM_SOURCE_DIR;
-
-struct Outcome {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string contents(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Outcome mcdem(const ScratchFolder& folder, const std::string& arguments) {
-  const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
-  const std::string command =
-      fmt::format("cd '{}' && '{}' {} > '{}' 2> '{}'", folder.path().string(), MCDEM_EXECUTABLE,
-                  arguments, out.string(), err.string());
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
-}
 
 std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -68,22 +45,22 @@ std::string falling_grain(std::string_view velocity = "[0.0, 0.0, 0.0]") {
 
 TEST(CommandLine, HelpAndVersion) {
   ScratchFolder folder;
-  Outcome help = mcdem(folder, "--help");
+  Outcome help = run_mcdem(folder, "--help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("run"), std::string::npos);
   EXPECT_NE(help.out.find("check"), std::string::npos);
-  Outcome version = mcdem(folder, "--version");
+  Outcome version = run_mcdem(folder, "--version");
   EXPECT_EQ(version.status, 0);
   EXPECT_NE(version.out.find("mcdem 0."), std::string::npos) << version.out;
-  EXPECT_EQ(mcdem(folder, "").status, 2);
-  EXPECT_EQ(mcdem(folder, "run").status, 2);
-  EXPECT_EQ(mcdem(folder, "frobnicate x.toml").status, 2);
+  EXPECT_EQ(run_mcdem(folder, "").status, 2);
+  EXPECT_EQ(run_mcdem(folder, "run").status, 2);
+  EXPECT_EQ(run_mcdem(folder, "frobnicate x.toml").status, 2);
 }
 
 TEST(CommandLine, GrainFallsOntoTheFloorAndRestsWithItsWeight) {
   ScratchFolder folder;
   folder.write("scene.toml", falling_grain());
-  const Outcome run = mcdem(folder, "run scene.toml --threads 1");
+  const Outcome run = run_mcdem(folder, "run scene.toml --threads 1");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_TRUE(run.err.empty()) << "stderr is not a terminal, so no progress: " << run.err;
   const auto rows = read_csv(folder.path() / "out/probes.csv");
@@ -119,7 +96,7 @@ TEST(CommandLine, GrainFallsOntoTheFloorAndRestsWithItsWeight) {
 TEST(CommandLine, OutputDirectoryFromTheCommandLine) {
   ScratchFolder folder;
   folder.write("scene.toml", falling_grain());
-  ASSERT_EQ(mcdem(folder, "run scene.toml --out elsewhere").status, 0);
+  ASSERT_EQ(run_mcdem(folder, "run scene.toml --out elsewhere").status, 0);
   EXPECT_TRUE(std::filesystem::exists(folder.path() / "elsewhere/probes.csv"));
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "out"));
 }
@@ -129,13 +106,13 @@ TEST(CommandLine, RefusedSceneExitsWithTwoAndNamesTheKey) {
   folder.write("scene.toml",
                replaced(falling_grain(), "poisson_ratio = 0.3", "poisson_ratio = 0.6"));
   for (const char* command : {"run scene.toml", "check scene.toml"}) {
-    const Outcome outcome = mcdem(folder, command);
+    const Outcome outcome = run_mcdem(folder, command);
     EXPECT_EQ(outcome.status, 2) << command;
     EXPECT_NE(outcome.err.find("scene.toml:"), std::string::npos) << outcome.err;
     EXPECT_NE(outcome.err.find("materials[0].poisson_ratio"), std::string::npos) << outcome.err;
   }
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "out/probes.csv"));
-  const Outcome missing = mcdem(folder, "run nowhere.toml");
+  const Outcome missing = run_mcdem(folder, "run nowhere.toml");
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.err.find("nowhere.toml"), std::string::npos) << missing.err;
 }
@@ -144,7 +121,7 @@ TEST(CommandLine, BlowUpExitsWithThreeAndKeepsTheProbes) {
   ScratchFolder folder;
   // 1000 m/s with dt = 1e-4 s crosses ten radii in the first step.
   folder.write("scene.toml", falling_grain("[0.0, 0.0, -1000.0]"));
-  const Outcome run = mcdem(folder, "run scene.toml");
+  const Outcome run = run_mcdem(folder, "run scene.toml");
   EXPECT_EQ(run.status, 3);
   EXPECT_NE(run.err.find("unstable at step 1"), std::string::npos) << run.err;
   const auto rows = read_csv(folder.path() / "out/probes.csv");
@@ -156,7 +133,7 @@ TEST(CommandLine, CheckPrintsTheResolvedSetUpOfBothCases) {
   ScratchFolder folder;
   for (const char* name : {"classical.toml", "multicontact.toml"}) {
     const auto scene = source_dir / "cases/hydrogel-compression" / name;
-    const Outcome check = mcdem(folder, fmt::format("check '{}'", scene.string()));
+    const Outcome check = run_mcdem(folder, fmt::format("check '{}'", scene.string()));
     ASSERT_EQ(check.status, 0) << check.err;
     for (const char* part : {"particles      514", "radius", "safe bound", "effects", "memory",
                              "steps          120000"})

@@ -7,7 +7,7 @@
 #include "io/lammps_data.hpp"
 #include "io/lammps_data_writer.hpp"
 #include "io/scene.hpp"
-#include "scratch_folder.hpp"
+#include "mcdem_process.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -16,33 +16,11 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <sys/wait.h>
 
 using namespace mcdem;
 using namespace mcdem::io::testing;
 
 namespace {
-
-struct Outcome {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string contents(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Outcome run_mcdem(const ScratchFolder& folder, const std::string& arguments) {
-  const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
-  const std::string command =
-      fmt::format("cd '{}' && '{}' {} > '{}' 2> '{}'", folder.path().string(), MCDEM_EXECUTABLE,
-                  arguments, out.string(), err.string());
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
-}
 
 // The recipe most tests share: 3000 glass grains, radii uniform in [0.8, 1.2] mm. A box of
 // about 14 diameters is the smallest whose bulk (4 largest radii from the walls) holds a few
