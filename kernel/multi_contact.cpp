@@ -33,46 +33,47 @@ namespace {
 // vector instructions, with no remainder loop for the short rows of a dense packing.
 constexpr std::size_t target_lanes = 8;
 
-// One grain's candidate contacts as structure of arrays, seen from the grain: where each is
-// (relative to the centre), its inward normal m, how hard it pushes, and where its sum goes.
-// The arrays run to a whole number of lanes; the padding is never a source and its sums are
-// dropped.
+// One grain's candidate contacts as structure of arrays, seen from the grain, in the order of its
+// row (grains by index, then walls): where each is (relative to the centre), its inward normal m,
+// how hard it pushes, and whether it is a candidate at all. The arrays run to a whole number of
+// lanes; the padding is neither a source nor a target.
 struct GrainContacts {
   AlignedVector<double> px, py, pz, mx, my, mz;
   AlignedVector<double> source_scale;  // γ(1+ν)F/(2πE): 0 for a contact that carries no force
   AlignedVector<double> inverse_floor; // 1/a of the source's contact radius
-  AlignedVector<double> sum;           // Σ_{k≠c} δ_{k→c}
-  std::vector<double*> destination;    // the row slot the sum goes to
+  AlignedVector<double> is_target;     // 1 for a candidate (δ_L > −gap), 0 otherwise
+  AlignedVector<double> sum;           // Σ_{k≠c} δ_{k→c}, 0 for a contact that is no target
 
-  // Room for up to `capacity` contacts; vectors only grow, so a warm thread never allocates.
-  void start(std::size_t capacity) {
-    count = 0;
-    const std::size_t padded = lanes_for(capacity);
-    if (px.size() >= padded) return;
-    for (auto* v : {&px, &py, &pz, &mx, &my, &mz, &source_scale, &inverse_floor, &sum})
-      v->resize(padded);
-    destination.resize(padded);
+  // Room for `contacts` contacts; vectors only grow, so a warm thread never allocates.
+  void start(std::size_t contacts) {
+    count = contacts;
+    const std::size_t padded = (contacts + target_lanes - 1) / target_lanes * target_lanes;
+    if (px.size() < padded)
+      for (auto* v :
+           {&px, &py, &pz, &mx, &my, &mz, &source_scale, &inverse_floor, &is_target, &sum})
+        v->resize(padded);
+    // Padding sits at the centre with no normal: finite terms, masked out of the sums.
+    for (std::size_t k = contacts; k < padded; ++k)
+      px[k] = py[k] = pz[k] = mx[k] = my[k] = mz[k] = source_scale[k] = is_target[k] = 0.0;
   }
-  void add(const Vec3& point, const Vec3& inward, double scale, double floor_squared,
-           double* slot) {
-    const std::size_t k = count++;
-    px[k] = point.x, py[k] = point.y, pz[k] = point.z;
-    mx[k] = inward.x, my[k] = inward.y, mz[k] = inward.z;
+  // `lever` from the centre along `outward`; floor_squared is a², the source's contact radius.
+  void set(std::size_t k, const Vec3& outward, double lever, bool target, double scale,
+           double floor_squared) {
+    px[k] = lever * outward.x, py[k] = lever * outward.y, pz[k] = lever * outward.z;
+    mx[k] = -outward.x, my[k] = -outward.y, mz[k] = -outward.z;
     source_scale[k] = scale;
-    inverse_floor[k] = scale != 0.0 ? 1.0 / std::sqrt(floor_squared) : HUGE_VAL;
-    destination[k] = slot;
+    inverse_floor[k] = floor_squared;
+    is_target[k] = target ? 1.0 : 0.0;
   }
-  // Padding targets sit at the centre with no normal: finite terms, masked out of the sums.
-  void pad() {
-    for (std::size_t k = count; k < lanes_for(count); ++k)
-      px[k] = py[k] = pz[k] = mx[k] = my[k] = mz[k] = 0.0;
-  }
-  static std::size_t lanes_for(std::size_t contacts) {
-    return (contacts + target_lanes - 1) / target_lanes * target_lanes;
+  // After set(): a² becomes 1/a for the sources, in one pass that vectorises.
+  void finish_floors() {
+    double* __restrict floor = inverse_floor.data();
+    const double* __restrict scale = source_scale.data();
+    for (std::size_t k = 0; k < count; ++k)
+      floor[k] = scale[k] != 0.0 ? 1.0 / std::sqrt(floor[k] > 0.0 ? floor[k] : 1.0) : HUGE_VAL;
   }
   std::size_t size() const { return count; }
   std::size_t count = 0;
-  std::size_t pushing = 0; // the first `pushing` contacts carry force, the others none
 };
 
 struct FloorCounts {
@@ -83,11 +84,11 @@ struct FloorCounts {
 // δ_{k→c} from source k onto the targets c = first .. first + target_lanes, added to their sums.
 // Each target's sum takes its sources in index order, so the bits do not depend on the vector
 // width. The arrays are restrict parameters because GCC honours restrict only there.
-void add_source_terms(std::size_t k, std::size_t first, std::size_t count, double nu,
-                      const double* __restrict px, const double* __restrict py,
-                      const double* __restrict pz, const double* __restrict mx,
-                      const double* __restrict my, const double* __restrict mz,
-                      const double* __restrict scale, const double* __restrict inverse_floor,
+void add_source_terms(std::size_t k, std::size_t first, double nu, const double* __restrict px,
+                      const double* __restrict py, const double* __restrict pz,
+                      const double* __restrict mx, const double* __restrict my,
+                      const double* __restrict mz, const double* __restrict scale,
+                      const double* __restrict inverse_floor, const double* __restrict is_target,
                       double* __restrict sum, FloorCounts& floors) {
   const double pkx = px[k], pky = py[k], pkz = pz[k];
   const double mkx = mx[k], mky = my[k], mkz = mz[k];
@@ -107,26 +108,28 @@ void add_source_terms(std::size_t k, std::size_t first, std::size_t count, doubl
     const double denominator = laws::Boussinesq::floored_denominator(u_dot_source);
     const double term = laws::Boussinesq::term(u_dot_source, u_dot_target, normals, from_k,
                                                1.0 / denominator, scale_k, nu);
-    const bool counted = c != k && c < count;
+    // & rather than &&: no short cut around the load, which would be a branch in the loop.
+    const bool counted = (c != k) & (is_target[c] != 0.0);
     sum[lane] += counted ? term : 0.0;
     floors.distance[lane] += counted && inverse > inverse_floor_k;
     floors.denominator[lane] += counted && 1.0 + u_dot_source < floor_test;
   }
 }
 
-// Σ_{k≠c} δ_{k→c} for every contact c of a grain, from the contacts that push.
+// Σ_{k≠c} δ_{k→c} for every contact c of a grain, from the contacts that push, in row order.
 void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
   const std::size_t n = g.size();
-  g.pad();
+  g.finish_floors();
   FloorCounts floors;
   for (std::size_t first = 0; first < n; first += target_lanes) {
     double* sum = g.sum.data() + first;
     for (std::size_t lane = 0; lane < target_lanes; ++lane)
       sum[lane] = 0.0;
-    for (std::size_t k = 0; k < g.pushing; ++k)
-      add_source_terms(k, first, n, nu, g.px.data(), g.py.data(), g.pz.data(), g.mx.data(),
-                       g.my.data(), g.mz.data(), g.source_scale.data(), g.inverse_floor.data(), sum,
-                       floors);
+    for (std::size_t k = 0; k < n; ++k)
+      if (g.source_scale[k] != 0.0)
+        add_source_terms(k, first, nu, g.px.data(), g.py.data(), g.pz.data(), g.mx.data(),
+                         g.my.data(), g.mz.data(), g.source_scale.data(), g.inverse_floor.data(),
+                         g.is_target.data(), sum, floors);
   }
   for (std::size_t lane = 0; lane < target_lanes; ++lane) {
     t.counts[distance_floor] += floors.distance[lane];
@@ -134,10 +137,64 @@ void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
   }
 }
 
+// The geometry of row entries [first, last) of grain i, in canonical order: pair_geometry()
+// written out with selects, and restrict parameters, so that the loop vectorises. Returns how
+// many pairs have coincident centres.
+std::uint64_t row_geometry(std::size_t i, std::uint32_t first, std::uint32_t last,
+                           const std::uint32_t* __restrict partners, const double* __restrict x,
+                           const double* __restrict y, const double* __restrict z,
+                           const double* __restrict radius, Vec3* __restrict normal,
+                           double* __restrict overlap) {
+  const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
+  std::uint64_t coincident_pairs = 0;
+  for (std::uint32_t s = first; s < last; ++s) {
+    const std::uint32_t j = partners[s];
+    const bool i_is_a = i < j;
+    const double sx = i_is_a ? x[j] - xi : xi - x[j];
+    const double sy = i_is_a ? y[j] - yi : yi - y[j];
+    const double sz = i_is_a ? z[j] - zi : zi - z[j];
+    const double radius_sum = ri + radius[j];
+    const double distance = std::sqrt(sx * sx + sy * sy + sz * sz);
+    const bool centres_coincide = distance <= 1e-12 * radius_sum;
+    const double inverse = 1.0 / distance;
+    const double nx = centres_coincide ? 1.0 : inverse * sx;
+    const double ny = centres_coincide ? 0.0 : inverse * sy;
+    const double nz = centres_coincide ? 0.0 : inverse * sz;
+    normal[s].x = i_is_a ? nx : -nx;
+    normal[s].y = i_is_a ? ny : -ny;
+    normal[s].z = i_is_a ? nz : -nz;
+    overlap[s] = radius_sum - distance;
+    coincident_pairs += centres_coincide;
+  }
+  return coincident_pairs;
+}
+
+// A grain's row entries as contacts for the sums (the arrays from the grain's first contact):
+// no branches, so a candidate that carries no force gets a zero scale.
+void set_row_contacts(std::size_t count, double ri, double gap, double compliance,
+                      const std::uint32_t* __restrict partners, const double* __restrict radius,
+                      const Vec3* __restrict normal, const double* __restrict overlap,
+                      const double* __restrict force, const double* __restrict effective,
+                      double* __restrict px, double* __restrict py, double* __restrict pz,
+                      double* __restrict mx, double* __restrict my, double* __restrict mz,
+                      double* __restrict scale, double* __restrict floor_squared,
+                      double* __restrict is_target) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const bool candidate = overlap[k] > -gap;
+    const double lever = contact_lever(ri, overlap[k]);
+    px[k] = lever * normal[k].x, py[k] = lever * normal[k].y, pz[k] = lever * normal[k].z;
+    mx[k] = -normal[k].x, my[k] = -normal[k].y, mz[k] = -normal[k].z;
+    scale[k] = compliance * (candidate & (force[k] > 0.0) ? force[k] : 0.0);
+    floor_squared[k] = effective_radius(ri, radius[partners[k]]) * effective[k];
+    is_target[k] = candidate ? 1.0 : 0.0;
+  }
+}
+
 // Stage one of this model, when with_geometry: the geometry of every row entry, touching or not,
 // in canonical order; then the sums. Each grain reads and writes only its own rows.
+template <bool with_geometry>
 void induced_sums(const MultiContactInputs& in, const MultiContactSettings& settings,
-                  MultiContactRows& rows, Tally& totals, bool with_geometry) {
+                  MultiContactRows& rows, Tally& totals) {
   const Particles& p = in.particles;
   const NeighborList& list = in.list;
   const double gap = settings.gap;
@@ -145,50 +202,39 @@ void induced_sums(const MultiContactInputs& in, const MultiContactSettings& sett
     thread_local GrainContacts contacts;
     const std::uint32_t row_begin = list.offsets[i], row_end = list.offsets[i + 1];
     const std::uint32_t walls_begin = list.wall_offsets[i], walls_end = list.wall_offsets[i + 1];
-    contacts.start(row_end - row_begin + walls_end - walls_begin);
+    const std::size_t grain_entries = row_end - row_begin;
+    contacts.start(grain_entries + walls_end - walls_begin);
     const Vec3 xi = p.position(i);
     const double ri = p.radius[i];
-    if (with_geometry) {
-      for (std::uint32_t s = row_begin; s < row_end; ++s) {
-        const std::uint32_t j = list.partners[s];
-        const bool i_is_a = i < j;
-        const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
-        const PairGeometry g =
-            pair_geometry(p.position(b) - p.position(a), p.radius[a] + p.radius[b]);
-        rows.normal[s] = i_is_a ? g.normal : -g.normal;
-        rows.overlap[s] = g.overlap;
-        t.counts[coincident] += g.coincident_centres;
-      }
-      for (std::uint32_t w = walls_begin; w < walls_end; ++w)
-        rows.wall_overlap[w] = ri - in.walls[list.walls[w]].signed_distance(xi);
-    }
     const Material& material = in.materials.material(p.material[i]);
     const double compliance = laws::Boussinesq::compliance(
         settings.geometric_factor, material.youngs_modulus, material.poisson_ratio);
-    // Contacts that push come first, then the candidates that do not: only the first kind are
-    // sources.
-    for (const bool pushing : {true, false}) {
-      for (std::uint32_t s = row_begin; s < row_end; ++s) {
-        const double force = rows.elastic_force[s];
-        if (!(rows.overlap[s] > -gap) || (force > 0.0) != pushing) continue;
-        const double r_star = effective_radius(ri, p.radius[list.partners[s]]);
-        contacts.add(contact_lever(ri, rows.overlap[s]) * rows.normal[s], -rows.normal[s],
-                     pushing ? compliance * force : 0.0, r_star * rows.effective_overlap[s],
-                     &rows.induced_sum[s]);
-      }
-      for (std::uint32_t w = walls_begin; w < walls_end; ++w) {
-        const double force = rows.wall_elastic_force[w];
-        if (!(rows.wall_overlap[w] > -gap) || (force > 0.0) != pushing) continue;
-        const Vec3 towards_wall = -in.walls[list.walls[w]].normal;
-        contacts.add(contact_lever(ri, rows.wall_overlap[w]) * towards_wall, -towards_wall,
-                     pushing ? compliance * force : 0.0, ri * rows.wall_effective_overlap[w],
-                     &rows.wall_induced_sum[w]);
-      }
-      if (pushing) contacts.pushing = contacts.size();
+    if constexpr (with_geometry)
+      t.counts[coincident] +=
+          row_geometry(i, row_begin, row_end, list.partners.data(), p.x.data(), p.y.data(),
+                       p.z.data(), p.radius.data(), rows.normal.data(), rows.overlap.data());
+    set_row_contacts(grain_entries, ri, gap, compliance, list.partners.data() + row_begin,
+                     p.radius.data(), rows.normal.data() + row_begin,
+                     rows.overlap.data() + row_begin, rows.elastic_force.data() + row_begin,
+                     rows.effective_overlap.data() + row_begin, contacts.px.data(),
+                     contacts.py.data(), contacts.pz.data(), contacts.mx.data(), contacts.my.data(),
+                     contacts.mz.data(), contacts.source_scale.data(),
+                     contacts.inverse_floor.data(), contacts.is_target.data());
+    for (std::uint32_t w = walls_begin; w < walls_end; ++w) {
+      if constexpr (with_geometry)
+        rows.wall_overlap[w] = ri - in.walls[list.walls[w]].signed_distance(xi);
+      const double overlap = rows.wall_overlap[w];
+      const bool candidate = overlap > -gap;
+      const double force =
+          candidate && rows.wall_elastic_force[w] > 0.0 ? rows.wall_elastic_force[w] : 0.0;
+      contacts.set(grain_entries + w - walls_begin, -in.walls[list.walls[w]].normal,
+                   contact_lever(ri, overlap), candidate, compliance * force,
+                   ri * rows.wall_effective_overlap[w]);
     }
     accumulate_induced_sums(contacts, material.poisson_ratio, t);
-    for (std::size_t c = 0; c < contacts.size(); ++c)
-      *contacts.destination[c] = contacts.sum[c];
+    std::copy_n(contacts.sum.data(), grain_entries, rows.induced_sum.data() + row_begin);
+    std::copy_n(contacts.sum.data() + grain_entries, walls_end - walls_begin,
+                rows.wall_induced_sum.data() + walls_begin);
   });
   totals.merge(tally);
 }
@@ -250,13 +296,16 @@ void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSett
   Tally totals;
   int sweeps = 0;
   if (settings.coupling == Coupling::lagged) {
-    induced_sums(in, settings, rows, totals, true);
+    induced_sums<true>(in, settings, rows, totals);
     sweeps = 1;
   } else {
     const bool relax = settings.relaxation != 1.0;
     Tally last;
     do {
-      induced_sums(in, settings, rows, totals, sweeps == 0);
+      if (sweeps == 0)
+        induced_sums<true>(in, settings, rows, totals);
+      else
+        induced_sums<false>(in, settings, rows, totals);
       last = effective_overlaps(in, settings, rows, relax);
       ++sweeps;
     } while (sweeps < settings.max_sweeps && !(last.maxima[residual] <= settings.tolerance));
