@@ -7,7 +7,8 @@
 // (gathers for the grains, selects for the branches), each in canonical order by the same
 // contact_force as everywhere else. The block is fixed by the grain index, not by the thread, and
 // the caller adds each batch's items in order, so the sums are the same for any thread count or
-// vector width. The multiple-contact model keeps its own loop (contact_forces.hpp).
+// vector width. The multiple-contact model runs the same items on the normal, δ_L and δ_eff of
+// its stage (kernel/multi_contact) instead of the positions.
 #include "aligned_vector.hpp"
 #include "contact_blocks.hpp"
 #include "contact_law.hpp"
@@ -21,14 +22,27 @@
 
 namespace mcdem {
 
+// What the multiple-contact model's items read and write: the rows of its stage. Under lagged
+// coupling an item sets δ_eff = δ_L + S_a + S_b (canonical order) from this step's sums and the
+// elastic force on it, which the next step's sums use; under iterated coupling the sweeps have
+// set both already.
+struct MultiContactPass {
+  MultiContactRows* rows = nullptr;
+  bool lagged = false;
+  double gap = 0.0; // candidates have δ_L > −gap
+};
+
 // One item per evaluated row entry: the row's grain, its partner, the entry's spring (items are
 // in slot order, kernel/contact_blocks.hpp), and what the contact gives the row's grain (force,
 // torque of the tangential force, rolling torque kept apart because a grain adds it separately)
-// and, for a partner in the block, the partner's torque of the tangential force.
+// and, for a partner in the block, the partner's torque of the tangential force. With the
+// multiple-contact model also the row entry, and under lagged coupling the change of δ_eff
+// (relative to the smaller radius) and the induced overlap, for the probes.
 struct ContactBatch {
   std::size_t size = 0;
   AlignedVector<std::size_t> row_grain, partner;
-  AlignedVector<std::uint32_t> touching, coincident;
+  AlignedVector<std::uint32_t> touching, coincident, entry;
+  AlignedVector<double> overlap_change, induced;
   // The row grain's own values, copied per item so the vector loop gathers only the partner's.
   AlignedVector<double> own_x, own_y, own_z, own_vx, own_vy, own_vz, own_wx, own_wy, own_wz;
   AlignedVector<double> own_radius, own_inv_mass;
@@ -42,12 +56,13 @@ struct ContactBatch {
     if (row_grain.size() >= items) return;
     for (auto* v : {&row_grain, &partner})
       v->resize(items);
-    for (auto* v : {&touching, &coincident, &own_material})
+    for (auto* v : {&touching, &coincident, &entry, &own_material})
       v->resize(items);
-    for (auto* v :
-         {&own_x,  &own_y,      &own_z,        &own_vx, &own_vy, &own_vz, &own_wx, &own_wy,
-          &own_wz, &own_radius, &own_inv_mass, &fx,     &fy,     &fz,     &tx,     &ty,
-          &tz,     &px,         &py,           &pz,     &rx,     &ry,     &rz})
+    for (auto* v : {&own_x,  &own_y,  &own_z,  &own_vx,       &own_vy,         &own_vz,
+                    &own_wx, &own_wy, &own_wz, &own_radius,   &own_inv_mass,   &fx,
+                    &fy,     &fz,     &tx,     &ty,           &tz,             &px,
+                    &py,     &pz,     &rx,     &ry,           &rz,             &overlap_change,
+                    &induced})
       v->resize(items);
   }
 };
@@ -65,7 +80,10 @@ template <class Effects>
       const std::size_t j = list.partners[s];
       if (evaluated_by_partner(i, j)) continue;
       batch.row_grain[items] = i, batch.partner[items] = j;
-      batch.own_x[items] = p.x[i], batch.own_y[items] = p.y[i], batch.own_z[items] = p.z[i];
+      if constexpr (Effects::multi_contact)
+        batch.entry[items] = s;
+      else
+        batch.own_x[items] = p.x[i], batch.own_y[items] = p.y[i], batch.own_z[items] = p.z[i];
       if constexpr (Effects::reads_velocity) {
         batch.own_vx[items] = p.vx[i], batch.own_vy[items] = p.vy[i];
         batch.own_vz[items] = p.vz[i];
@@ -83,7 +101,8 @@ template <class Effects>
 
 template <class Effects>
 [[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
-                                      Vec3* first_spring, ContactBatch& batch) {
+                                      Vec3* first_spring, const MultiContactPass& mc,
+                                      ContactBatch& batch) {
   const std::size_t items = batch.size;
   const std::size_t* __restrict row_grain = batch.row_grain.data();
   const std::size_t* __restrict partner = batch.partner.data();
@@ -127,6 +146,21 @@ template <class Effects>
   double* __restrict rx = batch.rx.data();
   double* __restrict ry = batch.ry.data();
   double* __restrict rz = batch.rz.data();
+  [[maybe_unused]] const std::uint32_t* __restrict entry = batch.entry.data();
+  [[maybe_unused]] double* __restrict overlap_change = batch.overlap_change.data();
+  [[maybe_unused]] double* __restrict induced = batch.induced.data();
+  [[maybe_unused]] const Vec3* __restrict stage_normal = nullptr;
+  [[maybe_unused]] const double *__restrict stage_overlap = nullptr, *__restrict induced_sum = nullptr;
+  [[maybe_unused]] const std::uint32_t* __restrict mirror = nullptr;
+  [[maybe_unused]] double *__restrict effective_overlap = nullptr, *__restrict elastic_force = nullptr;
+  [[maybe_unused]] const bool lagged = mc.lagged;
+  [[maybe_unused]] const double gap = mc.gap;
+  if constexpr (Effects::multi_contact) {
+    stage_normal = mc.rows->normal.data(), stage_overlap = mc.rows->overlap.data();
+    induced_sum = mc.rows->induced_sum.data(), mirror = mc.rows->mirror.data();
+    effective_overlap = mc.rows->effective_overlap.data();
+    elastic_force = mc.rows->elastic_force.data();
+  }
 
   // ivdep, not omp simd: under omp simd GCC keeps the law's small structs in per-lane memory
   // and gives up; the entries are independent, which is all ivdep asserts.
@@ -138,25 +172,51 @@ template <class Effects>
     const auto pick_a = [&](double own, double partners) { return i_is_a ? own : partners; };
     const auto pick_b = [&](double own, double partners) { return i_is_a ? partners : own; };
     const double ra = pick_a(own_radius[k], radius[j]), rb = pick_b(own_radius[k], radius[j]);
-    const double xj = x[j], yj = y[j], zj = z[j];
-    const Vec3 separation{pick_b(own_x[k], xj) - pick_a(own_x[k], xj),
-                          pick_b(own_y[k], yj) - pick_a(own_y[k], yj),
-                          pick_b(own_z[k], zj) - pick_a(own_z[k], zj)};
     const double radius_sum = ra + rb;
-    // pair_geometry() of pair_geometry.hpp, written out so that both branches become selects.
-    const double squared_distance = squared_norm(separation);
-    const double distance = std::sqrt(squared_distance);
-    const bool centres_coincide = distance <= 1e-12 * radius_sum;
-    const double overlap = radius_sum - distance;
-    const bool touches = squared_distance < radius_sum * radius_sum && overlap > 0.0;
-    const double inverse_distance = 1.0 / distance;
-    const Vec3 normal{centres_coincide ? 1.0 : inverse_distance * separation.x,
-                      centres_coincide ? 0.0 : inverse_distance * separation.y,
-                      centres_coincide ? 0.0 : inverse_distance * separation.z};
-    // Entries that do not touch run the law on a zero overlap, whose result is discarded.
-    const double law_overlap = touches ? overlap : 0.0;
-    const ContactGeometry g{normal, law_overlap, contact_lever(ra, law_overlap),
-                            contact_lever(rb, law_overlap)};
+    Vec3 normal;
+    double law_overlap, lever_overlap;
+    bool touches, centres_coincide;
+    if constexpr (Effects::multi_contact) {
+      const std::uint32_t s = entry[k];
+      const double side = i_is_a ? 1.0 : -1.0; // the stage's normal points from the row's grain
+      normal = {side * stage_normal[s].x, side * stage_normal[s].y, side * stage_normal[s].z};
+      const double geometric = stage_overlap[s];
+      double effective = effective_overlap[s];
+      if (lagged) {
+        const double own = induced_sum[s], partners = induced_sum[mirror[s]];
+        const double induced_overlap = i_is_a ? own + partners : partners + own;
+        const double target = geometric + induced_overlap;
+        const bool candidate = geometric > -gap;
+        overlap_change[k] =
+            candidate ? std::abs(target - effective) / (ra < rb ? ra : rb) : 0.0;
+        induced[k] = candidate ? induced_overlap : 0.0;
+        effective = candidate ? target : geometric;
+        effective_overlap[s] = effective;
+      }
+      touches = effective > 0.0;
+      law_overlap = touches ? effective : 0.0;
+      lever_overlap = geometric;
+      centres_coincide = false; // counted by the stage
+    } else {
+      const double xj = x[j], yj = y[j], zj = z[j];
+      const Vec3 separation{pick_b(own_x[k], xj) - pick_a(own_x[k], xj),
+                            pick_b(own_y[k], yj) - pick_a(own_y[k], yj),
+                            pick_b(own_z[k], zj) - pick_a(own_z[k], zj)};
+      // pair_geometry() of pair_geometry.hpp, written out so that both branches become selects.
+      const double squared_distance = squared_norm(separation);
+      const double distance = std::sqrt(squared_distance);
+      centres_coincide = distance <= 1e-12 * radius_sum;
+      const double overlap = radius_sum - distance;
+      touches = squared_distance < radius_sum * radius_sum && overlap > 0.0;
+      const double inverse_distance = 1.0 / distance;
+      normal = {centres_coincide ? 1.0 : inverse_distance * separation.x,
+                centres_coincide ? 0.0 : inverse_distance * separation.y,
+                centres_coincide ? 0.0 : inverse_distance * separation.z};
+      // Entries that do not touch run the law on a zero overlap, whose result is discarded.
+      law_overlap = lever_overlap = touches ? overlap : 0.0;
+    }
+    const ContactGeometry g{normal, law_overlap, contact_lever(ra, lever_overlap),
+                            contact_lever(rb, lever_overlap)};
     BodyMotion motion_a, motion_b;
     if constexpr (Effects::reads_velocity) {
       const double vxj = vx[j], vyj = vy[j], vzj = vz[j];
@@ -178,6 +238,8 @@ template <class Effects>
     const std::uint32_t material_b = i_is_a ? material[j] : own_material[k];
     const ContactForce cf = contact_force<Effects>(
         g, motion_a, motion_b, r_star, m_star, materials.pair(material_a, material_b), spring, dt);
+    if constexpr (Effects::multi_contact)
+      if (lagged) elastic_force[entry[k]] = touches ? cf.elastic_normal_force : 0.0;
     if constexpr (Effects::friction) {
       springs[k].x = touches ? spring.x : 0.0;
       springs[k].y = touches ? spring.y : 0.0;
@@ -207,12 +269,12 @@ template <class Effects>
 template <class Effects>
 void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Particles& p,
                     const MaterialTable& materials, const NeighborList& list, ContactState& state,
-                    double dt, ContactBatch& batch) {
+                    double dt, const MultiContactPass& mc, ContactBatch& batch) {
   Vec3* first_spring = nullptr;
   if constexpr (Effects::friction)
     first_spring = state.grain_springs.data() + state.spring_offsets[first_grain];
   gather_items<Effects>(first_grain, last_grain, p, list, batch);
-  evaluate_items<Effects>(p, materials, dt, first_spring, batch);
+  evaluate_items<Effects>(p, materials, dt, first_spring, mc, batch);
 }
 
 } // namespace mcdem

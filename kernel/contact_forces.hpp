@@ -43,28 +43,24 @@ public:
       const MultiContactInputs in{p, walls, materials, list};
       multi_contact_overlaps(in, settings.multi_contact, state.multi, report.multi);
     }
-    Tally tally;
-    if constexpr (Effects::multi_contact) {
-      tally = parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
-        GrainSums sums;
-        multi_contact_grain_forces(i, p, materials, list, state, settings, sums, t);
-        finish_grain(i, sums, p, walls, materials, list, state, settings, t);
-      });
-    } else {
-      tally = parallel_tally_ranges(
-          p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
-            static thread_local ContactBatch batch;
-            static thread_local std::vector<GrainSums> block;
-            block.assign(last - first, GrainSums{});
-            for (std::size_t run = first; run < last; run += batch_grains) {
-              const std::size_t run_end = std::min(run + batch_grains, last);
-              evaluate_batch<Effects>(run, run_end, p, materials, list, state, settings.dt, batch);
-              add_batch(batch, first, last, block, t);
-            }
-            for (std::size_t i = first; i < last; ++i)
-              finish_grain(i, block[i - first], p, walls, materials, list, state, settings, t);
-          });
-    }
+    MultiContactPass mc;
+    if constexpr (Effects::multi_contact)
+      mc = {&state.multi, settings.multi_contact.coupling == Coupling::lagged,
+            settings.multi_contact.gap};
+    const Tally tally = parallel_tally_ranges(
+        p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
+          static thread_local ContactBatch batch;
+          static thread_local std::vector<GrainSums> block;
+          block.assign(last - first, GrainSums{});
+          for (std::size_t run = first; run < last; run += batch_grains) {
+            const std::size_t run_end = std::min(run + batch_grains, last);
+            evaluate_batch<Effects>(run, run_end, p, materials, list, state, settings.dt, mc,
+                                    batch);
+            add_batch(batch, first, last, mc, block, t);
+          }
+          for (std::size_t i = first; i < last; ++i)
+            finish_grain(i, block[i - first], p, walls, materials, list, state, settings, t);
+        });
     report.coincident_centres = tally.counts[coincident];
     if (Effects::multi_contact && settings.multi_contact.coupling == Coupling::lagged) {
       report.multi.residual = tally.maxima[residual];
@@ -87,10 +83,25 @@ private:
 
   // Adds the batch's contacts to the block's grains in item order (so in a fixed order for each
   // grain): the row's grain gets what the item holds, a partner in the block the opposite force,
-  // its own tangential torque and the opposite rolling torque.
+  // its own tangential torque and the opposite rolling torque. Under lagged multiple-contact
+  // coupling a partner in the block also gets the item's δ_eff and elastic force in its twin
+  // entry, which the next step's sums read.
   static void add_batch(const ContactBatch& batch, std::size_t block_first, std::size_t block_last,
-                        std::vector<GrainSums>& block, Tally& t) {
+                        const MultiContactPass& mc, std::vector<GrainSums>& block, Tally& t) {
     for (std::size_t k = 0; k < batch.size; ++k) {
+      if constexpr (Effects::multi_contact) {
+        if (mc.lagged) {
+          t.note_maximum(residual, batch.overlap_change[k]);
+          t.note_maximum(induced, batch.induced[k]);
+          const std::size_t j = batch.partner[k];
+          if (j >= block_first && j < block_last) {
+            MultiContactRows& rows = *mc.rows;
+            const std::uint32_t s = batch.entry[k], twin = rows.mirror[s];
+            rows.effective_overlap[twin] = rows.effective_overlap[s];
+            rows.elastic_force[twin] = rows.elastic_force[s];
+          }
+        }
+      }
       if (!batch.touching[k]) continue;
       const Vec3 force{batch.fx[k], batch.fy[k], batch.fz[k]};
       GrainSums& row = block[batch.row_grain[k] - block_first];
@@ -133,63 +144,6 @@ private:
 
   static void forget(Vec3& spring) {
     if constexpr (Effects::friction) spring = Vec3{};
-  }
-
-  // The grain–grain contacts of the multiple-contact model, on the overlaps of its stage.
-  static void multi_contact_grain_forces(std::size_t i, const Particles& p,
-                                         const MaterialTable& materials, const NeighborList& list,
-                                         ContactState& state, const ForceSettings& settings,
-                                         GrainSums& sums, Tally& t) {
-    Vec3 unused_spring;
-    const double ri = p.radius[i];
-    const BodyMotion motion_i = motion_of(p, i);
-    MultiContactRows& rows = state.multi;
-    const bool lagged = settings.multi_contact.coupling == Coupling::lagged;
-    const double gap = settings.multi_contact.gap;
-
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      const std::uint32_t j = list.partners[s];
-      const bool i_is_a = i < j;
-      const std::size_t a = i_is_a ? i : j, b = i_is_a ? j : i;
-      const double ra = p.radius[a], rb = p.radius[b];
-      Vec3& spring = spring_at(state.grain_springs, s, unused_spring);
-      const double geometric = rows.overlap[s];
-      if (lagged) {
-        if (!(geometric > -gap)) {
-          rows.effective_overlap[s] = geometric;
-          rows.elastic_force[s] = 0.0;
-          forget(spring);
-          continue;
-        }
-        track_lagged_change(rows.effective_overlap[s], pair_target_overlap(rows, s, i_is_a), ri, t);
-        rows.elastic_force[s] = 0.0; // set below when the pair touches
-      }
-      const double overlap = rows.effective_overlap[s];
-      if (!(overlap > 0.0)) {
-        forget(spring);
-        continue;
-      }
-      const Vec3& normal_from_i = rows.normal[s];
-      const ContactGeometry g{i_is_a ? normal_from_i : -normal_from_i, overlap,
-                              contact_lever(ra, geometric), contact_lever(rb, geometric)};
-      const BodyMotion motion_j = motion_of(p, j);
-      const double r_star = ra * rb / (ra + rb);
-      const double m_star = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
-      const ContactForce cf = contact_force<Effects>(
-          g, i_is_a ? motion_i : motion_j, i_is_a ? motion_j : motion_i, r_star, m_star,
-          materials.pair(p.material[a], p.material[b]), spring, settings.dt);
-      if (lagged) rows.elastic_force[s] = cf.elastic_normal_force;
-      if (i_is_a) {
-        sums.force += cf.force_on_a;
-        sums.torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
-        if constexpr (Effects::rolling) sums.torque += cf.rolling_torque_on_a;
-      } else {
-        sums.force -= cf.force_on_a;
-        sums.torque += cross(g.lever_b * g.normal, cf.tangential_on_a);
-        if constexpr (Effects::rolling) sums.torque -= cf.rolling_torque_on_a;
-      }
-      ++sums.touching_grains;
-    }
   }
 
   // The grain's wall contacts, then its totals: written only by this grain.

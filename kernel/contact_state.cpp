@@ -89,8 +89,7 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
   });
 
   if (effects.friction) {
-    AlignedVector<std::uint32_t> new_offsets =
-        effects.multi_contact ? AlignedVector<std::uint32_t>{} : mcdem::spring_offsets(new_list);
+    AlignedVector<std::uint32_t> new_offsets = mcdem::spring_offsets(new_list);
     grain_springs = carry_springs(grain_springs, spring_offsets, old_grain_entry, old_list,
                                   new_list, new_offsets, new_to_old);
     spring_offsets.swap(new_offsets);
@@ -122,7 +121,7 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
 }
 
 void ContactState::index_springs(const NeighborList& list, const EffectFlags& effects) {
-  if (effects.friction && !effects.multi_contact)
+  if (effects.friction)
     spring_offsets = mcdem::spring_offsets(list);
   else
     AlignedVector<std::uint32_t>().swap(spring_offsets);
