@@ -36,13 +36,14 @@ struct MultiContactPass {
 // in slot order, kernel/contact_blocks.hpp), and what the contact gives the row's grain (force,
 // torque of the tangential force, rolling torque kept apart because a grain adds it separately)
 // and, for a partner in the block, the partner's torque of the tangential force. With the
-// multiple-contact model also the row entry, and under lagged coupling the change of δ_eff
-// (relative to the smaller radius) and the induced overlap, for the probes.
+// multiple-contact model also the row entry, and under lagged coupling the new δ_eff and its
+// elastic force (for the rows, written by the caller), the change of δ_eff relative to the
+// smaller radius and the induced overlap (for the probes).
 struct ContactBatch {
   std::size_t size = 0;
   AlignedVector<std::size_t> row_grain, partner;
   AlignedVector<std::uint32_t> touching, coincident, entry;
-  AlignedVector<double> overlap_change, induced;
+  AlignedVector<double> effective, elastic, overlap_change, induced;
   // The row grain's own values, copied per item so the vector loop gathers only the partner's.
   AlignedVector<double> own_x, own_y, own_z, own_vx, own_vy, own_vz, own_wx, own_wy, own_wz;
   AlignedVector<double> own_radius, own_inv_mass;
@@ -58,11 +59,11 @@ struct ContactBatch {
       v->resize(items);
     for (auto* v : {&touching, &coincident, &entry, &own_material})
       v->resize(items);
-    for (auto* v : {&own_x,  &own_y,  &own_z,  &own_vx,       &own_vy,         &own_vz,
-                    &own_wx, &own_wy, &own_wz, &own_radius,   &own_inv_mass,   &fx,
-                    &fy,     &fz,     &tx,     &ty,           &tz,             &px,
-                    &py,     &pz,     &rx,     &ry,           &rz,             &overlap_change,
-                    &induced})
+    for (auto* v :
+         {&own_x,   &own_y,      &own_z,        &own_vx, &own_vy, &own_vz, &own_wx, &own_wy,
+          &own_wz,  &own_radius, &own_inv_mass, &fx,     &fy,     &fz,     &tx,     &ty,
+          &tz,      &px,         &py,           &pz,     &rx,     &ry,     &rz,     &overlap_change,
+          &induced, &effective,  &elastic})
       v->resize(items);
   }
 };
@@ -99,7 +100,8 @@ template <class Effects>
   batch.size = items;
 }
 
-template <class Effects>
+// Lagged is a template parameter: GCC does not vectorise a select on a loop-invariant flag.
+template <class Effects, bool lagged>
 [[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
                                       Vec3* first_spring, const MultiContactPass& mc,
                                       ContactBatch& batch) {
@@ -149,17 +151,18 @@ template <class Effects>
   [[maybe_unused]] const std::uint32_t* __restrict entry = batch.entry.data();
   [[maybe_unused]] double* __restrict overlap_change = batch.overlap_change.data();
   [[maybe_unused]] double* __restrict induced = batch.induced.data();
+  [[maybe_unused]] double* __restrict new_effective = batch.effective.data();
+  [[maybe_unused]] double* __restrict new_elastic = batch.elastic.data();
   [[maybe_unused]] const Vec3* __restrict stage_normal = nullptr;
-  [[maybe_unused]] const double *__restrict stage_overlap = nullptr, *__restrict induced_sum = nullptr;
+  [[maybe_unused]] const double* __restrict stage_overlap = nullptr, * __restrict induced_sum =
+                                                                         nullptr;
   [[maybe_unused]] const std::uint32_t* __restrict mirror = nullptr;
-  [[maybe_unused]] double *__restrict effective_overlap = nullptr, *__restrict elastic_force = nullptr;
-  [[maybe_unused]] const bool lagged = mc.lagged;
+  [[maybe_unused]] const double* __restrict effective_overlap = nullptr;
   [[maybe_unused]] const double gap = mc.gap;
   if constexpr (Effects::multi_contact) {
     stage_normal = mc.rows->normal.data(), stage_overlap = mc.rows->overlap.data();
     induced_sum = mc.rows->induced_sum.data(), mirror = mc.rows->mirror.data();
     effective_overlap = mc.rows->effective_overlap.data();
-    elastic_force = mc.rows->elastic_force.data();
   }
 
   // ivdep, not omp simd: under omp simd GCC keeps the law's small structs in per-lane memory
@@ -182,16 +185,17 @@ template <class Effects>
       normal = {side * stage_normal[s].x, side * stage_normal[s].y, side * stage_normal[s].z};
       const double geometric = stage_overlap[s];
       double effective = effective_overlap[s];
-      if (lagged) {
+      if constexpr (lagged) {
         const double own = induced_sum[s], partners = induced_sum[mirror[s]];
         const double induced_overlap = i_is_a ? own + partners : partners + own;
         const double target = geometric + induced_overlap;
         const bool candidate = geometric > -gap;
-        overlap_change[k] =
-            candidate ? std::abs(target - effective) / (ra < rb ? ra : rb) : 0.0;
-        induced[k] = candidate ? induced_overlap : 0.0;
+        // Stored for every item, so that no load sits behind the candidate test: GCC cannot
+        // vectorise a masked gather. The caller notes it for candidates only.
+        induced[k] = induced_overlap;
+        overlap_change[k] = candidate ? std::abs(target - effective) / (ra < rb ? ra : rb) : 0.0;
         effective = candidate ? target : geometric;
-        effective_overlap[s] = effective;
+        new_effective[k] = effective;
       }
       touches = effective > 0.0;
       law_overlap = touches ? effective : 0.0;
@@ -238,8 +242,7 @@ template <class Effects>
     const std::uint32_t material_b = i_is_a ? material[j] : own_material[k];
     const ContactForce cf = contact_force<Effects>(
         g, motion_a, motion_b, r_star, m_star, materials.pair(material_a, material_b), spring, dt);
-    if constexpr (Effects::multi_contact)
-      if (lagged) elastic_force[entry[k]] = touches ? cf.elastic_normal_force : 0.0;
+    if constexpr (Effects::multi_contact) new_elastic[k] = touches ? cf.elastic_normal_force : 0.0;
     if constexpr (Effects::friction) {
       springs[k].x = touches ? spring.x : 0.0;
       springs[k].y = touches ? spring.y : 0.0;
@@ -274,7 +277,10 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   if constexpr (Effects::friction)
     first_spring = state.grain_springs.data() + state.spring_offsets[first_grain];
   gather_items<Effects>(first_grain, last_grain, p, list, batch);
-  evaluate_items<Effects>(p, materials, dt, first_spring, mc, batch);
+  if (Effects::multi_contact && mc.lagged)
+    evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
+  else
+    evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
 }
 
 } // namespace mcdem

@@ -84,21 +84,23 @@ private:
   // Adds the batch's contacts to the block's grains in item order (so in a fixed order for each
   // grain): the row's grain gets what the item holds, a partner in the block the opposite force,
   // its own tangential torque and the opposite rolling torque. Under lagged multiple-contact
-  // coupling a partner in the block also gets the item's δ_eff and elastic force in its twin
-  // entry, which the next step's sums read.
+  // coupling the item's δ_eff and elastic force go to its entry and, for a partner in the block,
+  // to the twin entry: the next step's sums read them.
   static void add_batch(const ContactBatch& batch, std::size_t block_first, std::size_t block_last,
                         const MultiContactPass& mc, std::vector<GrainSums>& block, Tally& t) {
     for (std::size_t k = 0; k < batch.size; ++k) {
       if constexpr (Effects::multi_contact) {
         if (mc.lagged) {
+          MultiContactRows& rows = *mc.rows;
+          const std::uint32_t s = batch.entry[k];
           t.note_maximum(residual, batch.overlap_change[k]);
-          t.note_maximum(induced, batch.induced[k]);
+          if (rows.overlap[s] > -mc.gap) t.note_maximum(induced, batch.induced[k]);
+          rows.effective_overlap[s] = batch.effective[k];
+          rows.elastic_force[s] = batch.elastic[k];
           const std::size_t j = batch.partner[k];
           if (j >= block_first && j < block_last) {
-            MultiContactRows& rows = *mc.rows;
-            const std::uint32_t s = batch.entry[k], twin = rows.mirror[s];
-            rows.effective_overlap[twin] = rows.effective_overlap[s];
-            rows.elastic_force[twin] = rows.elastic_force[s];
+            rows.effective_overlap[rows.mirror[s]] = batch.effective[k];
+            rows.elastic_force[rows.mirror[s]] = batch.elastic[k];
           }
         }
       }
