@@ -100,19 +100,26 @@ void add_source_terms(std::size_t k, std::size_t first, double nu, const double*
     const double squared = ox * ox + oy * oy + oz * oz;
     // Coincident points get u = 0, a direction in the tangent plane of both; the floors then
     // bound the magnitude.
-    const double inverse = 1.0 / std::sqrt(squared > 1e-300 ? squared : 1e-300);
-    const double u_dot_source = (ox * mkx + oy * mky + oz * mkz) * inverse;
+    const double distance = std::sqrt(squared > 1e-300 ? squared : 1e-300);
+    const double along_source = ox * mkx + oy * mky + oz * mkz; // d u·m_k
+    // d (1 + u·m_k) raised to d × its floor: one reciprocal then gives both 1/d and the
+    // reciprocal of the floored denominator, which the division unit would otherwise do twice.
+    const double shifted = distance + along_source;
+    const double floored = shifted > floor_test * distance ? shifted : floor_test * distance;
+    const double reciprocal = 1.0 / (distance * floored);
+    const double inverse = floored * reciprocal;
+    const double inverse_denominator = distance * reciprocal * distance;
+    const double u_dot_source = along_source * inverse;
     const double u_dot_target = (ox * mx[c] + oy * my[c] + oz * mz[c]) * inverse;
     const double normals = mkx * mx[c] + mky * my[c] + mkz * mz[c];
     const double from_k = inverse < inverse_floor_k ? inverse : inverse_floor_k;
-    const double denominator = laws::Boussinesq::floored_denominator(u_dot_source);
     const double term = laws::Boussinesq::term(u_dot_source, u_dot_target, normals, from_k,
-                                               1.0 / denominator, scale_k, nu);
+                                               inverse_denominator, scale_k, nu);
     // & rather than &&: no short cut around the load, which would be a branch in the loop.
     const bool counted = (c != k) & (is_target[c] != 0.0);
     sum[lane] += counted ? term : 0.0;
     floors.distance[lane] += counted && inverse > inverse_floor_k;
-    floors.denominator[lane] += counted && 1.0 + u_dot_source < floor_test;
+    floors.denominator[lane] += counted && shifted < floor_test * distance;
   }
 }
 
