@@ -1,14 +1,14 @@
 #pragma once
-// The classical grain–grain contacts of a block of consecutive grains. A pair with both grains
-// in the block is evaluated once, at the lower grain's row entry, and its force goes to both
-// (the thread owns the whole block); a pair that leaves the block is evaluated by each side, as
-// in a full-row loop. The contacts of a batch (a run of the block's grains) are gathered into
-// flat arrays and evaluated in one loop that the compiler turns into vector instructions
-// (gathers for the grains, selects for the branches), each in canonical order by the same
-// contact_force as everywhere else. The block is fixed by the grain index, not by the thread, and
-// the caller adds each batch's items in order, so the sums are the same for any thread count or
-// vector width. The multiple-contact model runs the same items on the normal, δ_L and δ_eff of
-// its stage (kernel/multi_contact) instead of the positions.
+// The grain–grain contacts of a block of consecutive grains. A pair with both grains in the
+// block is evaluated once, at the lower grain's row entry, and its force goes to both (the thread
+// owns the whole block); a pair that leaves the block is evaluated by each side, as in a full-row
+// loop. The contacts of a batch (a run of the block's grains) are a run of the items made with
+// the neighbour list (kernel/contact_blocks.hpp), evaluated in one loop that the compiler turns
+// into vector instructions (gathers for the grains, selects for the branches), each in canonical
+// order by the same contact_force as everywhere else. The block is fixed by the grain index, not
+// by the thread, and the caller adds each batch's items in order, so the sums are the same for
+// any thread count or vector width. The multiple-contact model runs the same items on the
+// normal, δ_L and δ_eff of its stage (kernel/multi_contact) instead of the positions.
 #include "aligned_vector.hpp"
 #include "contact_blocks.hpp"
 #include "contact_law.hpp"
@@ -32,73 +32,36 @@ struct MultiContactPass {
   double gap = 0.0; // candidates have δ_L > −gap
 };
 
-// One item per evaluated row entry: the row's grain, its partner, the entry's spring (items are
-// in slot order, kernel/contact_blocks.hpp), and what the contact gives the row's grain (force,
-// torque of the tangential force, rolling torque kept apart because a grain adds it separately)
-// and, for a partner in the block, the partner's torque of the tangential force. With the
-// multiple-contact model also the row entry, and under lagged coupling the new δ_eff and its
-// elastic force (for the rows, written by the caller), the change of δ_eff relative to the
-// smaller radius and the induced overlap (for the probes).
+// The items of a run of grains (kernel/contact_blocks.hpp: their row's grain, partner and, for
+// the multiple-contact model, row entry; their springs are the same slots) and what each contact
+// gives the row's grain (force, torque of the tangential force, rolling torque kept apart because
+// a grain adds it separately) and, for a partner in the block, the partner's torque of the
+// tangential force. Under lagged multiple-contact coupling also the new δ_eff and its elastic
+// force (for the rows, written by the caller), the change of δ_eff relative to the smaller radius
+// and the induced overlap (for the probes).
 struct ContactBatch {
   std::size_t size = 0;
-  AlignedVector<std::size_t> row_grain, partner;
-  AlignedVector<std::uint32_t> touching, coincident, entry;
+  const std::uint32_t *row_grain = nullptr, *partner = nullptr, *entry = nullptr;
+  AlignedVector<std::uint32_t> touching, coincident;
   AlignedVector<double> effective, elastic, overlap_change, induced;
-  // The row grain's own values, copied per item so the vector loop gathers only the partner's.
-  AlignedVector<double> own_x, own_y, own_z, own_vx, own_vy, own_vz, own_wx, own_wy, own_wz;
-  AlignedVector<double> own_radius, own_inv_mass;
-  AlignedVector<std::uint32_t> own_material;
   AlignedVector<double> fx, fy, fz;
   AlignedVector<double> tx, ty, tz;
   AlignedVector<double> px, py, pz;
   AlignedVector<double> rx, ry, rz;
 
-  void reserve(std::size_t items) {
-    if (row_grain.size() >= items) return;
-    for (auto* v : {&row_grain, &partner})
-      v->resize(items);
-    for (auto* v : {&touching, &coincident, &entry, &own_material})
-      v->resize(items);
-    for (auto* v :
-         {&own_x,   &own_y,      &own_z,        &own_vx, &own_vy, &own_vz, &own_wx, &own_wy,
-          &own_wz,  &own_radius, &own_inv_mass, &fx,     &fy,     &fz,     &tx,     &ty,
-          &tz,      &px,         &py,           &pz,     &rx,     &ry,     &rz,     &overlap_change,
-          &induced, &effective,  &elastic})
-      v->resize(items);
+  // Points at items [first, last) and makes room for their results.
+  void take(const ContactItems& items, std::size_t first, std::size_t last) {
+    size = last - first;
+    row_grain = items.grain.data() + first, partner = items.partner.data() + first;
+    entry = items.entry.empty() ? nullptr : items.entry.data() + first;
+    if (touching.size() >= size) return;
+    for (auto* v : {&touching, &coincident})
+      v->resize(size);
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &overlap_change,
+                    &induced, &effective, &elastic})
+      v->resize(size);
   }
 };
-
-// The three phases are kept out of line so that a profile shows each: copying the items in,
-// the vector loop, writing the springs back.
-template <class Effects>
-[[gnu::noinline]] void gather_items(std::size_t first_grain, std::size_t last_grain,
-                                    const Particles& p, const NeighborList& list,
-                                    ContactBatch& batch) {
-  batch.reserve(list.offsets[last_grain] - list.offsets[first_grain]);
-  std::size_t items = 0;
-  for (std::size_t i = first_grain; i < last_grain; ++i)
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      const std::size_t j = list.partners[s];
-      if (evaluated_by_partner(i, j)) continue;
-      batch.row_grain[items] = i, batch.partner[items] = j;
-      if constexpr (Effects::multi_contact)
-        batch.entry[items] = s;
-      else
-        batch.own_x[items] = p.x[i], batch.own_y[items] = p.y[i], batch.own_z[items] = p.z[i];
-      if constexpr (Effects::reads_velocity) {
-        batch.own_vx[items] = p.vx[i], batch.own_vy[items] = p.vy[i];
-        batch.own_vz[items] = p.vz[i];
-      }
-      if constexpr (Effects::reads_spin) {
-        batch.own_wx[items] = p.wx[i], batch.own_wy[items] = p.wy[i];
-        batch.own_wz[items] = p.wz[i];
-      }
-      batch.own_radius[items] = p.radius[i], batch.own_inv_mass[items] = p.inv_mass[i];
-      batch.own_material[items] = p.material[i];
-      ++items;
-    }
-  batch.size = items;
-}
 
 // Lagged is a template parameter: GCC does not vectorise a select on a loop-invariant flag.
 template <class Effects, bool lagged>
@@ -106,8 +69,8 @@ template <class Effects, bool lagged>
                                       Vec3* first_spring, const MultiContactPass& mc,
                                       ContactBatch& batch) {
   const std::size_t items = batch.size;
-  const std::size_t* __restrict row_grain = batch.row_grain.data();
-  const std::size_t* __restrict partner = batch.partner.data();
+  const std::uint32_t* __restrict row_grain = batch.row_grain;
+  const std::uint32_t* __restrict partner = batch.partner;
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
@@ -120,18 +83,6 @@ template <class Effects, bool lagged>
   const double* __restrict radius = p.radius.data();
   const double* __restrict inv_mass = p.inv_mass.data();
   const std::uint32_t* __restrict material = p.material.data();
-  const double* __restrict own_x = batch.own_x.data();
-  const double* __restrict own_y = batch.own_y.data();
-  const double* __restrict own_z = batch.own_z.data();
-  const double* __restrict own_vx = batch.own_vx.data();
-  const double* __restrict own_vy = batch.own_vy.data();
-  const double* __restrict own_vz = batch.own_vz.data();
-  const double* __restrict own_wx = batch.own_wx.data();
-  const double* __restrict own_wy = batch.own_wy.data();
-  const double* __restrict own_wz = batch.own_wz.data();
-  const double* __restrict own_radius = batch.own_radius.data();
-  const double* __restrict own_inv_mass = batch.own_inv_mass.data();
-  const std::uint32_t* __restrict own_material = batch.own_material.data();
   // The springs are in slot order, which is item order: read and written in place.
   Vec3* __restrict springs = first_spring;
   std::uint32_t* __restrict touching = batch.touching.data();
@@ -148,7 +99,7 @@ template <class Effects, bool lagged>
   double* __restrict rx = batch.rx.data();
   double* __restrict ry = batch.ry.data();
   double* __restrict rz = batch.rz.data();
-  [[maybe_unused]] const std::uint32_t* __restrict entry = batch.entry.data();
+  [[maybe_unused]] const std::uint32_t* __restrict entry = batch.entry;
   [[maybe_unused]] double* __restrict overlap_change = batch.overlap_change.data();
   [[maybe_unused]] double* __restrict induced = batch.induced.data();
   [[maybe_unused]] double* __restrict new_effective = batch.effective.data();
@@ -174,7 +125,7 @@ template <class Effects, bool lagged>
     // Canonical order by lane: a is the lower index of the row grain and its partner.
     const auto pick_a = [&](double own, double partners) { return i_is_a ? own : partners; };
     const auto pick_b = [&](double own, double partners) { return i_is_a ? partners : own; };
-    const double ra = pick_a(own_radius[k], radius[j]), rb = pick_b(own_radius[k], radius[j]);
+    const double ra = pick_a(radius[i], radius[j]), rb = pick_b(radius[i], radius[j]);
     const double radius_sum = ra + rb;
     Vec3 normal;
     double law_overlap, lever_overlap;
@@ -203,9 +154,9 @@ template <class Effects, bool lagged>
       centres_coincide = false; // counted by the stage
     } else {
       const double xj = x[j], yj = y[j], zj = z[j];
-      const Vec3 separation{pick_b(own_x[k], xj) - pick_a(own_x[k], xj),
-                            pick_b(own_y[k], yj) - pick_a(own_y[k], yj),
-                            pick_b(own_z[k], zj) - pick_a(own_z[k], zj)};
+      const double xi = x[i], yi = y[i], zi = z[i];
+      const Vec3 separation{pick_b(xi, xj) - pick_a(xi, xj), pick_b(yi, yj) - pick_a(yi, yj),
+                            pick_b(zi, zj) - pick_a(zi, zj)};
       // pair_geometry() of pair_geometry.hpp, written out so that both branches become selects.
       const double squared_distance = squared_norm(separation);
       const double distance = std::sqrt(squared_distance);
@@ -224,22 +175,24 @@ template <class Effects, bool lagged>
     BodyMotion motion_a, motion_b;
     if constexpr (Effects::reads_velocity) {
       const double vxj = vx[j], vyj = vy[j], vzj = vz[j];
-      motion_a.velocity = {pick_a(own_vx[k], vxj), pick_a(own_vy[k], vyj), pick_a(own_vz[k], vzj)};
-      motion_b.velocity = {pick_b(own_vx[k], vxj), pick_b(own_vy[k], vyj), pick_b(own_vz[k], vzj)};
+      const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
+      motion_a.velocity = {pick_a(vxi, vxj), pick_a(vyi, vyj), pick_a(vzi, vzj)};
+      motion_b.velocity = {pick_b(vxi, vxj), pick_b(vyi, vyj), pick_b(vzi, vzj)};
     }
     if constexpr (Effects::reads_spin) {
       const double wxj = wx[j], wyj = wy[j], wzj = wz[j];
-      motion_a.spin = {pick_a(own_wx[k], wxj), pick_a(own_wy[k], wyj), pick_a(own_wz[k], wzj)};
-      motion_b.spin = {pick_b(own_wx[k], wxj), pick_b(own_wy[k], wyj), pick_b(own_wz[k], wzj)};
+      const double wxi = wx[i], wyi = wy[i], wzi = wz[i];
+      motion_a.spin = {pick_a(wxi, wxj), pick_a(wyi, wyj), pick_a(wzi, wzj)};
+      motion_b.spin = {pick_b(wxi, wxj), pick_b(wyi, wyj), pick_b(wzi, wzj)};
     }
     const double r_star = ra * rb / radius_sum;
     const double inv_mass_j = inv_mass[j];
     const double m_star =
-        1.0 / (pick_a(own_inv_mass[k], inv_mass_j) + pick_b(own_inv_mass[k], inv_mass_j));
+        1.0 / (pick_a(inv_mass[i], inv_mass_j) + pick_b(inv_mass[i], inv_mass_j));
     Vec3 spring{};
     if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
-    const std::uint32_t material_a = i_is_a ? own_material[k] : material[j];
-    const std::uint32_t material_b = i_is_a ? material[j] : own_material[k];
+    const std::uint32_t material_a = i_is_a ? material[i] : material[j];
+    const std::uint32_t material_b = i_is_a ? material[j] : material[i];
     const ContactForce cf = contact_force<Effects>(
         g, motion_a, motion_b, r_star, m_star, materials.pair(material_a, material_b), spring, dt);
     if constexpr (Effects::multi_contact) new_elastic[k] = touches ? cf.elastic_normal_force : 0.0;
@@ -267,16 +220,17 @@ template <class Effects, bool lagged>
   }
 }
 
-// The grains [first_grain, last_grain) of the block that starts at their block_start(); their
-// springs, when the effects have them, are the slots from state.spring_offsets[first_grain] on.
+// The grains [first_grain, last_grain) of the block that starts at their block_start(): their
+// items, and their springs when the effects have them, are the slots from
+// state.items.offsets[first_grain] on.
 template <class Effects>
 void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Particles& p,
-                    const MaterialTable& materials, const NeighborList& list, ContactState& state,
-                    double dt, const MultiContactPass& mc, ContactBatch& batch) {
+                    const MaterialTable& materials, ContactState& state, double dt,
+                    const MultiContactPass& mc, ContactBatch& batch) {
+  const std::size_t first_item = state.items.offsets[first_grain];
+  batch.take(state.items, first_item, state.items.offsets[last_grain]);
   Vec3* first_spring = nullptr;
-  if constexpr (Effects::friction)
-    first_spring = state.grain_springs.data() + state.spring_offsets[first_grain];
-  gather_items<Effects>(first_grain, last_grain, p, list, batch);
+  if constexpr (Effects::friction) first_spring = state.grain_springs.data() + first_item;
   if (Effects::multi_contact && mc.lagged)
     evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
   else

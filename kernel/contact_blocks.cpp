@@ -38,4 +38,28 @@ std::size_t spring_slot(const NeighborList& list, const AlignedVector<std::uint3
   return offsets[i] + position - entries_evaluated_by_partners(list, i);
 }
 
+ContactItems contact_items(const NeighborList& list, bool with_entries) {
+  ContactItems items;
+  items.offsets = spring_offsets(list);
+  const std::size_t count = items.offsets.back();
+  items.grain.resize(count), items.partner.resize(count);
+  if (with_entries) items.entry.resize(count);
+  parallel_for(list.size(), [&](std::size_t i) {
+    std::uint32_t k = items.offsets[i];
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      const std::uint32_t j = list.partners[s];
+      if (evaluated_by_partner(i, j)) continue;
+      items.grain[k] = static_cast<std::uint32_t>(i), items.partner[k] = j;
+      if (with_entries) items.entry[k] = s;
+      ++k;
+    }
+  });
+  return items;
+}
+
+std::size_t ContactItems::bytes() const {
+  return capacity_bytes(offsets) + capacity_bytes(grain) + capacity_bytes(partner) +
+         capacity_bytes(entry);
+}
+
 } // namespace mcdem

@@ -35,4 +35,15 @@ inline constexpr std::size_t no_spring = std::numeric_limits<std::size_t>::max()
 std::size_t spring_slot(const NeighborList& list, const AlignedVector<std::uint32_t>& offsets,
                         std::size_t i, std::uint32_t s);
 
+// The entries the contact loop evaluates, one item per slot of that layout: made with each
+// neighbour list, so that a step reads them instead of sorting its rows again.
+struct ContactItems {
+  AlignedVector<std::uint32_t> offsets; // grain i's items are offsets[i] .. offsets[i+1]
+  AlignedVector<std::uint32_t> grain, partner;
+  AlignedVector<std::uint32_t> entry; // the row entry, for the multiple-contact model's rows
+  std::size_t bytes() const;
+};
+
+ContactItems contact_items(const NeighborList& list, bool with_entries);
+
 } // namespace mcdem

@@ -54,8 +54,7 @@ public:
           block.assign(last - first, GrainSums{});
           for (std::size_t run = first; run < last; run += batch_grains) {
             const std::size_t run_end = std::min(run + batch_grains, last);
-            evaluate_batch<Effects>(run, run_end, p, materials, list, state, settings.dt, mc,
-                                    batch);
+            evaluate_batch<Effects>(run, run_end, p, materials, state, settings.dt, mc, batch);
             add_batch(batch, first, last, mc, block, t);
           }
           for (std::size_t i = first; i < last; ++i)

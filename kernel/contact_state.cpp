@@ -88,8 +88,9 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
   });
 
+  items = contact_items(new_list, effects.multi_contact);
   if (effects.friction) {
-    AlignedVector<std::uint32_t> new_offsets = mcdem::spring_offsets(new_list);
+    AlignedVector<std::uint32_t> new_offsets = items.offsets;
     grain_springs = carry_springs(grain_springs, spring_offsets, old_grain_entry, old_list,
                                   new_list, new_offsets, new_to_old);
     spring_offsets.swap(new_offsets);
@@ -121,8 +122,9 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
 }
 
 void ContactState::index_springs(const NeighborList& list, const EffectFlags& effects) {
+  items = contact_items(list, effects.multi_contact);
   if (effects.friction)
-    spring_offsets = mcdem::spring_offsets(list);
+    spring_offsets = items.offsets;
   else
     AlignedVector<std::uint32_t>().swap(spring_offsets);
 }
@@ -133,7 +135,7 @@ std::size_t ContactState::grain_spring_slot(const NeighborList& list, std::size_
 }
 
 std::size_t ContactState::bytes() const {
-  return capacity_bytes(grain_springs) + capacity_bytes(spring_offsets) +
+  return items.bytes() + capacity_bytes(grain_springs) + capacity_bytes(spring_offsets) +
          capacity_bytes(wall_springs) + capacity_bytes(wall_forces) +
          capacity_bytes(grain_contacts) + capacity_bytes(wall_contacts) +
          capacity_bytes(multi.mirror) + capacity_bytes(multi.normal) +

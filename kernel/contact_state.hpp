@@ -40,13 +40,14 @@ struct ContactState {
   AlignedVector<std::uint32_t> grain_contacts; // per grain: touching grains, last evaluation
   AlignedVector<std::uint32_t> wall_contacts;  // per grain: touching walls, last evaluation
   MultiContactRows multi;
+  ContactItems items; // the entries the contact loop evaluates, in slot order
 
   // Sizes the arrays for a new list and carries every per-entry value of a pair that is in both
   // lists; new_to_old maps the new grain indices to those of the old list.
   void rebuild(const NeighborList& old_list, const NeighborList& new_list,
                const std::vector<std::uint32_t>& new_to_old, const EffectFlags& effects);
-  // Lays the grain springs out for `list` (classical friction: by block) without values: for a
-  // state restored from a checkpoint, whose springs are already in that layout.
+  // Lays the items and the grain springs out for `list` (kernel/contact_blocks.hpp) without
+  // values: for a state restored from a checkpoint, whose springs are already in that layout.
   void index_springs(const NeighborList& list, const EffectFlags& effects);
   // Where row i's entry s keeps its spring, or no_spring (kernel/contact_blocks.hpp).
   std::size_t grain_spring_slot(const NeighborList& list, std::size_t i, std::uint32_t s) const;
