@@ -187,8 +187,7 @@ template <class Effects, bool lagged>
     }
     const double r_star = ra * rb / radius_sum;
     const double inv_mass_j = inv_mass[j];
-    const double m_star =
-        1.0 / (pick_a(inv_mass[i], inv_mass_j) + pick_b(inv_mass[i], inv_mass_j));
+    const double m_star = 1.0 / (pick_a(inv_mass[i], inv_mass_j) + pick_b(inv_mass[i], inv_mass_j));
     Vec3 spring{};
     if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
     const std::uint32_t material_a = i_is_a ? material[i] : material[j];

@@ -111,3 +111,43 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
     EXPECT_EQ(state.grain_contacts[i], forces[i].size()) << "grain " << i;
   }
 }
+
+TEST(ContactBlocks, ItemsAreTheEvaluatedEntriesInSlotOrder) {
+  // Every row entry not evaluated by its partner is one item, in grain then row order, at the
+  // slot the springs use; with entries, each item names its row entry. Checked against a plain
+  // walk over the rows of a packing of three blocks.
+  support::PackingScene scene;
+  scene.effects = {true, true, false, true};
+  const Simulation sim(support::packing_setup(support::PackingOptions::dense(5000, 3), scene));
+  const NeighborList& list = sim.neighbor_list();
+  const ContactItems& items = sim.contact_state().items;
+  ASSERT_EQ(items.offsets.size(), list.size() + 1);
+  ASSERT_EQ(items.offsets, sim.contact_state().spring_offsets);
+  std::size_t k = 0, cross_block = 0;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    ASSERT_EQ(items.offsets[i], k) << "grain " << i;
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      const std::uint32_t j = list.partners[s];
+      if (j < i && j >= block_start(i)) continue;
+      ASSERT_LT(k, items.grain.size());
+      EXPECT_EQ(items.grain[k], i);
+      EXPECT_EQ(items.partner[k], j);
+      EXPECT_EQ(items.entry[k], s);
+      EXPECT_EQ(sim.contact_state().grain_spring_slot(list, i, s), k);
+      cross_block += j < block_start(i);
+      ++k;
+    }
+  }
+  EXPECT_EQ(k, items.grain.size());
+  EXPECT_GT(cross_block, 0u) << "the packing must have pairs across blocks";
+  // A pair in a block is one item, a pair across blocks two (cross_block counts each once).
+  EXPECT_EQ(2 * k, list.partners.size() + 2 * cross_block);
+}
+
+TEST(ContactBlocks, ClassicalItemsCarryNoEntries) {
+  support::PackingScene scene;
+  scene.effects = {true, true, false, false};
+  const Simulation sim(support::packing_setup(support::PackingOptions::dense(500, 4), scene));
+  EXPECT_TRUE(sim.contact_state().items.entry.empty());
+  EXPECT_FALSE(sim.contact_state().items.grain.empty());
+}

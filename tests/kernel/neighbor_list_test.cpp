@@ -129,10 +129,11 @@ TEST(CellGrid, StencilVisitsEveryGrainWithinACellSizeExactlyOnce) {
     std::sort(visited.begin(), visited.end());
     EXPECT_EQ(std::adjacent_find(visited.begin(), visited.end()), visited.end()) << i;
     for (std::size_t j = 0; j < p.size(); ++j)
-      if (norm(p.position(j) - p.position(i)) < grid.cell_size())
+      if (norm(p.position(j) - p.position(i)) < grid.cell_size()) {
         EXPECT_TRUE(
             std::binary_search(visited.begin(), visited.end(), static_cast<std::uint32_t>(j)))
             << j << " near " << i << " not visited";
+      }
   }
 }
 

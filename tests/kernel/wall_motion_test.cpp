@@ -45,7 +45,9 @@ TEST(WallMotion, VelocityIntegratesToDisplacement) {
   double z = 0.0;
   for (int k = 0; k < 8000; ++k) {
     z += dt * m.velocity((k + 0.5) * dt).z;
-    if (k % 500 == 499) EXPECT_NEAR(z, m.displacement((k + 1) * dt).z, 2e-5) << k;
+    if (k % 500 == 499) {
+      EXPECT_NEAR(z, m.displacement((k + 1) * dt).z, 2e-5) << k;
+    }
   }
 }
 

@@ -183,9 +183,10 @@ TEST(Coupling, IteratedForcesSatisfyTheFixedPointOnADensePacking) {
       contacts += rows.effective_overlap[e] > 0;
     }
     for (auto w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w)
-      if (rows.wall_overlap[w] > -gap)
+      if (rows.wall_overlap[w] > -gap) {
         EXPECT_NEAR(rows.wall_effective_overlap[w], rows.wall_overlap[w] + wall_sums[w],
                     (tolerance + 1e-12) * p.radius[i]);
+      }
   }
   EXPECT_GT(contacts, 2 * p.size()) << "a dense packing has several contacts per grain";
 }
