@@ -44,17 +44,12 @@ AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
                                   const NeighborList& old_list, const NeighborList& new_list,
                                   const AlignedVector<std::uint32_t>& new_offsets,
                                   const std::vector<std::uint32_t>& new_to_old) {
-  const std::size_t slots = new_offsets.empty() ? new_list.partners.size() : new_offsets.back();
-  AlignedVector<Vec3> carried(slots, Vec3{});
+  AlignedVector<Vec3> carried(new_offsets.back(), Vec3{});
   if (springs.empty()) return carried;
-  const auto slot_of = [](const NeighborList& list, const AlignedVector<std::uint32_t>& offsets,
-                          std::size_t i, std::uint32_t s) {
-    return offsets.empty() ? std::size_t{s} : spring_slot(list, offsets, i, s);
-  };
   parallel_for(new_list.size(), [&](std::size_t i) {
     for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
       if (old_entry[s] < 0) continue;
-      const std::size_t slot = slot_of(new_list, new_offsets, i, s);
+      const std::size_t slot = spring_slot(new_list, new_offsets, i, s);
       if (slot == no_spring) continue;
       const std::uint32_t j = new_list.partners[s];
       const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
@@ -63,7 +58,7 @@ AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
           static_cast<std::uint32_t>(old_i < old_j ? old_entry[s]
                                                    : find_entry(old_list.offsets, old_list.partners,
                                                                 old_lower, old_upper, true));
-      const Vec3& old = springs[slot_of(old_list, old_offsets, old_lower, lower_entry)];
+      const Vec3& old = springs[spring_slot(old_list, old_offsets, old_lower, lower_entry)];
       const bool swapped = (i < j) != (old_i < old_j);
       carried[slot] = swapped ? -old : old;
     }
@@ -131,7 +126,7 @@ void ContactState::index_springs(const NeighborList& list, const EffectFlags& ef
 
 std::size_t ContactState::grain_spring_slot(const NeighborList& list, std::size_t i,
                                             std::uint32_t s) const {
-  return spring_offsets.empty() ? std::size_t{s} : spring_slot(list, spring_offsets, i, s);
+  return spring_slot(list, spring_offsets, i, s);
 }
 
 std::size_t ContactState::bytes() const {

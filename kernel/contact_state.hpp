@@ -3,7 +3,7 @@
 // effects a run uses: the Mindlin springs (friction), and the geometry, forces and induced sums
 // of the multiple-contact model. A pair evaluated by both grains has a copy on each side,
 // updated by the same canonical arithmetic, so no thread reads what another writes in the same
-// stage. The classical loop evaluates a pair inside a block of grains once
+// stage. The contact loop evaluates a pair inside a block of grains once
 // (kernel/contact_blocks.hpp), and keeps a spring only for the entries it evaluates; read a
 // pair's spring at the lower grain's entry through grain_spring_slot().
 #include "aligned_vector.hpp"
@@ -31,8 +31,8 @@ struct MultiContactRows {
 };
 
 struct ContactState {
-  // Friction only: one per evaluated row entry in the classical loop (slots by spring_offsets,
-  // kernel/contact_blocks.hpp), one per row entry with the multiple-contact model (offsets empty).
+  // Friction only: one per evaluated row entry (slots by spring_offsets, the items' offsets,
+  // kernel/contact_blocks.hpp).
   AlignedVector<Vec3> grain_springs;
   AlignedVector<std::uint32_t> spring_offsets;
   AlignedVector<Vec3> wall_springs; // aligned with NeighborList::walls, friction only

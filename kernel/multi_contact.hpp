@@ -52,18 +52,12 @@ struct MultiContactInputs {
   const NeighborList& list;
 };
 
+// A wall contact's target overlap; a pair's is summed in canonical order by the contact items
+// (kernel/contact_batch.hpp) and the sweeps (multi_contact.cpp), so both grains get the same bits.
 struct TargetOverlap {
   double overlap; // δ_L + S_a + S_b
   double induced; // S_a + S_b
 };
-
-// Summed in canonical order (a the lower index), so both grains of a pair get the same bits.
-inline TargetOverlap pair_target_overlap(const MultiContactRows& rows, std::uint32_t entry,
-                                         bool row_grain_is_a) {
-  const double own = rows.induced_sum[entry], partner = rows.induced_sum[rows.mirror[entry]];
-  const double induced = row_grain_is_a ? own + partner : partner + own;
-  return {rows.overlap[entry] + induced, induced};
-}
 
 inline TargetOverlap wall_target_overlap(const MultiContactRows& rows, std::uint32_t entry) {
   return {rows.wall_overlap[entry] + rows.wall_induced_sum[entry], rows.wall_induced_sum[entry]};
