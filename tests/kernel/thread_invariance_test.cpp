@@ -15,12 +15,14 @@ namespace {
 // More grains than two blocks of the classical loop (2048, kernel/contact_forces.hpp), so pairs
 // inside and across blocks both occur. Under AddressSanitizer (CI builds it unoptimised) a step
 // costs ~40 times more; the shorter run still starts dense and still rebuilds and reorders.
+// A multiple-contact step costs several classical ones, so that run is shorter; it still
+// rebuilds three times.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr std::size_t grain_count = 4500;
-constexpr std::uint64_t steps = 12;
+constexpr std::uint64_t steps = 12, multi_contact_steps = 10;
 #else
 constexpr std::size_t grain_count = 4500;
-constexpr std::uint64_t steps = 100;
+constexpr std::uint64_t steps = 100, multi_contact_steps = 16;
 #endif
 
 template <class T> bool same_bits(const AlignedVector<T>& a, const AlignedVector<T>& b) {
@@ -33,7 +35,8 @@ struct Outcome {
   std::uint64_t rebuilds = 0, contacts = 0;
 };
 
-Outcome run_dense_packing(int threads, EffectFlags effects, double rolling_friction) {
+Outcome run_dense_packing(int threads, EffectFlags effects, double rolling_friction,
+                          const MultiContactSettings& multi_contact) {
   test_threads::ScopedThreadCount scoped(threads);
   support::PackingScene scene;
   scene.effects = effects;
@@ -41,8 +44,9 @@ Outcome run_dense_packing(int threads, EffectFlags effects, double rolling_frict
   SimulationSetup setup =
       support::packing_setup(support::PackingOptions::dense(grain_count, 7), scene);
   setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.5, rolling_friction}});
+  setup.multi_contact = multi_contact;
   Simulation sim(std::move(setup));
-  sim.run(steps);
+  sim.run(effects.multi_contact ? multi_contact_steps : steps);
   return {sim.particles(), sim.walls(), sim.rebuild_count(), sim.contact_count()};
 }
 
@@ -63,14 +67,15 @@ void expect_same_bits(const Outcome& reference, const Outcome& other) {
   EXPECT_EQ(reference.contacts, other.contacts);
 }
 
-void check_invariance(EffectFlags effects, double rolling_friction) {
-  const Outcome one = run_dense_packing(1, effects, rolling_friction);
+void check_invariance(EffectFlags effects, double rolling_friction,
+                      const MultiContactSettings& multi_contact = {}) {
+  const Outcome one = run_dense_packing(1, effects, rolling_friction, multi_contact);
   // The run must exercise what the test claims: many contacts, several rebuilds with reorders.
   EXPECT_GT(one.contacts, 2 * one.particles.size());
   EXPECT_GE(one.rebuilds, 3u);
   for (int threads : {2, 4}) {
     SCOPED_TRACE(threads);
-    expect_same_bits(one, run_dense_packing(threads, effects, rolling_friction));
+    expect_same_bits(one, run_dense_packing(threads, effects, rolling_friction, multi_contact));
   }
 }
 } // namespace
@@ -81,4 +86,20 @@ TEST(ThreadInvariance, DensePackingWithFrictionIsBitIdenticalAt124Threads) {
 
 TEST(ThreadInvariance, DensePackingWithRollingResistanceIsBitIdenticalAt124Threads) {
   check_invariance({true, true, true, false}, 0.05);
+}
+
+// The multiple-contact model's items write δ_eff and the force to both entries of a pair inside a
+// block, and its sums read both grains' rows: the same bits at any thread count, both couplings.
+TEST(ThreadInvariance, DensePackingWithTheMultipleContactModelIsBitIdenticalAt124Threads) {
+  for (const Coupling coupling : {Coupling::lagged, Coupling::iterated}) {
+    SCOPED_TRACE(to_string(coupling));
+    MultiContactSettings mc;
+    mc.coupling = coupling;
+    mc.gap = 0.05 * support::PackingOptions::dense(grain_count, 7).mean_radius;
+    // Sweeps capped low: the test is about bits, which an unconverged sweep keeps as well, and
+    // the cap bounds the cost of the initial fixed point on this packing's 0.1 r̄ overlaps.
+    mc.tolerance = 1e-6;
+    mc.max_sweeps = 4;
+    check_invariance({true, true, false, true}, 0.0, mc);
+  }
 }
