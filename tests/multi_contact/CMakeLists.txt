@@ -3,3 +3,4 @@ mcdem_add_test_suite(multi_contact_tests
   plate_squeeze_test.cpp
   coupling_test.cpp
   degenerate_geometry_test.cpp)
+target_link_libraries(multi_contact_tests PRIVATE mcdem_packing)

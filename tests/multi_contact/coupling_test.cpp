@@ -6,6 +6,7 @@
 
 #include "kernel/laws/hertz.hpp"
 #include "kernel/parallel.hpp"
+#include "support/random_packing.hpp"
 #include "support/thread_count.hpp"
 
 #include <gtest/gtest.h>
@@ -318,4 +319,34 @@ TEST(Coupling, LaggedStartsFromTheFixedPointOfTheInitialState) {
   const double iterated_force = squeezed(Coupling::iterated).walls()[1].force.z;
   // The lagged evaluation is one sweep past a state converged to 1e-12 r: the same to ~1e-11.
   EXPECT_NEAR(lagged_force, iterated_force, 1e-9 * iterated_force);
+}
+
+TEST(Coupling, BothEntriesOfEveryPairHoldTheSameBitsAcrossBlocks) {
+  // 4500 grains, three blocks of the contact loop: a pair inside a block is evaluated once and
+  // written to both grains' entries, a pair across blocks by each side. Either way both entries
+  // must hold the same δ_L, δ_eff and force, and opposite normals.
+  support::PackingScene scene;
+  scene.effects = {true, true, false, true};
+  const support::PackingOptions options = support::PackingOptions::dense(4500, 5);
+  SimulationSetup setup = support::packing_setup(options, scene);
+  setup.multi_contact.gap = 0.05 * options.mean_radius;
+  setup.multi_contact.max_sweeps = 4; // the initial fixed point need not converge here
+  Simulation sim(std::move(setup));
+  sim.run(5);
+  const NeighborList& list = sim.neighbor_list();
+  const MultiContactRows& rows = sim.contact_state().multi;
+  std::size_t mismatches = 0, loaded_inside = 0, loaded_across = 0;
+  for (std::size_t i = 0; i < list.size(); ++i)
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      const std::uint32_t twin = rows.mirror[s], j = list.partners[s];
+      mismatches += rows.overlap[s] != rows.overlap[twin] ||
+                    rows.effective_overlap[s] != rows.effective_overlap[twin] ||
+                    rows.elastic_force[s] != rows.elastic_force[twin] ||
+                    !(rows.normal[s] == -rows.normal[twin]);
+      if (rows.elastic_force[s] > 0.0)
+        ++(block_start(i) == block_start(j) ? loaded_inside : loaded_across);
+    }
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_GT(loaded_inside, 1000u);
+  EXPECT_GT(loaded_across, 100u);
 }
