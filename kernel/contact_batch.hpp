@@ -116,6 +116,15 @@ template <class Effects, bool lagged>
     effective_overlap = mc.rows->effective_overlap.data();
   }
 
+  // The pair constants by column (kernel/materials.hpp): the loop reads only those it uses.
+  const PairColumns& columns = materials.columns();
+  const std::size_t material_count = materials.size();
+  const double* __restrict pair_modulus = columns.effective_modulus.data();
+  const double* __restrict pair_shear_modulus = columns.effective_shear_modulus.data();
+  const double* __restrict pair_damping = columns.damping_factor.data();
+  const double* __restrict pair_friction = columns.friction.data();
+  const double* __restrict pair_rolling = columns.rolling_friction.data();
+
   // ivdep, not omp simd: under omp simd GCC keeps the law's small structs in per-lane memory
   // and gives up; the entries are independent, which is all ivdep asserts.
 #pragma GCC ivdep
@@ -192,8 +201,12 @@ template <class Effects, bool lagged>
     if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
     const std::uint32_t material_a = i_is_a ? material[i] : material[j];
     const std::uint32_t material_b = i_is_a ? material[j] : material[i];
-    const ContactForce cf = contact_force<Effects>(
-        g, motion_a, motion_b, r_star, m_star, materials.pair(material_a, material_b), spring, dt);
+    const std::size_t pair_index = material_a * material_count + material_b;
+    const PairConstants pair{pair_modulus[pair_index], pair_shear_modulus[pair_index],
+                             pair_damping[pair_index], pair_friction[pair_index],
+                             pair_rolling[pair_index]};
+    const ContactForce cf =
+        contact_force<Effects>(g, motion_a, motion_b, r_star, m_star, pair, spring, dt);
     if constexpr (Effects::multi_contact) new_elastic[k] = touches ? cf.elastic_normal_force : 0.0;
     if constexpr (Effects::friction) {
       springs[k].x = touches ? spring.x : 0.0;

@@ -43,6 +43,13 @@ MaterialTable::MaterialTable(std::vector<Material> materials,
       c.friction = p.friction;
       c.rolling_friction = p.rolling_friction;
     }
+  for (const PairConstants& c : constants_) {
+    columns_.effective_modulus.push_back(c.effective_modulus);
+    columns_.effective_shear_modulus.push_back(c.effective_shear_modulus);
+    columns_.damping_factor.push_back(c.damping_factor);
+    columns_.friction.push_back(c.friction);
+    columns_.rolling_friction.push_back(c.rolling_friction);
+  }
 }
 
 } // namespace mcdem

@@ -34,6 +34,14 @@ double effective_shear_modulus(const Material& a, const Material& b);
 // β = ln e / √(ln² e + π²) of MODEL.md §2, turned into the positive factor of γ_n and γ_t.
 double damping_factor(double restitution);
 
+// The same constants by column, for the vectorised contact loop: GCC gathers a column of doubles,
+// but a field of the 40-byte PairConstants only when the loop reads every field, so the
+// damping-only loop did not vectorise from the rows.
+struct PairColumns {
+  std::vector<double> effective_modulus, effective_shear_modulus, damping_factor, friction,
+      rolling_friction;
+};
+
 class MaterialTable {
 public:
   MaterialTable() = default;
@@ -41,14 +49,19 @@ public:
   MaterialTable(std::vector<Material> materials, const std::vector<PairInteraction>& pairs);
 
   const PairConstants& pair(std::uint32_t a, std::uint32_t b) const {
-    return constants_[a * materials_.size() + b];
+    return constants_[pair_index(a, b)];
   }
+  std::size_t pair_index(std::uint32_t a, std::uint32_t b) const {
+    return a * materials_.size() + b;
+  }
+  const PairColumns& columns() const { return columns_; } // indexed by pair_index()
   const Material& material(std::uint32_t index) const { return materials_[index]; }
   std::size_t size() const { return materials_.size(); }
 
 private:
   std::vector<Material> materials_;
   std::vector<PairConstants> constants_;
+  PairColumns columns_;
 };
 
 } // namespace mcdem
