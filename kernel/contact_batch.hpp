@@ -16,6 +16,7 @@
 #include "contact_state.hpp"
 #include "materials.hpp"
 #include "neighbor_list.hpp"
+#include "pair_geometry.hpp"
 #include "particles.hpp"
 
 #include <cstdint>
@@ -166,18 +167,12 @@ template <class Effects, bool lagged>
       const double xi = x[i], yi = y[i], zi = z[i];
       const Vec3 separation{pick_b(xi, xj) - pick_a(xi, xj), pick_b(yi, yj) - pick_a(yi, yj),
                             pick_b(zi, zj) - pick_a(zi, zj)};
-      // pair_geometry() of pair_geometry.hpp, written out so that both branches become selects.
-      const double squared_distance = squared_norm(separation);
-      const double distance = std::sqrt(squared_distance);
-      centres_coincide = distance <= 1e-12 * radius_sum;
-      const double overlap = radius_sum - distance;
-      touches = squared_distance < radius_sum * radius_sum && overlap > 0.0;
-      const double inverse_distance = 1.0 / distance;
-      normal = {centres_coincide ? 1.0 : inverse_distance * separation.x,
-                centres_coincide ? 0.0 : inverse_distance * separation.y,
-                centres_coincide ? 0.0 : inverse_distance * separation.z};
+      const PairGeometry pg = pair_geometry(separation, radius_sum);
+      centres_coincide = pg.coincident_centres;
+      touches = squared_norm(separation) < radius_sum * radius_sum && pg.overlap > 0.0;
+      normal = pg.normal;
       // Entries that do not touch run the law on a zero overlap, whose result is discarded.
-      law_overlap = lever_overlap = touches ? overlap : 0.0;
+      law_overlap = lever_overlap = touches ? pg.overlap : 0.0;
     }
     const ContactGeometry g{normal, law_overlap, contact_lever(ra, lever_overlap),
                             contact_lever(rb, lever_overlap)};
@@ -243,10 +238,9 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   batch.take(state.items, first_item, state.items.offsets[last_grain]);
   Vec3* first_spring = nullptr;
   if constexpr (Effects::friction) first_spring = state.grain_springs.data() + first_item;
-  if (Effects::multi_contact && mc.lagged)
-    evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
-  else
-    evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
+  if constexpr (Effects::multi_contact)
+    if (mc.lagged) return evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
+  evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
 }
 
 } // namespace mcdem

@@ -144,9 +144,8 @@ void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
   }
 }
 
-// The geometry of row entries [first, last) of grain i, in canonical order: pair_geometry()
-// written out with selects, and restrict parameters, so that the loop vectorises. Returns how
-// many pairs have coincident centres.
+// The geometry of row entries [first, last) of grain i, in canonical order, with restrict
+// parameters so that the loop vectorises. Returns how many pairs have coincident centres.
 std::uint64_t row_geometry(std::size_t i, std::uint32_t first, std::uint32_t last,
                            const std::uint32_t* __restrict partners, const double* __restrict x,
                            const double* __restrict y, const double* __restrict z,
@@ -160,18 +159,12 @@ std::uint64_t row_geometry(std::size_t i, std::uint32_t first, std::uint32_t las
     const double sx = i_is_a ? x[j] - xi : xi - x[j];
     const double sy = i_is_a ? y[j] - yi : yi - y[j];
     const double sz = i_is_a ? z[j] - zi : zi - z[j];
-    const double radius_sum = ri + radius[j];
-    const double distance = std::sqrt(sx * sx + sy * sy + sz * sz);
-    const bool centres_coincide = distance <= 1e-12 * radius_sum;
-    const double inverse = 1.0 / distance;
-    const double nx = centres_coincide ? 1.0 : inverse * sx;
-    const double ny = centres_coincide ? 0.0 : inverse * sy;
-    const double nz = centres_coincide ? 0.0 : inverse * sz;
-    normal[s].x = i_is_a ? nx : -nx;
-    normal[s].y = i_is_a ? ny : -ny;
-    normal[s].z = i_is_a ? nz : -nz;
-    overlap[s] = radius_sum - distance;
-    coincident_pairs += centres_coincide;
+    const PairGeometry g = pair_geometry({sx, sy, sz}, ri + radius[j]);
+    normal[s].x = i_is_a ? g.normal.x : -g.normal.x;
+    normal[s].y = i_is_a ? g.normal.y : -g.normal.y;
+    normal[s].z = i_is_a ? g.normal.z : -g.normal.z;
+    overlap[s] = g.overlap;
+    coincident_pairs += g.coincident_centres;
   }
   return coincident_pairs;
 }

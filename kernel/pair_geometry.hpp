@@ -18,12 +18,17 @@ inline bool pair_within(const Vec3& separation, double reach) {
   return squared_norm(separation) < reach * reach;
 }
 
+// Without branches, so that the vectorised contact loops call it too: both cases become selects.
 inline PairGeometry pair_geometry(const Vec3& separation, double radius_sum) {
   const double distance = std::sqrt(squared_norm(separation));
   // Centres closer than this have no usable direction; any fixed one keeps the force finite and
   // pushes the pair apart along a reproducible axis.
-  if (distance <= 1e-12 * radius_sum) return {{1.0, 0.0, 0.0}, radius_sum - distance, true};
-  return {(1.0 / distance) * separation, radius_sum - distance, false};
+  const bool coincide = distance <= 1e-12 * radius_sum;
+  const double inverse = 1.0 / distance;
+  return {{coincide ? 1.0 : inverse * separation.x, coincide ? 0.0 : inverse * separation.y,
+           coincide ? 0.0 : inverse * separation.z},
+          radius_sum - distance,
+          coincide};
 }
 
 } // namespace mcdem
