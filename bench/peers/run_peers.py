@@ -379,10 +379,15 @@ run {steps}
 """
 
 
+def run_peer(executable, name, mpirun, folder, ranks):
+    """Runs LAMMPS or LIGGGHTS on `name`.in with `ranks` MPI ranks: the last thermo row, loop time."""
+    out, _ = run([*mpi_prefix(mpirun, ranks), executable, "-in", f"{name}.in", "-log", "none"],
+                 folder, serial_env(), log=folder / f"{name}-{ranks}.log")
+    return last_thermo(out)
+
+
 def run_lammps(lammps, mpirun, folder, ranks):
-    out, _ = run([*mpi_prefix(mpirun, ranks), lammps, "-in", "lammps.in", "-log", "none"],
-                 folder, serial_env(), log=folder / f"lammps-{ranks}.log")
-    row, seconds = last_thermo(out)
+    row, seconds = run_peer(lammps, "lammps", mpirun, folder, ranks)
     wall_contacts = row["cx"] + row["cy"] + row["cz"]
     return seconds, {"kinetic": row["KinEng"] + row["rotation"],
                      "contacts": row["pairs"] / 2 + wall_contacts, "pairs": row["pairs"] / 2,
@@ -416,9 +421,7 @@ run {steps}
 
 
 def run_liggghts(liggghts, mpirun, folder, ranks):
-    out, _ = run([*mpi_prefix(mpirun, ranks), liggghts, "-in", "liggghts.in", "-log", "none"],
-                 folder, serial_env(), log=folder / f"liggghts-{ranks}.log")
-    row, seconds = last_thermo(out)
+    row, seconds = run_peer(liggghts, "liggghts", mpirun, folder, ranks)
     return seconds, {"kinetic": row["KinEng"] + row["rotation"], "pairs": row["pairs"] / 2}
 
 
