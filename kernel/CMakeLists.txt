@@ -1,5 +1,6 @@
 add_library(mcdem_kernel
   cell_grid.cpp
+  contact_batch.cpp
   contact_blocks.cpp
   contact_snapshot.cpp
   contact_state.cpp

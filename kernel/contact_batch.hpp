@@ -50,18 +50,29 @@ struct ContactBatch {
   AlignedVector<double> px, py, pz;
   AlignedVector<double> rx, ry, rz;
 
+  // The classical model's items within reach (centres closer than the radius sum) this step:
+  // whether each item is, and the kept ones' grain, partner, slot from the batch's first and
+  // spring, in item order.
+  AlignedVector<std::uint32_t> within, near_grain, near_partner, near_slot;
+  AlignedVector<Vec3> near_spring;
+
   // Points at items [first, last) and makes room for their results.
   void take(const ContactItems& items, std::size_t first, std::size_t last) {
     size = last - first;
     row_grain = items.grain.data() + first, partner = items.partner.data() + first;
     entry = items.entry.empty() ? nullptr : items.entry.data() + first;
     if (touching.size() >= size) return;
-    for (auto* v : {&touching, &coincident})
+    for (auto* v : {&touching, &coincident, &within, &near_grain, &near_partner, &near_slot})
       v->resize(size);
+    near_spring.resize(size);
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &overlap_change,
                     &induced, &effective, &elastic})
       v->resize(size);
   }
+
+  // After take(): keeps only the items within reach (kernel/contact_batch.cpp), so that the vector
+  // loop and the sums skip the skin's entries, a third of a settled packing's.
+  void keep_within_reach(const Particles& p, Vec3* springs);
 };
 
 // Lagged is a template parameter: GCC does not vectorise a select on a loop-invariant flag.
@@ -238,9 +249,17 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   batch.take(state.items, first_item, state.items.offsets[last_grain]);
   Vec3* first_spring = nullptr;
   if constexpr (Effects::friction) first_spring = state.grain_springs.data() + first_item;
-  if constexpr (Effects::multi_contact)
+  if constexpr (Effects::multi_contact) {
+    // Every candidate's δ_eff and force go to the rows, so this model keeps all the items.
     if (mc.lagged) return evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
-  evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
+    evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
+  } else {
+    batch.keep_within_reach(p, first_spring);
+    evaluate_items<Effects, false>(p, materials, dt, batch.near_spring.data(), mc, batch);
+    if constexpr (Effects::friction)
+      for (std::size_t k = 0; k < batch.size; ++k)
+        first_spring[batch.near_slot[k]] = batch.near_spring[k];
+  }
 }
 
 } // namespace mcdem
