@@ -55,7 +55,7 @@ public:
           for (std::size_t run = first; run < last; run += batch_grains) {
             const std::size_t run_end = std::min(run + batch_grains, last);
             evaluate_batch<Effects>(run, run_end, p, materials, state, settings.dt, mc, batch);
-            add_batch(batch, first, last, mc, block, t);
+            add_batch(batch, first, last, mc, block.data(), t);
           }
           for (std::size_t i = first; i < last; ++i)
             finish_grain(i, block[i - first], p, walls, materials, list, state, settings, t);
@@ -82,27 +82,14 @@ private:
 
   // Adds the batch's contacts to the block's grains in item order (so in a fixed order for each
   // grain): the row's grain gets what the item holds, a partner in the block the opposite force,
-  // its own tangential torque and the opposite rolling torque. Under lagged multiple-contact
-  // coupling the item's δ_eff and elastic force go to its entry and, for a partner in the block,
-  // to the twin entry: the next step's sums read them.
+  // its own tangential torque and the opposite rolling torque. The block is a restrict parameter
+  // so that its stores do not make GCC reload the batch's arrays.
   static void add_batch(const ContactBatch& batch, std::size_t block_first, std::size_t block_last,
-                        const MultiContactPass& mc, std::vector<GrainSums>& block, Tally& t) {
+                        const MultiContactPass& mc, GrainSums* __restrict block, Tally& t) {
+    if constexpr (Effects::multi_contact)
+      if (mc.lagged) note_lagged_entries(batch, block_first, block_last, *mc.rows, mc.gap, t);
+    std::uint64_t coincident_centres = 0;
     for (std::size_t k = 0; k < batch.size; ++k) {
-      if constexpr (Effects::multi_contact) {
-        if (mc.lagged) {
-          MultiContactRows& rows = *mc.rows;
-          const std::uint32_t s = batch.entry[k];
-          t.note_maximum(residual, batch.overlap_change[k]);
-          if (rows.overlap[s] > -mc.gap) t.note_maximum(induced, batch.induced[k]);
-          rows.effective_overlap[s] = batch.effective[k];
-          rows.elastic_force[s] = batch.elastic[k];
-          const std::size_t j = batch.partner[k];
-          if (j >= block_first && j < block_last) {
-            rows.effective_overlap[rows.mirror[s]] = batch.effective[k];
-            rows.elastic_force[rows.mirror[s]] = batch.elastic[k];
-          }
-        }
-      }
       if (!batch.touching[k]) continue;
       const Vec3 force{batch.fx[k], batch.fy[k], batch.fz[k]};
       GrainSums& row = block[batch.row_grain[k] - block_first];
@@ -110,7 +97,7 @@ private:
       row.torque += Vec3{batch.tx[k], batch.ty[k], batch.tz[k]};
       if constexpr (Effects::rolling) row.torque += Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
       ++row.touching_grains;
-      t.counts[coincident] += batch.coincident[k];
+      coincident_centres += batch.coincident[k];
       const std::size_t j = batch.partner[k];
       if (j < block_first || j >= block_last) continue;
       GrainSums& partner = block[j - block_first];
@@ -118,7 +105,27 @@ private:
       partner.torque += Vec3{batch.px[k], batch.py[k], batch.pz[k]};
       if constexpr (Effects::rolling) partner.torque -= Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
       ++partner.touching_grains;
-      t.counts[coincident] += batch.coincident[k];
+      coincident_centres += batch.coincident[k];
+    }
+    t.counts[coincident] += coincident_centres;
+  }
+
+  // Under lagged multiple-contact coupling each item's δ_eff and elastic force go to its entry
+  // and, for a partner in the block, to the twin entry: the next step's sums read them.
+  static void note_lagged_entries(const ContactBatch& batch, std::size_t block_first,
+                                  std::size_t block_last, MultiContactRows& rows, double gap,
+                                  Tally& t) {
+    for (std::size_t k = 0; k < batch.size; ++k) {
+      const std::uint32_t s = batch.entry[k];
+      t.note_maximum(residual, batch.overlap_change[k]);
+      if (rows.overlap[s] > -gap) t.note_maximum(induced, batch.induced[k]);
+      rows.effective_overlap[s] = batch.effective[k];
+      rows.elastic_force[s] = batch.elastic[k];
+      const std::size_t j = batch.partner[k];
+      if (j >= block_first && j < block_last) {
+        rows.effective_overlap[rows.mirror[s]] = batch.effective[k];
+        rows.elastic_force[rows.mirror[s]] = batch.elastic[k];
+      }
     }
   }
 
