@@ -76,7 +76,10 @@ struct ContactBatch {
 };
 
 // Lagged is a template parameter: GCC does not vectorise a select on a loop-invariant flag.
-template <class Effects, bool lagged>
+// So is one_material (a run whose grains and walls share one material: every pair has the same
+// constants): then the loop reads them once instead of gathering two material indices and four
+// constants per item, a fifth of its gathers.
+template <class Effects, bool lagged, bool one_material>
 [[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
                                       Vec3* first_spring, const MultiContactPass& mc,
                                       ContactBatch& batch) {
@@ -205,9 +208,12 @@ template <class Effects, bool lagged>
     const double m_star = 1.0 / (pick_a(inv_mass[i], inv_mass_j) + pick_b(inv_mass[i], inv_mass_j));
     Vec3 spring{};
     if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
-    const std::uint32_t material_a = i_is_a ? material[i] : material[j];
-    const std::uint32_t material_b = i_is_a ? material[j] : material[i];
-    const std::size_t pair_index = material_a * material_count + material_b;
+    std::size_t pair_index = 0;
+    if constexpr (!one_material) {
+      const std::uint32_t material_a = i_is_a ? material[i] : material[j];
+      const std::uint32_t material_b = i_is_a ? material[j] : material[i];
+      pair_index = material_a * material_count + material_b;
+    }
     const PairConstants pair{pair_modulus[pair_index], pair_shear_modulus[pair_index],
                              pair_damping[pair_index], pair_friction[pair_index],
                              pair_rolling[pair_index]};
@@ -251,11 +257,16 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   if constexpr (Effects::friction) first_spring = state.grain_springs.data() + first_item;
   if constexpr (Effects::multi_contact) {
     // Every candidate's δ_eff and force go to the rows, so this model keeps all the items.
-    if (mc.lagged) return evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
-    evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
+    if (mc.lagged)
+      return evaluate_items<Effects, true, false>(p, materials, dt, first_spring, mc, batch);
+    evaluate_items<Effects, false, false>(p, materials, dt, first_spring, mc, batch);
   } else {
     batch.keep_within_reach(p, first_spring);
-    evaluate_items<Effects, false>(p, materials, dt, batch.near_spring.data(), mc, batch);
+    Vec3* kept_springs = batch.near_spring.data();
+    if (materials.size() == 1)
+      evaluate_items<Effects, false, true>(p, materials, dt, kept_springs, mc, batch);
+    else
+      evaluate_items<Effects, false, false>(p, materials, dt, kept_springs, mc, batch);
     if constexpr (Effects::friction)
       for (std::size_t k = 0; k < batch.size; ++k)
         first_spring[batch.near_slot[k]] = batch.near_spring[k];
