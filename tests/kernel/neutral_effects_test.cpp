@@ -18,13 +18,21 @@ struct Parameters {
   double restitution = 0.5, friction = 0.5, rolling_friction = 0.0;
 };
 
-Simulation run(EffectFlags effects, Parameters parameters, std::uint64_t steps = 150) {
+// With unused_material the table holds a second material that no grain or wall has, so the run
+// takes the contact loop's general path instead of its one-material one.
+Simulation run(EffectFlags effects, Parameters parameters, std::uint64_t steps = 150,
+               bool unused_material = false) {
   support::PackingScene scene;
   scene.effects = effects;
   SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(500, 11), scene);
-  setup.materials = MaterialTable(
-      {scene.material},
-      {{0, 0, parameters.restitution, parameters.friction, parameters.rolling_friction}});
+  std::vector<Material> materials{scene.material};
+  std::vector<PairInteraction> pairs{
+      {0, 0, parameters.restitution, parameters.friction, parameters.rolling_friction}};
+  if (unused_material) {
+    materials.push_back({"unused", 2.0 * scene.material.youngs_modulus, 0.1, 1000.0});
+    pairs.push_back({0, 1, 0.9, 0.1, 0.0});
+  }
+  setup.materials = MaterialTable(materials, pairs);
   Simulation sim(std::move(setup));
   sim.run(steps);
   return sim;
@@ -84,6 +92,14 @@ TEST(NeutralEffects, RollingOffIsZeroRollingFriction) {
   // μ_r = 0 gives a torque of exactly zero size.
   expect_same_bits(run({true, true, false, false}, {0.5, 0.5, 0.0}),
                    run({true, true, true, false}, {0.5, 0.5, 0.0}));
+}
+
+TEST(NeutralEffects, OneMaterialLoopIsTheGeneralOne) {
+  // The one-material specialisation reads the same constants the general loop gathers.
+  for (EffectFlags effects :
+       {EffectFlags{false, false, false, false}, EffectFlags{true, true, false, false},
+        EffectFlags{true, true, true, false}})
+    expect_same_bits(run(effects, {0.5, 0.5, 0.01}), run(effects, {0.5, 0.5, 0.01}, 150, true));
 }
 
 TEST(NeutralEffects, SwitchedOffEffectsAllocateNothing) {
