@@ -244,6 +244,15 @@ template <class Effects, bool lagged, bool one_material>
   }
 }
 
+template <class Effects, bool lagged>
+void evaluate_items_of(const Particles& p, const MaterialTable& materials, double dt,
+                       Vec3* first_spring, const MultiContactPass& mc, ContactBatch& batch) {
+  if (materials.size() == 1)
+    evaluate_items<Effects, lagged, true>(p, materials, dt, first_spring, mc, batch);
+  else
+    evaluate_items<Effects, lagged, false>(p, materials, dt, first_spring, mc, batch);
+}
+
 // The grains [first_grain, last_grain) of the block that starts at their block_start(): their
 // items, and their springs when the effects have them, are the slots from
 // state.items.offsets[first_grain] on.
@@ -258,15 +267,11 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   if constexpr (Effects::multi_contact) {
     // Every candidate's δ_eff and force go to the rows, so this model keeps all the items.
     if (mc.lagged)
-      return evaluate_items<Effects, true, false>(p, materials, dt, first_spring, mc, batch);
-    evaluate_items<Effects, false, false>(p, materials, dt, first_spring, mc, batch);
+      return evaluate_items_of<Effects, true>(p, materials, dt, first_spring, mc, batch);
+    evaluate_items_of<Effects, false>(p, materials, dt, first_spring, mc, batch);
   } else {
     batch.keep_within_reach(p, first_spring);
-    Vec3* kept_springs = batch.near_spring.data();
-    if (materials.size() == 1)
-      evaluate_items<Effects, false, true>(p, materials, dt, kept_springs, mc, batch);
-    else
-      evaluate_items<Effects, false, false>(p, materials, dt, kept_springs, mc, batch);
+    evaluate_items_of<Effects, false>(p, materials, dt, batch.near_spring.data(), mc, batch);
     if constexpr (Effects::friction)
       for (std::size_t k = 0; k < batch.size; ++k)
         first_spring[batch.near_slot[k]] = batch.near_spring[k];

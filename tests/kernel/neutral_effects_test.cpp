@@ -95,10 +95,11 @@ TEST(NeutralEffects, RollingOffIsZeroRollingFriction) {
 }
 
 TEST(NeutralEffects, OneMaterialLoopIsTheGeneralOne) {
-  // The one-material specialisation reads the same constants the general loop gathers.
+  // The one-material specialisation reads the same constants the general loop gathers (the
+  // multiple-contact model too, lagged, on the default gap of 0).
   for (EffectFlags effects :
        {EffectFlags{false, false, false, false}, EffectFlags{true, true, false, false},
-        EffectFlags{true, true, true, false}})
+        EffectFlags{true, true, true, false}, EffectFlags{true, true, false, true}})
     expect_same_bits(run(effects, {0.5, 0.5, 0.01}), run(effects, {0.5, 0.5, 0.01}, 150, true));
 }
 
