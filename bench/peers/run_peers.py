@@ -431,6 +431,9 @@ def main():
     parser.add_argument("--steps", type=int, default=1000)
     parser.add_argument("--quick", action="store_true", help="10^4 grains, 200 steps")
     parser.add_argument("--workers", default="1,2", help="comma-separated worker counts")
+    parser.add_argument("--repeats", type=int, default=1,
+                        help="rounds of the interleaved runs; the tables give each code's "
+                             "median (the lower one of an even count)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--mcdem", default=str(ROOT / "build" / "mcdem"))
     parser.add_argument("--lammps", default="/usr/bin/lmp")
@@ -488,20 +491,27 @@ def main():
                                                    wall_modulus))
     (folder / "liggghts.in").write_text(liggghts_input("packing.data", box, dt, skin, args.steps))
 
-    results = {}
+    # On a shared machine a code's speed drifts by tens of percent within minutes: the codes run
+    # interleaved, round after round, and each code's median round is the one reported.
+    runs = {}
     for w in workers:
         codes = [("mcdem", lambda: run_mcdem(mcdem, folder, w)),
                  ("LAMMPS", lambda: run_lammps(lammps, args.mpirun, folder, w))]
         if liggghts:
             codes.append(("LIGGGHTS", lambda: run_liggghts(liggghts, args.mpirun, folder, w)))
-        for name, go in codes:
-            load = os.getloadavg()[0]
-            seconds, state = go()
-            results[(name, w)] = (seconds, state, load)
-            print(f"  {name:9s} {w} worker{'s' if w > 1 else ' '}: {seconds:8.2f} s "
-                  f"(load average {load:.2f} before)", flush=True)
+        for round_number in range(1, args.repeats + 1):
+            for name, go in codes:
+                load = os.getloadavg()[0]
+                seconds, state = go()
+                runs.setdefault((name, w), []).append((seconds, state, load))
+                label = f" round {round_number}" if args.repeats > 1 else ""
+                print(f"  {name:9s} {w} worker{'s' if w > 1 else ' '}{label}: {seconds:8.2f} s "
+                      f"(load average {load:.2f} before)", flush=True)
+    results = {key: sorted(rounds, key=lambda r: r[0])[(len(rounds) - 1) // 2]
+               for key, rounds in runs.items()}
 
-    print(f"\nthroughput, {count} grains x {args.steps} steps "
+    median = f", median of {args.repeats} rounds" if args.repeats > 1 else ""
+    print(f"\nthroughput, {count} grains x {args.steps} steps{median} "
           "(particle-steps per second; ratio = mcdem / peer):")
     print(f"  {'code':9s} {'workers':>7s} {'loop [s]':>9s} {'particle-steps/s':>17s} "
           f"{'mcdem / this':>13s} {'load':>5s}")
