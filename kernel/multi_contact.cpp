@@ -184,7 +184,7 @@ void set_row_contacts(std::size_t count, double ri, double gap, double complianc
     const double lever = contact_lever(ri, overlap[k]);
     px[k] = lever * normal[k].x, py[k] = lever * normal[k].y, pz[k] = lever * normal[k].z;
     mx[k] = -normal[k].x, my[k] = -normal[k].y, mz[k] = -normal[k].z;
-    scale[k] = compliance * (candidate & (force[k] > 0.0) ? force[k] : 0.0);
+    scale[k] = compliance * ((candidate & (force[k] > 0.0)) ? force[k] : 0.0);
     floor_squared[k] = effective_radius(ri, radius[partners[k]]) * effective[k];
     is_target[k] = candidate ? 1.0 : 0.0;
   }
