@@ -71,7 +71,7 @@ struct ContactBatch {
   }
 
   // After take(): keeps only the items within reach (kernel/contact_batch.cpp), so that the vector
-  // loop and the sums skip the skin's entries, a third of a settled packing's.
+  // loop and the sums skip the skin's entries, a quarter of a settled packing's.
   void keep_within_reach(const Particles& p, Vec3* springs);
 };
 
