@@ -1,5 +1,8 @@
 #include "contact_batch.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace mcdem {
 
 namespace {
@@ -32,6 +35,69 @@ std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restr
   return kept;
 }
 
+// δ_eff of every item, as the law will see it, and whether it touches; under lagged coupling
+// also the probes' change of δ_eff and induced overlap, stored for every item so that no load
+// sits behind the candidate test (GCC cannot vectorise a masked gather).
+template <bool lagged>
+void effective_overlaps(std::size_t items, const std::uint32_t* __restrict grain,
+                        const std::uint32_t* __restrict partner,
+                        const std::uint32_t* __restrict entry, const double* __restrict radius,
+                        const double* __restrict stage_overlap,
+                        const double* __restrict induced_sum,
+                        const std::uint32_t* __restrict mirror,
+                        const double* __restrict last_effective, double gap,
+                        double* __restrict effective, double* __restrict induced,
+                        double* __restrict overlap_change, std::uint32_t* __restrict touches) {
+  for (std::size_t k = 0; k < items; ++k) {
+    const std::uint32_t s = entry[k];
+    double overlap = last_effective[s];
+    if constexpr (lagged) {
+      const std::uint32_t i = grain[k], j = partner[k];
+      const double geometric = stage_overlap[s];
+      const double own = induced_sum[s], partners = induced_sum[mirror[s]];
+      const double induced_overlap = i < j ? own + partners : partners + own;
+      const double target = geometric + induced_overlap;
+      const bool candidate = geometric > -gap;
+      const double smaller_radius = radius[i] < radius[j] ? radius[i] : radius[j];
+      induced[k] = candidate ? induced_overlap : 0.0; // 0 cannot raise the probes' maximum
+      overlap_change[k] = candidate ? std::abs(target - overlap) / smaller_radius : 0.0;
+      overlap = candidate ? target : geometric;
+    }
+    effective[k] = overlap;
+    touches[k] = overlap > 0.0;
+  }
+}
+
+// Branch-free, as in compact_within_reach.
+std::size_t
+compact_touching(std::size_t items, const std::uint32_t* __restrict grain,
+                 const std::uint32_t* __restrict partner, const std::uint32_t* __restrict entry,
+                 const std::uint32_t* __restrict touches, const double* __restrict effective,
+                 std::uint32_t* __restrict near_grain, std::uint32_t* __restrict near_partner,
+                 std::uint32_t* __restrict near_slot, std::uint32_t* __restrict near_entry,
+                 double* __restrict near_effective) {
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < items; ++k) {
+    near_grain[kept] = grain[k], near_partner[kept] = partner[k];
+    near_slot[kept] = static_cast<std::uint32_t>(k);
+    near_entry[kept] = entry[k];
+    near_effective[kept] = effective[k];
+    kept += touches[k];
+  }
+  return kept;
+}
+
+// The kept items' springs move to near_spring and every slot is cleared: an item not kept has no
+// spring, and restore_kept puts the evaluated ones back.
+void move_kept_springs(std::size_t items, std::size_t kept, const std::uint32_t* near_slot,
+                       Vec3* springs, Vec3* near_spring) {
+  if (!springs) return;
+  for (std::size_t k = 0; k < kept; ++k)
+    near_spring[k] = springs[near_slot[k]];
+  for (std::size_t k = 0; k < items; ++k)
+    springs[k] = Vec3{};
+}
+
 } // namespace
 
 // The kept items' springs move to near_spring and every slot is cleared: an entry out of reach
@@ -40,14 +106,40 @@ void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs) {
   const std::size_t kept = compact_within_reach(
       size, row_grain, partner, p.x.data(), p.y.data(), p.z.data(), p.radius.data(), within.data(),
       near_grain.data(), near_partner.data(), near_slot.data());
-  if (springs) {
-    for (std::size_t k = 0; k < kept; ++k)
-      near_spring[k] = springs[near_slot[k]];
-    for (std::size_t k = 0; k < size; ++k)
-      springs[k] = Vec3{};
-  }
+  move_kept_springs(size, kept, near_slot.data(), springs, near_spring.data());
   size = kept;
   row_grain = near_grain.data(), partner = near_partner.data();
+}
+
+void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,
+                                 double gap, Vec3* springs) {
+  // Under iterated coupling the sweeps have set δ_eff already: the items read it as it is.
+  if (lagged)
+    effective_overlaps<true>(size, row_grain, partner, entry, p.radius.data(), rows.overlap.data(),
+                             rows.induced_sum.data(), rows.mirror.data(),
+                             rows.effective_overlap.data(), gap, effective.data(), induced.data(),
+                             overlap_change.data(), within.data());
+  else
+    effective_overlaps<false>(size, row_grain, partner, entry, p.radius.data(), rows.overlap.data(),
+                              rows.induced_sum.data(), rows.mirror.data(),
+                              rows.effective_overlap.data(), gap, effective.data(), induced.data(),
+                              overlap_change.data(), within.data());
+  const std::size_t kept = compact_touching(
+      size, row_grain, partner, entry, within.data(), effective.data(), near_grain.data(),
+      near_partner.data(), near_slot.data(), near_entry.data(), near_effective.data());
+  move_kept_springs(size, kept, near_slot.data(), springs, near_spring.data());
+  size = kept;
+  row_grain = near_grain.data(), partner = near_partner.data(), entry = near_entry.data();
+}
+
+void ContactBatch::restore_kept(Vec3* springs, bool with_elastic) {
+  if (springs)
+    for (std::size_t k = 0; k < size; ++k)
+      springs[near_slot[k]] = near_spring[k];
+  if (!with_elastic) return;
+  std::fill_n(elastic.data(), taken.size, 0.0);
+  for (std::size_t k = 0; k < size; ++k)
+    elastic[near_slot[k]] = near_elastic[k];
 }
 
 } // namespace mcdem

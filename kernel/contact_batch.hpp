@@ -33,14 +33,22 @@ struct MultiContactPass {
   double gap = 0.0; // candidates have δ_L > −gap
 };
 
-// The items of a run of grains (kernel/contact_blocks.hpp: their row's grain, partner and, for
-// the multiple-contact model, row entry; their springs are the same slots) and what each contact
-// gives the row's grain (force, torque of the tangential force, rolling torque kept apart because
-// a grain adds it separately) and, for a partner in the block, the partner's torque of the
-// tangential force. Under lagged multiple-contact coupling also the new δ_eff and its elastic
-// force (for the rows, written by the caller), the change of δ_eff relative to the smaller radius
-// and the induced overlap (for the probes).
+// A run of items (kernel/contact_blocks.hpp): their row's grain, partner and, for the
+// multiple-contact model, row entry.
+struct ItemRun {
+  std::size_t size = 0;
+  const std::uint32_t *grain = nullptr, *partner = nullptr, *entry = nullptr;
+};
+
+// The items of a run of grains and what each contact gives the row's grain (force, torque of the
+// tangential force, rolling torque kept apart because a grain adds it separately) and, for a
+// partner in the block, the partner's torque of the tangential force. The law runs on the
+// evaluated items only (size, row_grain, partner, entry: those that can touch), and their springs
+// are the slots of the taken run. Under lagged multiple-contact coupling also, for every taken
+// item, the new δ_eff and its elastic force (for the rows, written by the caller), the change of
+// δ_eff relative to the smaller radius and the induced overlap (for the probes).
 struct ContactBatch {
+  ItemRun taken;
   std::size_t size = 0;
   const std::uint32_t *row_grain = nullptr, *partner = nullptr, *entry = nullptr;
   AlignedVector<std::uint32_t> touching, coincident;
@@ -50,36 +58,48 @@ struct ContactBatch {
   AlignedVector<double> px, py, pz;
   AlignedVector<double> rx, ry, rz;
 
-  // The classical model's items within reach (centres closer than the radius sum) this step:
-  // whether each item is, and the kept ones' grain, partner, slot from the batch's first and
-  // spring, in item order.
-  AlignedVector<std::uint32_t> within, near_grain, near_partner, near_slot;
+  // The items kept for the law this step (classical: centres closer than the radius sum;
+  // multiple-contact: δ_eff > 0): whether each taken item is, and the kept ones' grain, partner,
+  // slot from the batch's first, spring and, for the multiple-contact model, entry, δ_eff and
+  // elastic force, in item order.
+  AlignedVector<std::uint32_t> within, near_grain, near_partner, near_slot, near_entry;
   AlignedVector<Vec3> near_spring;
+  AlignedVector<double> near_effective, near_elastic;
 
   // Points at items [first, last) and makes room for their results.
   void take(const ContactItems& items, std::size_t first, std::size_t last) {
     size = last - first;
     row_grain = items.grain.data() + first, partner = items.partner.data() + first;
     entry = items.entry.empty() ? nullptr : items.entry.data() + first;
+    taken = {size, row_grain, partner, entry};
     if (touching.size() >= size) return;
-    for (auto* v : {&touching, &coincident, &within, &near_grain, &near_partner, &near_slot})
+    for (auto* v :
+         {&touching, &coincident, &within, &near_grain, &near_partner, &near_slot, &near_entry})
       v->resize(size);
     near_spring.resize(size);
     for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &overlap_change,
-                    &induced, &effective, &elastic})
+                    &induced, &effective, &elastic, &near_effective, &near_elastic})
       v->resize(size);
   }
 
   // After take(): keeps only the items within reach (kernel/contact_batch.cpp), so that the vector
   // loop and the sums skip the skin's entries, a quarter of a settled packing's.
   void keep_within_reach(const Particles& p, Vec3* springs);
+  // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
+  // coupling from this step's sums, with the probes' change and induced overlap; under iterated
+  // as the sweeps left it) and keeps only those that touch. A candidate that does not touch
+  // needs no law, and a settled packing has a quarter of its items so.
+  void keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged, double gap,
+                     Vec3* springs);
+  // After the law: the kept items' springs, and their elastic forces (0 for the others), back in
+  // item order.
+  void restore_kept(Vec3* springs, bool with_elastic);
 };
 
-// Lagged is a template parameter: GCC does not vectorise a select on a loop-invariant flag.
-// So is one_material (a run whose grains and walls share one material: every pair has the same
-// constants): then the loop reads them once instead of gathering two material indices and four
-// constants per item, a fifth of its gathers.
-template <class Effects, bool lagged, bool one_material>
+// One_material is a template parameter (a run whose grains and walls share one material: every
+// pair has the same constants): then the loop reads them once instead of gathering two material
+// indices and four constants per item, a fifth of its gathers.
+template <class Effects, bool one_material>
 [[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
                                       Vec3* first_spring, const MultiContactPass& mc,
                                       ContactBatch& batch) {
@@ -115,21 +135,12 @@ template <class Effects, bool lagged, bool one_material>
   double* __restrict ry = batch.ry.data();
   double* __restrict rz = batch.rz.data();
   [[maybe_unused]] const std::uint32_t* __restrict entry = batch.entry;
-  [[maybe_unused]] double* __restrict overlap_change = batch.overlap_change.data();
-  [[maybe_unused]] double* __restrict induced = batch.induced.data();
-  [[maybe_unused]] double* __restrict new_effective = batch.effective.data();
-  [[maybe_unused]] double* __restrict new_elastic = batch.elastic.data();
+  [[maybe_unused]] const double* __restrict kept_effective = batch.near_effective.data();
+  [[maybe_unused]] double* __restrict kept_elastic = batch.near_elastic.data();
   [[maybe_unused]] const Vec3* __restrict stage_normal = nullptr;
-  [[maybe_unused]] const double* __restrict stage_overlap = nullptr, * __restrict induced_sum =
-                                                                         nullptr;
-  [[maybe_unused]] const std::uint32_t* __restrict mirror = nullptr;
-  [[maybe_unused]] const double* __restrict effective_overlap = nullptr;
-  [[maybe_unused]] const double gap = mc.gap;
-  if constexpr (Effects::multi_contact) {
+  [[maybe_unused]] const double* __restrict stage_overlap = nullptr;
+  if constexpr (Effects::multi_contact)
     stage_normal = mc.rows->normal.data(), stage_overlap = mc.rows->overlap.data();
-    induced_sum = mc.rows->induced_sum.data(), mirror = mc.rows->mirror.data();
-    effective_overlap = mc.rows->effective_overlap.data();
-  }
 
   // The pair constants by column (kernel/materials.hpp): the loop reads only those it uses.
   const PairColumns& columns = materials.columns();
@@ -159,19 +170,7 @@ template <class Effects, bool lagged, bool one_material>
       const double side = i_is_a ? 1.0 : -1.0; // the stage's normal points from the row's grain
       normal = {side * stage_normal[s].x, side * stage_normal[s].y, side * stage_normal[s].z};
       const double geometric = stage_overlap[s];
-      double effective = effective_overlap[s];
-      if constexpr (lagged) {
-        const double own = induced_sum[s], partners = induced_sum[mirror[s]];
-        const double induced_overlap = i_is_a ? own + partners : partners + own;
-        const double target = geometric + induced_overlap;
-        const bool candidate = geometric > -gap;
-        // Stored for every item, so that no load sits behind the candidate test: GCC cannot
-        // vectorise a masked gather. The caller notes it for candidates only.
-        induced[k] = induced_overlap;
-        overlap_change[k] = candidate ? std::abs(target - effective) / (ra < rb ? ra : rb) : 0.0;
-        effective = candidate ? target : geometric;
-        new_effective[k] = effective;
-      }
+      const double effective = kept_effective[k];
       touches = effective > 0.0;
       law_overlap = touches ? effective : 0.0;
       lever_overlap = geometric;
@@ -219,7 +218,7 @@ template <class Effects, bool lagged, bool one_material>
                              pair_rolling[pair_index]};
     const ContactForce cf =
         contact_force<Effects>(g, motion_a, motion_b, r_star, m_star, pair, spring, dt);
-    if constexpr (Effects::multi_contact) new_elastic[k] = touches ? cf.elastic_normal_force : 0.0;
+    if constexpr (Effects::multi_contact) kept_elastic[k] = touches ? cf.elastic_normal_force : 0.0;
     if constexpr (Effects::friction) {
       springs[k].x = touches ? spring.x : 0.0;
       springs[k].y = touches ? spring.y : 0.0;
@@ -244,13 +243,13 @@ template <class Effects, bool lagged, bool one_material>
   }
 }
 
-template <class Effects, bool lagged>
+template <class Effects>
 void evaluate_items_of(const Particles& p, const MaterialTable& materials, double dt,
                        Vec3* first_spring, const MultiContactPass& mc, ContactBatch& batch) {
   if (materials.size() == 1)
-    evaluate_items<Effects, lagged, true>(p, materials, dt, first_spring, mc, batch);
+    evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
   else
-    evaluate_items<Effects, lagged, false>(p, materials, dt, first_spring, mc, batch);
+    evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
 }
 
 // The grains [first_grain, last_grain) of the block that starts at their block_start(): their
@@ -264,18 +263,12 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   batch.take(state.items, first_item, state.items.offsets[last_grain]);
   Vec3* first_spring = nullptr;
   if constexpr (Effects::friction) first_spring = state.grain_springs.data() + first_item;
-  if constexpr (Effects::multi_contact) {
-    // Every candidate's δ_eff and force go to the rows, so this model keeps all the items.
-    if (mc.lagged)
-      return evaluate_items_of<Effects, true>(p, materials, dt, first_spring, mc, batch);
-    evaluate_items_of<Effects, false>(p, materials, dt, first_spring, mc, batch);
-  } else {
+  if constexpr (Effects::multi_contact)
+    batch.keep_touching(p, *mc.rows, mc.lagged, mc.gap, first_spring);
+  else
     batch.keep_within_reach(p, first_spring);
-    evaluate_items_of<Effects, false>(p, materials, dt, batch.near_spring.data(), mc, batch);
-    if constexpr (Effects::friction)
-      for (std::size_t k = 0; k < batch.size; ++k)
-        first_spring[batch.near_slot[k]] = batch.near_spring[k];
-  }
+  evaluate_items_of<Effects>(p, materials, dt, batch.near_spring.data(), mc, batch);
+  batch.restore_kept(first_spring, Effects::multi_contact && mc.lagged);
 }
 
 } // namespace mcdem

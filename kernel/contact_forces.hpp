@@ -87,7 +87,7 @@ private:
   static void add_batch(const ContactBatch& batch, std::size_t block_first, std::size_t block_last,
                         const MultiContactPass& mc, GrainSums* __restrict block, Tally& t) {
     if constexpr (Effects::multi_contact)
-      if (mc.lagged) note_lagged_entries(batch, block_first, block_last, *mc.rows, mc.gap, t);
+      if (mc.lagged) note_lagged_entries(batch, block_first, block_last, *mc.rows, t);
     std::uint64_t coincident_centres = 0;
     for (std::size_t k = 0; k < batch.size; ++k) {
       if (!batch.touching[k]) continue;
@@ -113,15 +113,15 @@ private:
   // Under lagged multiple-contact coupling each item's δ_eff and elastic force go to its entry
   // and, for a partner in the block, to the twin entry: the next step's sums read them.
   static void note_lagged_entries(const ContactBatch& batch, std::size_t block_first,
-                                  std::size_t block_last, MultiContactRows& rows, double gap,
-                                  Tally& t) {
-    for (std::size_t k = 0; k < batch.size; ++k) {
-      const std::uint32_t s = batch.entry[k];
+                                  std::size_t block_last, MultiContactRows& rows, Tally& t) {
+    const ItemRun& items = batch.taken;
+    for (std::size_t k = 0; k < items.size; ++k) {
+      const std::uint32_t s = items.entry[k];
       t.note_maximum(residual, batch.overlap_change[k]);
-      if (rows.overlap[s] > -gap) t.note_maximum(induced, batch.induced[k]);
+      t.note_maximum(induced, batch.induced[k]);
       rows.effective_overlap[s] = batch.effective[k];
       rows.elastic_force[s] = batch.elastic[k];
-      const std::size_t j = batch.partner[k];
+      const std::size_t j = items.partner[k];
       if (j >= block_first && j < block_last) {
         rows.effective_overlap[rows.mirror[s]] = batch.effective[k];
         rows.elastic_force[rows.mirror[s]] = batch.elastic[k];
