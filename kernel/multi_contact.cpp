@@ -30,8 +30,12 @@ double effective_radius(double a, double b) {
 namespace {
 
 // Targets are taken this many at a time: a fixed trip count that the compiler turns into whole
-// vector instructions, with no remainder loop for the short rows of a dense packing.
+// vector instructions, with no remainder loop for the short rows of a dense packing. A last chunk
+// of at most half_lanes targets is taken at half width: two in five grains of a settled packing
+// have 9 to 12 row entries, and a half-width instruction costs half as much on cores that split
+// the wide ones (AMD's), where it saves a seventh of the sums.
 constexpr std::size_t target_lanes = 8;
+constexpr std::size_t half_lanes = target_lanes / 2;
 
 // One grain's candidate contacts as structure of arrays, seen from the grain, in the order of its
 // row (grains by index, then walls): where each is (relative to the centre), its inward normal m,
@@ -81,9 +85,10 @@ struct FloorCounts {
   std::uint64_t denominator[target_lanes] = {};
 };
 
-// δ_{k→c} from source k onto the targets c = first .. first + target_lanes, added to their sums.
-// Each target's sum takes its sources in index order, so the bits do not depend on the vector
-// width. The arrays are restrict parameters because GCC honours restrict only there.
+// δ_{k→c} from source k onto the targets c = first .. first + lanes, added to their sums. Each
+// target's sum takes its sources in index order, so the bits do not depend on the vector width.
+// The arrays are restrict parameters because GCC honours restrict only there.
+template <std::size_t lanes>
 void add_source_terms(std::size_t k, std::size_t first, double nu, const double* __restrict px,
                       const double* __restrict py, const double* __restrict pz,
                       const double* __restrict mx, const double* __restrict my,
@@ -94,7 +99,7 @@ void add_source_terms(std::size_t k, std::size_t first, double nu, const double*
   const double mkx = mx[k], mky = my[k], mkz = mz[k];
   const double scale_k = scale[k], inverse_floor_k = inverse_floor[k];
   const double floor_test = laws::Boussinesq::denominator_floor;
-  for (std::size_t lane = 0; lane < target_lanes; ++lane) {
+  for (std::size_t lane = 0; lane < lanes; ++lane) {
     const std::size_t c = first + lane;
     const double ox = px[c] - pkx, oy = py[c] - pky, oz = pz[c] - pkz;
     const double squared = ox * ox + oy * oy + oz * oz;
@@ -128,15 +133,24 @@ void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
   const std::size_t n = g.size();
   g.finish_floors();
   FloorCounts floors;
-  for (std::size_t first = 0; first < n; first += target_lanes) {
+  const auto add_sources = [&]<std::size_t lanes>(std::size_t first) {
     double* sum = g.sum.data() + first;
-    for (std::size_t lane = 0; lane < target_lanes; ++lane)
+    for (std::size_t lane = 0; lane < lanes; ++lane)
       sum[lane] = 0.0;
     for (std::size_t k = 0; k < n; ++k)
       if (g.source_scale[k] != 0.0)
-        add_source_terms(k, first, nu, g.px.data(), g.py.data(), g.pz.data(), g.mx.data(),
-                         g.my.data(), g.mz.data(), g.source_scale.data(), g.inverse_floor.data(),
-                         g.is_target.data(), sum, floors);
+        add_source_terms<lanes>(k, first, nu, g.px.data(), g.py.data(), g.pz.data(), g.mx.data(),
+                                g.my.data(), g.mz.data(), g.source_scale.data(),
+                                g.inverse_floor.data(), g.is_target.data(), sum, floors);
+  };
+  for (std::size_t first = 0; first < n;) {
+    if (n - first > half_lanes) {
+      add_sources.template operator()<target_lanes>(first);
+      first += target_lanes;
+    } else {
+      add_sources.template operator()<half_lanes>(first);
+      first += half_lanes;
+    }
   }
   for (std::size_t lane = 0; lane < target_lanes; ++lane) {
     t.counts[distance_floor] += floors.distance[lane];
