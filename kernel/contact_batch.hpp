@@ -87,8 +87,8 @@ struct ContactBatch {
   void keep_within_reach(const Particles& p, Vec3* springs);
   // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated
-  // as the sweeps left it) and keeps only those that touch. A candidate that does not touch
-  // needs no law, and a settled packing has a quarter of its items so.
+  // as the sweeps left it) and keeps only those that touch. An item that does not touch needs
+  // no law: 30 % of a settled packing's (15 % candidates inside the gap, 14 % not candidates).
   void keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged, double gap,
                      Vec3* springs);
   // After the law: the kept items' springs, and their elastic forces (0 for the others), back in
