@@ -70,7 +70,7 @@ void check_state_fits(const SimulationSetup& setup, const SimulationState& state
   if (c.wall_forces.size() != list.walls.size()) fail("wall forces not aligned with the list");
   ContactState layout;
   layout.index_springs(list, setup.effects);
-  if (setup.effects.friction && (c.grain_springs.size() != layout.spring_offsets.back() ||
+  if (setup.effects.friction && (c.grain_springs.size() != layout.items.offsets.back() ||
                                  c.wall_springs.size() != list.walls.size()))
     fail("springs not aligned with the list (was friction on?)");
   if (setup.effects.multi_contact && (c.multi.effective_overlap.size() != list.partners.size() ||

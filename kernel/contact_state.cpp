@@ -83,16 +83,13 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
   });
 
-  items = contact_items(new_list, effects.multi_contact);
-  if (effects.friction) {
-    AlignedVector<std::uint32_t> new_offsets = items.offsets;
-    grain_springs = carry_springs(grain_springs, spring_offsets, old_grain_entry, old_list,
-                                  new_list, new_offsets, new_to_old);
-    spring_offsets.swap(new_offsets);
-  } else {
+  ContactItems new_items = contact_items(new_list, effects.multi_contact);
+  if (effects.friction)
+    grain_springs = carry_springs(grain_springs, items.offsets, old_grain_entry, old_list, new_list,
+                                  new_items.offsets, new_to_old);
+  else
     AlignedVector<Vec3>().swap(grain_springs);
-    AlignedVector<std::uint32_t>().swap(spring_offsets);
-  }
+  items = std::move(new_items);
   carry(wall_springs, old_wall_entry, effects.friction);
   wall_forces.assign(new_list.walls.size(), Vec3{});
   grain_contacts.assign(n, 0);
@@ -118,26 +115,22 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
 
 void ContactState::index_springs(const NeighborList& list, const EffectFlags& effects) {
   items = contact_items(list, effects.multi_contact);
-  if (effects.friction)
-    spring_offsets = items.offsets;
-  else
-    AlignedVector<std::uint32_t>().swap(spring_offsets);
 }
 
 std::size_t ContactState::grain_spring_slot(const NeighborList& list, std::size_t i,
                                             std::uint32_t s) const {
-  return spring_slot(list, spring_offsets, i, s);
+  return spring_slot(list, items.offsets, i, s);
 }
 
 std::size_t ContactState::bytes() const {
-  return items.bytes() + capacity_bytes(grain_springs) + capacity_bytes(spring_offsets) +
-         capacity_bytes(wall_springs) + capacity_bytes(wall_forces) +
-         capacity_bytes(grain_contacts) + capacity_bytes(wall_contacts) +
-         capacity_bytes(multi.mirror) + capacity_bytes(multi.normal) +
-         capacity_bytes(multi.overlap) + capacity_bytes(multi.induced_sum) +
-         capacity_bytes(multi.effective_overlap) + capacity_bytes(multi.elastic_force) +
-         capacity_bytes(multi.wall_overlap) + capacity_bytes(multi.wall_induced_sum) +
-         capacity_bytes(multi.wall_effective_overlap) + capacity_bytes(multi.wall_elastic_force);
+  return items.bytes() + capacity_bytes(grain_springs) + capacity_bytes(wall_springs) +
+         capacity_bytes(wall_forces) + capacity_bytes(grain_contacts) +
+         capacity_bytes(wall_contacts) + capacity_bytes(multi.mirror) +
+         capacity_bytes(multi.normal) + capacity_bytes(multi.overlap) +
+         capacity_bytes(multi.induced_sum) + capacity_bytes(multi.effective_overlap) +
+         capacity_bytes(multi.elastic_force) + capacity_bytes(multi.wall_overlap) +
+         capacity_bytes(multi.wall_induced_sum) + capacity_bytes(multi.wall_effective_overlap) +
+         capacity_bytes(multi.wall_elastic_force);
 }
 
 } // namespace mcdem

@@ -31,10 +31,9 @@ struct MultiContactRows {
 };
 
 struct ContactState {
-  // Friction only: one per evaluated row entry (slots by spring_offsets, the items' offsets,
-  // kernel/contact_blocks.hpp).
+  // Friction only: one per item, in slot order (grain i's are items.offsets[i] ..
+  // items.offsets[i+1], kernel/contact_blocks.hpp).
   AlignedVector<Vec3> grain_springs;
-  AlignedVector<std::uint32_t> spring_offsets;
   AlignedVector<Vec3> wall_springs; // aligned with NeighborList::walls, friction only
   AlignedVector<Vec3> wall_forces;  // on the grain from the wall, aligned with NeighborList::walls
   AlignedVector<std::uint32_t> grain_contacts; // per grain: touching grains, last evaluation

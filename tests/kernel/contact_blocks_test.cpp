@@ -122,7 +122,6 @@ TEST(ContactBlocks, ItemsAreTheEvaluatedEntriesInSlotOrder) {
   const NeighborList& list = sim.neighbor_list();
   const ContactItems& items = sim.contact_state().items;
   ASSERT_EQ(items.offsets.size(), list.size() + 1);
-  ASSERT_EQ(items.offsets, sim.contact_state().spring_offsets);
   std::size_t k = 0, cross_block = 0;
   for (std::size_t i = 0; i < list.size(); ++i) {
     ASSERT_EQ(items.offsets[i], k) << "grain " << i;

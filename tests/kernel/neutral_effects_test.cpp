@@ -106,7 +106,6 @@ TEST(NeutralEffects, OneMaterialLoopIsTheGeneralOne) {
 TEST(NeutralEffects, SwitchedOffEffectsAllocateNothing) {
   const Simulation plain = run({false, false, false, false}, {}, 1);
   EXPECT_TRUE(plain.contact_state().grain_springs.empty());
-  EXPECT_TRUE(plain.contact_state().spring_offsets.empty());
   EXPECT_TRUE(plain.contact_state().wall_springs.empty());
   EXPECT_TRUE(plain.contact_state().multi.induced_sum.empty());
   EXPECT_TRUE(plain.contact_state().multi.mirror.empty());

@@ -102,7 +102,7 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   std::iota(identity.begin(), identity.end(), 0u);
   ContactState state;
   state.rebuild(NeighborList{}, old_list, identity, flags);
-  ASSERT_EQ(state.grain_springs.size(), state.spring_offsets.back());
+  ASSERT_EQ(state.grain_springs.size(), state.items.offsets.back());
   ASSERT_LT(state.grain_springs.size(), old_list.partners.size()) << "pairs in a block keep one";
   ASSERT_EQ(state.wall_springs.size(), old_list.walls.size());
 
@@ -135,7 +135,7 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   p.permute(order);
   const NeighborList new_list = build_neighbor_list(p, packing.walls, margin, grid);
   state.rebuild(old_list, new_list, order, flags);
-  ASSERT_EQ(state.grain_springs.size(), state.spring_offsets.back());
+  ASSERT_EQ(state.grain_springs.size(), state.items.offsets.back());
   ASSERT_EQ(state.wall_springs.size(), new_list.walls.size());
 
   // A spring is ξ of the pair with the lower index first: a pair whose order the reorder swaps
