@@ -47,11 +47,15 @@ struct GrainContacts {
   AlignedVector<double> inverse_floor; // 1/a of the source's contact radius
   AlignedVector<double> is_target;     // 1 for a candidate (δ_L > −gap), 0 otherwise
   AlignedVector<double> sum;           // Σ_{k≠c} δ_{k→c}, 0 for a contact that is no target
+  // The contacts that push, in row order: the sums loop over them without a branch, which
+  // would be mispredicted for about one contact in three.
+  std::vector<std::uint32_t> sources;
 
   // Room for `contacts` contacts; vectors only grow, so a warm thread never allocates.
   void start(std::size_t contacts) {
     count = contacts;
     const std::size_t padded = (contacts + target_lanes - 1) / target_lanes * target_lanes;
+    if (sources.size() < contacts) sources.resize(contacts);
     if (px.size() < padded)
       for (auto* v :
            {&px, &py, &pz, &mx, &my, &mz, &source_scale, &inverse_floor, &is_target, &sum})
@@ -133,15 +137,19 @@ void accumulate_induced_sums(GrainContacts& g, double nu, Tally& t) {
   const std::size_t n = g.size();
   g.finish_floors();
   FloorCounts floors;
+  std::size_t source_count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    g.sources[source_count] = static_cast<std::uint32_t>(k);
+    source_count += g.source_scale[k] != 0.0;
+  }
   const auto add_sources = [&]<std::size_t lanes>(std::size_t first) {
     double* sum = g.sum.data() + first;
     for (std::size_t lane = 0; lane < lanes; ++lane)
       sum[lane] = 0.0;
-    for (std::size_t k = 0; k < n; ++k)
-      if (g.source_scale[k] != 0.0)
-        add_source_terms<lanes>(k, first, nu, g.px.data(), g.py.data(), g.pz.data(), g.mx.data(),
-                                g.my.data(), g.mz.data(), g.source_scale.data(),
-                                g.inverse_floor.data(), g.is_target.data(), sum, floors);
+    for (std::size_t source = 0; source < source_count; ++source)
+      add_source_terms<lanes>(g.sources[source], first, nu, g.px.data(), g.py.data(), g.pz.data(),
+                              g.mx.data(), g.my.data(), g.mz.data(), g.source_scale.data(),
+                              g.inverse_floor.data(), g.is_target.data(), sum, floors);
   };
   for (std::size_t first = 0; first < n;) {
     if (n - first > half_lanes) {
