@@ -47,8 +47,8 @@ struct GrainContacts {
   AlignedVector<double> inverse_floor; // 1/a of the source's contact radius
   AlignedVector<double> is_target;     // 1 for a candidate (δ_L > −gap), 0 otherwise
   AlignedVector<double> sum;           // Σ_{k≠c} δ_{k→c}, 0 for a contact that is no target
-  // The contacts that push, in row order: the sums loop over them without a branch, which
-  // would be mispredicted for about one contact in three.
+  // The contacts that push, in row order: the sums loop over them without testing each contact,
+  // a branch on the data that no predictor learns (3 in 10 row entries push nothing).
   std::vector<std::uint32_t> sources;
 
   // Room for `contacts` contacts; vectors only grow, so a warm thread never allocates.
