@@ -39,15 +39,15 @@ std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restr
 // also the probes' change of δ_eff and induced overlap, stored for every item so that no load
 // sits behind the candidate test (GCC cannot vectorise a masked gather).
 template <bool lagged>
-void effective_overlaps(std::size_t items, const std::uint32_t* __restrict grain,
-                        const std::uint32_t* __restrict partner,
-                        const std::uint32_t* __restrict entry, const double* __restrict radius,
-                        const double* __restrict stage_overlap,
-                        const double* __restrict induced_sum,
-                        const std::uint32_t* __restrict mirror,
-                        const double* __restrict last_effective, double gap,
-                        double* __restrict effective, double* __restrict induced,
-                        double* __restrict overlap_change, std::uint32_t* __restrict touches) {
+void item_effective_overlaps(std::size_t items, const std::uint32_t* __restrict grain,
+                             const std::uint32_t* __restrict partner,
+                             const std::uint32_t* __restrict entry, const double* __restrict radius,
+                             const double* __restrict stage_overlap,
+                             const double* __restrict induced_sum,
+                             const std::uint32_t* __restrict mirror,
+                             const double* __restrict last_effective, double gap,
+                             double* __restrict effective, double* __restrict induced,
+                             double* __restrict overlap_change, std::uint32_t* __restrict touches) {
   for (std::size_t k = 0; k < items; ++k) {
     const std::uint32_t s = entry[k];
     double overlap = last_effective[s];
@@ -114,16 +114,11 @@ void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs) {
 void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,
                                  double gap, Vec3* springs) {
   // Under iterated coupling the sweeps have set δ_eff already: the items read it as it is.
-  if (lagged)
-    effective_overlaps<true>(size, row_grain, partner, entry, p.radius.data(), rows.overlap.data(),
-                             rows.induced_sum.data(), rows.mirror.data(),
-                             rows.effective_overlap.data(), gap, effective.data(), induced.data(),
-                             overlap_change.data(), within.data());
-  else
-    effective_overlaps<false>(size, row_grain, partner, entry, p.radius.data(), rows.overlap.data(),
-                              rows.induced_sum.data(), rows.mirror.data(),
-                              rows.effective_overlap.data(), gap, effective.data(), induced.data(),
-                              overlap_change.data(), within.data());
+  const auto set_effective =
+      lagged ? item_effective_overlaps<true> : item_effective_overlaps<false>;
+  set_effective(size, row_grain, partner, entry, p.radius.data(), rows.overlap.data(),
+                rows.induced_sum.data(), rows.mirror.data(), rows.effective_overlap.data(), gap,
+                effective.data(), induced.data(), overlap_change.data(), within.data());
   const std::size_t kept = compact_touching(
       size, row_grain, partner, entry, within.data(), effective.data(), near_grain.data(),
       near_partner.data(), near_slot.data(), near_entry.data(), near_effective.data());

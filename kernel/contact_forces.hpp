@@ -110,8 +110,9 @@ private:
     t.counts[coincident] += coincident_centres;
   }
 
-  // Under lagged multiple-contact coupling each item's δ_eff and elastic force go to its entry
-  // and, for a partner in the block, to the twin entry: the next step's sums read them.
+  // Under lagged multiple-contact coupling each taken item's δ_eff and elastic force (0 for one
+  // that does not touch) go to its entry and, for a partner in the block, to the twin entry: the
+  // next step's sums read them.
   static void note_lagged_entries(const ContactBatch& batch, std::size_t block_first,
                                   std::size_t block_last, MultiContactRows& rows, Tally& t) {
     const ItemRun& items = batch.taken;

@@ -6,30 +6,16 @@
 #include "kernel/contact_law.hpp"
 #include "kernel/contact_lever.hpp"
 #include "kernel/pair_geometry.hpp"
+#include "support/pair_sum_oracle.hpp"
 #include "support/random_packing.hpp"
 
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <random>
 
 using namespace mcdem;
 
 namespace {
 using AllEffects = EffectSet<effects::ViscousDamping, effects::MindlinFriction,
                              effects::ConstantTorqueRolling, effects::NoMultiContact>;
-
-// Uniform in [−1, 1), mapped by hand so the test sees the same numbers everywhere.
-double symmetric_unit(std::mt19937_64& random) {
-  return 2.0 * static_cast<double>(random() >> 11) * 0x1.0p-53 - 1.0;
-}
-
-double magnitude_sum(const std::vector<Vec3>& terms) {
-  double sum = 0.0;
-  for (const Vec3& t : terms)
-    sum += norm(t);
-  return sum;
-}
 } // namespace
 
 TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
@@ -39,14 +25,7 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   scene.gravity = {};
   SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(6000, 11), scene);
   setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.3, 0.05}});
-  std::mt19937_64 random(99);
-  Particles& initial = setup.particles;
-  for (std::size_t i = 0; i < initial.size(); ++i) {
-    initial.vx[i] = 0.05 * symmetric_unit(random), initial.vy[i] = 0.05 * symmetric_unit(random);
-    initial.vz[i] = 0.05 * symmetric_unit(random);
-    initial.wx[i] = 50.0 * symmetric_unit(random), initial.wy[i] = 50.0 * symmetric_unit(random);
-    initial.wz[i] = 50.0 * symmetric_unit(random);
-  }
+  support::randomise_motion(setup.particles, 99);
   // The constructor builds the list and evaluates the forces once, from springs at zero.
   const Simulation sim(std::move(setup));
   const Particles& p = sim.particles();
@@ -54,7 +33,7 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   const ContactState& state = sim.contact_state();
   ASSERT_GT(p.size(), 2u * 2048u);
 
-  std::vector<std::vector<Vec3>> forces(p.size()), torques(p.size());
+  support::PairSumOracle oracle(p.size());
   std::size_t pairs = 0, inner = 0;
   for (std::size_t a = 0; a < p.size(); ++a) {
     for (std::uint32_t s = list.offsets[a]; s < list.offsets[a + 1]; ++s) {
@@ -74,12 +53,7 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
           1.0 / (p.inv_mass[a] + p.inv_mass[b]), sim.materials().pair(0, 0), spring, sim.dt());
       EXPECT_EQ(state.grain_springs[state.grain_spring_slot(list, a, s)], spring)
           << "pair " << a << "–" << b;
-      forces[a].push_back(cf.force_on_a);
-      forces[b].push_back(-cf.force_on_a);
-      torques[a].push_back(cross(g.lever_a * g.normal, cf.tangential_on_a) +
-                           cf.rolling_torque_on_a);
-      torques[b].push_back(cross(g.lever_b * g.normal, cf.tangential_on_a) -
-                           cf.rolling_torque_on_a);
+      oracle.add(a, b, g, cf);
       ++pairs;
       inner += a / 2048 == b / 2048;
     }
@@ -88,28 +62,7 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   EXPECT_GT(inner, pairs / 2);
   EXPECT_GT(pairs - inner, 500u);
 
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    Vec3 force{}, torque{};
-    for (const Vec3& f : forces[i])
-      force += f;
-    for (const Vec3& t : torques[i])
-      torque += t;
-    // The engine adds the same terms in another order: a sum of n terms differs by at most
-    // n ε Σ|term| between orders (ε = 1.1e-16, n ≤ 20), far below 1e-12 Σ|term|, while a
-    // contact missed or counted twice changes it by a whole term.
-    const double force_tolerance = 1e-12 * (magnitude_sum(forces[i]) + 1e-30);
-    const double torque_tolerance = 1e-12 * (magnitude_sum(torques[i]) + 1e-30);
-    const bool near_a_wall = list.wall_offsets[i + 1] > list.wall_offsets[i];
-    if (!near_a_wall) { // walls add terms the pair-by-pair sum leaves out
-      EXPECT_NEAR(p.fx[i], force.x, force_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.fy[i], force.y, force_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.fz[i], force.z, force_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.tx[i], torque.x, torque_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.ty[i], torque.y, torque_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.tz[i], torque.z, torque_tolerance) << "grain " << i;
-    }
-    EXPECT_EQ(state.grain_contacts[i], forces[i].size()) << "grain " << i;
-  }
+  oracle.expect_grain_totals(p, list, state);
 }
 
 TEST(ContactBlocks, ItemsAreTheEvaluatedEntriesInSlotOrder) {

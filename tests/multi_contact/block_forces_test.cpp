@@ -7,28 +7,16 @@
 // elastic force that one evaluation gives, and set δ_eff = δ_L + S_a + S_b from the sums.
 #include "kernel/contact_forces.hpp"
 #include "kernel/contact_lever.hpp"
+#include "support/pair_sum_oracle.hpp"
 #include "support/random_packing.hpp"
 
 #include <gtest/gtest.h>
-
-#include <random>
 
 using namespace mcdem;
 
 namespace {
 using AllEffects = EffectSet<effects::ViscousDamping, effects::MindlinFriction,
                              effects::ConstantTorqueRolling, effects::MultiContact>;
-
-double symmetric_unit(std::mt19937_64& random) {
-  return 2.0 * support::unit_uniform(random) - 1.0;
-}
-
-double magnitude_sum(const std::vector<Vec3>& terms) {
-  double sum = 0.0;
-  for (const Vec3& t : terms)
-    sum += norm(t);
-  return sum;
-}
 } // namespace
 
 TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
@@ -40,14 +28,7 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.3, 0.05}});
   setup.multi_contact.coupling = Coupling::lagged;
   setup.multi_contact.gap = 0.05 * options.mean_radius;
-  std::mt19937_64 random(7);
-  Particles& initial = setup.particles;
-  for (std::size_t i = 0; i < initial.size(); ++i) {
-    initial.vx[i] = 0.05 * symmetric_unit(random), initial.vy[i] = 0.05 * symmetric_unit(random);
-    initial.vz[i] = 0.05 * symmetric_unit(random);
-    initial.wx[i] = 50.0 * symmetric_unit(random), initial.wy[i] = 50.0 * symmetric_unit(random);
-    initial.wz[i] = 50.0 * symmetric_unit(random);
-  }
+  support::randomise_motion(setup.particles, 7);
   Simulation sim(std::move(setup));
   sim.run(3); // springs and last step's forces, so the sums are not zero
   ASSERT_GT(sim.particles().size(), 2u * contact_block_grains);
@@ -65,7 +46,7 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   const MultiContactRows& rows = state.multi;
   const double gap = settings.multi_contact.gap;
 
-  std::vector<std::vector<Vec3>> forces(p.size()), torques(p.size());
+  support::PairSumOracle oracle(p.size());
   std::size_t pairs = 0, inner = 0, induced_contacts = 0, wrong_targets = 0;
   for (std::size_t a = 0; a < p.size(); ++a) {
     for (std::uint32_t s = list.offsets[a]; s < list.offsets[a + 1]; ++s) {
@@ -92,12 +73,7 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
           1.0 / (p.inv_mass[a] + p.inv_mass[b]), sim.materials().pair(0, 0), spring, sim.dt());
       EXPECT_EQ(state.grain_springs[slot], spring) << "pair " << a << "–" << b;
       EXPECT_EQ(rows.elastic_force[s], cf.elastic_normal_force) << "pair " << a << "–" << b;
-      forces[a].push_back(cf.force_on_a);
-      forces[b].push_back(-cf.force_on_a);
-      torques[a].push_back(cross(g.lever_a * g.normal, cf.tangential_on_a) +
-                           cf.rolling_torque_on_a);
-      torques[b].push_back(cross(g.lever_b * g.normal, cf.tangential_on_a) -
-                           cf.rolling_torque_on_a);
+      oracle.add(a, b, g, cf);
       ++pairs;
       inner += block_start(a) == block_start(b);
     }
@@ -108,25 +84,5 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   EXPECT_GT(pairs - inner, 500u);
   EXPECT_GT(induced_contacts, 0u);
 
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    Vec3 force{}, torque{};
-    for (const Vec3& f : forces[i])
-      force += f;
-    for (const Vec3& t : torques[i])
-      torque += t;
-    // As in the classical loop's test (tests/kernel/contact_blocks_test.cpp): another order of
-    // the same n ≤ 20 terms differs by at most n ε Σ|term|, far below 1e-12 Σ|term|, while a
-    // contact missed or counted twice changes the sum by a whole term.
-    const double force_tolerance = 1e-12 * (magnitude_sum(forces[i]) + 1e-30);
-    const double torque_tolerance = 1e-12 * (magnitude_sum(torques[i]) + 1e-30);
-    if (list.wall_offsets[i + 1] == list.wall_offsets[i]) { // walls add terms left out here
-      EXPECT_NEAR(p.fx[i], force.x, force_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.fy[i], force.y, force_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.fz[i], force.z, force_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.tx[i], torque.x, torque_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.ty[i], torque.y, torque_tolerance) << "grain " << i;
-      EXPECT_NEAR(p.tz[i], torque.z, torque_tolerance) << "grain " << i;
-    }
-    EXPECT_EQ(state.grain_contacts[i], forces[i].size()) << "grain " << i;
-  }
+  oracle.expect_grain_totals(p, list, state);
 }
