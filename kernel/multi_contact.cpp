@@ -33,7 +33,8 @@ namespace {
 // vector instructions, with no remainder loop for the short rows of a dense packing. A last chunk
 // of at most half_lanes targets is taken at half width: two in five grains of a settled packing
 // have 9 to 12 row entries, and a half-width instruction costs half as much on cores that split
-// the wide ones (AMD's), where it saves a seventh of the sums.
+// the wide ones (AMD's): a seventh less vector work by the row lengths, 3 % of the sums stage
+// measured (README "Performance").
 constexpr std::size_t target_lanes = 8;
 constexpr std::size_t half_lanes = target_lanes / 2;
 
