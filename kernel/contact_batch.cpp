@@ -7,30 +7,38 @@ namespace mcdem {
 
 namespace {
 
-// Restrict parameters, because GCC honours restrict only there. Two loops: the test vectorises
-// (gathers), the compaction cannot, and without branches it writes every item at the next place
-// and only one within reach advances it. The test is the item loop's own first one, on the same
-// bits (the separation's sign does not change its square), so that loop still decides which of
-// the kept items touch.
+// Restrict parameters, because GCC honours restrict only there. One scalar loop: it loads each
+// pair's centres and radii once and writes, for every item at the next place (only one within
+// reach advances it, so there is no branch), what the law needs of them in canonical order: the
+// separation b − a and both radii. The vector loop then reads those in order instead of
+// gathering eight values per item, and gathers are slow on this machine's cores (a vectorised
+// version of this test with gathers was slower too, README "Performance"). The test is the
+// item loop's first one, on the same bits (the separation's sign does not change its square),
+// so that loop still decides which of the kept items touch.
 std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restrict grain,
                                  const std::uint32_t* __restrict partner,
                                  const double* __restrict x, const double* __restrict y,
                                  const double* __restrict z, const double* __restrict radius,
-                                 std::uint32_t* __restrict within,
                                  std::uint32_t* __restrict near_grain,
                                  std::uint32_t* __restrict near_partner,
-                                 std::uint32_t* __restrict near_slot) {
-  for (std::size_t k = 0; k < items; ++k) {
-    const std::uint32_t i = grain[k], j = partner[k];
-    const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-    const double reach = radius[i] + radius[j];
-    within[k] = dx * dx + dy * dy + dz * dz < reach * reach;
-  }
+                                 std::uint32_t* __restrict near_slot, NearGeometry& near) {
+  double* __restrict sx = near.sx.data();
+  double* __restrict sy = near.sy.data();
+  double* __restrict sz = near.sz.data();
+  double* __restrict ra = near.ra.data();
+  double* __restrict rb = near.rb.data();
   std::size_t kept = 0;
   for (std::size_t k = 0; k < items; ++k) {
-    near_grain[kept] = grain[k], near_partner[kept] = partner[k];
+    const std::uint32_t i = grain[k], j = partner[k];
+    const bool i_is_a = i < j;
+    const std::uint32_t a = i_is_a ? i : j, b = i_is_a ? j : i;
+    const double dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
+    const double radius_a = radius[a], radius_b = radius[b];
+    const double reach = radius_a + radius_b;
+    near_grain[kept] = i, near_partner[kept] = j;
     near_slot[kept] = static_cast<std::uint32_t>(k);
-    kept += within[k];
+    sx[kept] = dx, sy[kept] = dy, sz[kept] = dz, ra[kept] = radius_a, rb[kept] = radius_b;
+    kept += dx * dx + dy * dy + dz * dz < reach * reach;
   }
   return kept;
 }
@@ -104,8 +112,8 @@ void move_kept_springs(std::size_t items, std::size_t kept, const std::uint32_t*
 // has no spring, and evaluate_batch puts the evaluated ones back.
 void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs) {
   const std::size_t kept = compact_within_reach(
-      size, row_grain, partner, p.x.data(), p.y.data(), p.z.data(), p.radius.data(), within.data(),
-      near_grain.data(), near_partner.data(), near_slot.data());
+      size, row_grain, partner, p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
+      near_grain.data(), near_partner.data(), near_slot.data(), near_geometry);
   move_kept_springs(size, kept, near_slot.data(), springs, near_spring.data());
   size = kept;
   row_grain = near_grain.data(), partner = near_partner.data();

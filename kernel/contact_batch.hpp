@@ -40,6 +40,13 @@ struct ItemRun {
   const std::uint32_t *grain = nullptr, *partner = nullptr, *entry = nullptr;
 };
 
+// What the classical law needs of a kept item's centres and radii, in canonical order (a the lower
+// index of the row grain and its partner): the separation b − a and both radii, written by the
+// within-reach pass, which loads them anyway.
+struct NearGeometry {
+  AlignedVector<double> sx, sy, sz, ra, rb;
+};
+
 // The items of a run of grains and what each contact gives the row's grain (force, torque of the
 // tangential force, rolling torque kept apart because a grain adds it separately) and, for a
 // partner in the block, the partner's torque of the tangential force. The law runs on the
@@ -65,6 +72,7 @@ struct ContactBatch {
   AlignedVector<std::uint32_t> within, near_grain, near_partner, near_slot, near_entry;
   AlignedVector<Vec3> near_spring;
   AlignedVector<double> near_effective, near_elastic;
+  NearGeometry near_geometry;
 
   // Points at items [first, last) and makes room for their results.
   void take(const ContactItems& items, std::size_t first, std::size_t last) {
@@ -77,8 +85,29 @@ struct ContactBatch {
          {&touching, &coincident, &within, &near_grain, &near_partner, &near_slot, &near_entry})
       v->resize(size);
     near_spring.resize(size);
-    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &overlap_change,
-                    &induced, &effective, &elastic, &near_effective, &near_elastic})
+    for (auto* v : {&fx,
+                    &fy,
+                    &fz,
+                    &tx,
+                    &ty,
+                    &tz,
+                    &px,
+                    &py,
+                    &pz,
+                    &rx,
+                    &ry,
+                    &rz,
+                    &overlap_change,
+                    &induced,
+                    &effective,
+                    &elastic,
+                    &near_effective,
+                    &near_elastic,
+                    &near_geometry.sx,
+                    &near_geometry.sy,
+                    &near_geometry.sz,
+                    &near_geometry.ra,
+                    &near_geometry.rb})
       v->resize(size);
   }
 
@@ -106,9 +135,11 @@ template <class Effects, bool one_material>
   const std::size_t items = batch.size;
   const std::uint32_t* __restrict row_grain = batch.row_grain;
   const std::uint32_t* __restrict partner = batch.partner;
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
-  const double* __restrict z = p.z.data();
+  const double* __restrict near_sx = batch.near_geometry.sx.data();
+  const double* __restrict near_sy = batch.near_geometry.sy.data();
+  const double* __restrict near_sz = batch.near_geometry.sz.data();
+  const double* __restrict near_ra = batch.near_geometry.ra.data();
+  const double* __restrict near_rb = batch.near_geometry.rb.data();
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict vz = p.vz.data();
@@ -160,7 +191,11 @@ template <class Effects, bool one_material>
     // Canonical order by lane: a is the lower index of the row grain and its partner.
     const auto pick_a = [&](double own, double partners) { return i_is_a ? own : partners; };
     const auto pick_b = [&](double own, double partners) { return i_is_a ? partners : own; };
-    const double ra = pick_a(radius[i], radius[j]), rb = pick_b(radius[i], radius[j]);
+    double ra, rb;
+    if constexpr (Effects::multi_contact)
+      ra = pick_a(radius[i], radius[j]), rb = pick_b(radius[i], radius[j]);
+    else
+      ra = near_ra[k], rb = near_rb[k];
     const double radius_sum = ra + rb;
     Vec3 normal;
     double law_overlap, lever_overlap;
@@ -176,10 +211,7 @@ template <class Effects, bool one_material>
       lever_overlap = geometric;
       centres_coincide = false; // counted by the stage
     } else {
-      const double xj = x[j], yj = y[j], zj = z[j];
-      const double xi = x[i], yi = y[i], zi = z[i];
-      const Vec3 separation{pick_b(xi, xj) - pick_a(xi, xj), pick_b(yi, yj) - pick_a(yi, yj),
-                            pick_b(zi, zj) - pick_a(zi, zj)};
+      const Vec3 separation{near_sx[k], near_sy[k], near_sz[k]};
       const PairGeometry pg = pair_geometry(separation, radius_sum);
       centres_coincide = pg.coincident_centres;
       touches = squared_norm(separation) < radius_sum * radius_sum && pg.overlap > 0.0;
