@@ -7,31 +7,24 @@ namespace mcdem {
 
 namespace {
 
-// Restrict parameters, because GCC honours restrict only there. One scalar loop: it loads each
-// pair's centres and radii once and writes, for every item at the next place (only one within
-// reach advances it, so there is no branch), what the law needs of them in canonical order: the
-// separation b − a and both radii. The vector loop then reads those in order instead of
-// gathering eight values per item, and gathers are slow on this machine's cores (a vectorised
-// version of this test with gathers was slower too, README "Performance"). The test is the
-// item loop's first one, on the same bits (the separation's sign does not change its square),
-// so that loop still decides which of the kept items touch.
+// Restrict parameters, because GCC honours restrict only there. One scalar loop (a compaction
+// does not vectorise), without branches: it writes every item at the next place and only one
+// within reach advances it. It loads each pair's centres and radii once, for the test and for
+// the kept pairs. The test is the item loop's first one, on the same bits (the separation's sign
+// does not change its square), so that loop still decides which of the kept items touch.
 std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restrict grain,
                                  const std::uint32_t* __restrict partner,
                                  const double* __restrict x, const double* __restrict y,
                                  const double* __restrict z, const double* __restrict radius,
                                  std::uint32_t* __restrict near_grain,
                                  std::uint32_t* __restrict near_partner,
-                                 std::uint32_t* __restrict near_slot, NearGeometry& near) {
-  double* __restrict sx = near.sx.data();
-  double* __restrict sy = near.sy.data();
-  double* __restrict sz = near.sz.data();
-  double* __restrict ra = near.ra.data();
-  double* __restrict rb = near.rb.data();
+                                 std::uint32_t* __restrict near_slot, double* __restrict sx,
+                                 double* __restrict sy, double* __restrict sz,
+                                 double* __restrict ra, double* __restrict rb) {
   std::size_t kept = 0;
   for (std::size_t k = 0; k < items; ++k) {
     const std::uint32_t i = grain[k], j = partner[k];
-    const bool i_is_a = i < j;
-    const std::uint32_t a = i_is_a ? i : j, b = i_is_a ? j : i;
+    const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     const double dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
     const double radius_a = radius[a], radius_b = radius[b];
     const double reach = radius_a + radius_b;
@@ -41,6 +34,43 @@ std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restr
     kept += dx * dx + dy * dy + dz * dz < reach * reach;
   }
   return kept;
+}
+
+// The kept pairs' motion, in canonical order. Kept scalar (GCC would gather): see KeptPairs.
+[[gnu::optimize("no-tree-vectorize")]] void
+copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
+                 const std::uint32_t* __restrict partner, const Particles& p, bool with_velocity,
+                 bool with_spin, KeptPairs& pairs) {
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict vz = p.vz.data();
+  const double* __restrict wx = p.wx.data();
+  const double* __restrict wy = p.wy.data();
+  const double* __restrict wz = p.wz.data();
+  const double* __restrict inverse_mass = p.inv_mass.data();
+  double* __restrict dvx = pairs.dvx.data();
+  double* __restrict dvy = pairs.dvy.data();
+  double* __restrict dvz = pairs.dvz.data();
+  double* __restrict wax = pairs.wax.data();
+  double* __restrict way = pairs.way.data();
+  double* __restrict waz = pairs.waz.data();
+  double* __restrict wbx = pairs.wbx.data();
+  double* __restrict wby = pairs.wby.data();
+  double* __restrict wbz = pairs.wbz.data();
+  double* __restrict inverse_mass_a = pairs.inverse_mass_a.data();
+  double* __restrict inverse_mass_b = pairs.inverse_mass_b.data();
+  for (std::size_t k = 0; k < kept; ++k) {
+    const std::uint32_t i = grain[k], j = partner[k];
+    const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
+    if (with_velocity) {
+      dvx[k] = vx[a] - vx[b], dvy[k] = vy[a] - vy[b], dvz[k] = vz[a] - vz[b];
+      inverse_mass_a[k] = inverse_mass[a], inverse_mass_b[k] = inverse_mass[b];
+    }
+    if (with_spin) {
+      wax[k] = wx[a], way[k] = wy[a], waz[k] = wz[a];
+      wbx[k] = wx[b], wby[k] = wy[b], wbz[k] = wz[b];
+    }
+  }
 }
 
 // δ_eff of every item, as the law will see it, and whether it touches; under lagged coupling
@@ -110,13 +140,17 @@ void move_kept_springs(std::size_t items, std::size_t kept, const std::uint32_t*
 
 // The kept items' springs move to near_spring and every slot is cleared: an entry out of reach
 // has no spring, and evaluate_batch puts the evaluated ones back.
-void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs) {
+void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity,
+                                     bool with_spin) {
+  KeptPairs& pairs = kept_pairs;
   const std::size_t kept = compact_within_reach(
       size, row_grain, partner, p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
-      near_grain.data(), near_partner.data(), near_slot.data(), near_geometry);
+      near_grain.data(), near_partner.data(), near_slot.data(), pairs.sx.data(), pairs.sy.data(),
+      pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
   move_kept_springs(size, kept, near_slot.data(), springs, near_spring.data());
   size = kept;
   row_grain = near_grain.data(), partner = near_partner.data();
+  copy_kept_motion(kept, row_grain, partner, p, with_velocity, with_spin, pairs);
 }
 
 void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,

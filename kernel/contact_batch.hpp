@@ -40,11 +40,23 @@ struct ItemRun {
   const std::uint32_t *grain = nullptr, *partner = nullptr, *entry = nullptr;
 };
 
-// What the classical law needs of a kept item's centres and radii, in canonical order (a the lower
-// index of the row grain and its partner): the separation b − a and both radii, written by the
-// within-reach pass, which loads them anyway.
-struct NearGeometry {
-  AlignedVector<double> sx, sy, sz, ra, rb;
+// What the classical law needs of each kept item's two grains, in canonical order (a the lower
+// index of the row grain and its partner) and in item order, so that the vector loop reads it in
+// order instead of gathering it. Scalar passes fill it (kernel/contact_batch.cpp): this
+// machine's AMD cores take longer over a vector gather than over the same scalar loads, and the
+// within-reach pass loads the centres and radii anyway (README "Performance").
+struct KeptPairs {
+  AlignedVector<double> sx, sy, sz; // separation b − a
+  AlignedVector<double> ra, rb;
+  AlignedVector<double> dvx, dvy, dvz; // v_a − v_b, the only velocity the law reads
+  AlignedVector<double> wax, way, waz, wbx, wby, wbz;
+  AlignedVector<double> inverse_mass_a, inverse_mass_b;
+
+  void resize(std::size_t size) {
+    for (auto* v : {&sx, &sy, &sz, &ra, &rb, &dvx, &dvy, &dvz, &wax, &way, &waz, &wbx, &wby, &wbz,
+                    &inverse_mass_a, &inverse_mass_b})
+      v->resize(size);
+  }
 };
 
 // The items of a run of grains and what each contact gives the row's grain (force, torque of the
@@ -72,7 +84,7 @@ struct ContactBatch {
   AlignedVector<std::uint32_t> within, near_grain, near_partner, near_slot, near_entry;
   AlignedVector<Vec3> near_spring;
   AlignedVector<double> near_effective, near_elastic;
-  NearGeometry near_geometry;
+  KeptPairs kept_pairs; // classical only
 
   // Points at items [first, last) and makes room for their results.
   void take(const ContactItems& items, std::size_t first, std::size_t last) {
@@ -85,35 +97,16 @@ struct ContactBatch {
          {&touching, &coincident, &within, &near_grain, &near_partner, &near_slot, &near_entry})
       v->resize(size);
     near_spring.resize(size);
-    for (auto* v : {&fx,
-                    &fy,
-                    &fz,
-                    &tx,
-                    &ty,
-                    &tz,
-                    &px,
-                    &py,
-                    &pz,
-                    &rx,
-                    &ry,
-                    &rz,
-                    &overlap_change,
-                    &induced,
-                    &effective,
-                    &elastic,
-                    &near_effective,
-                    &near_elastic,
-                    &near_geometry.sx,
-                    &near_geometry.sy,
-                    &near_geometry.sz,
-                    &near_geometry.ra,
-                    &near_geometry.rb})
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &overlap_change,
+                    &induced, &effective, &elastic, &near_effective, &near_elastic})
       v->resize(size);
+    kept_pairs.resize(size);
   }
 
   // After take(): keeps only the items within reach (kernel/contact_batch.cpp), so that the vector
-  // loop and the sums skip the skin's entries, a quarter of a settled packing's.
-  void keep_within_reach(const Particles& p, Vec3* springs);
+  // loop and the sums skip the skin's entries, a quarter of a settled packing's, and fills
+  // kept_pairs, with the velocities and inverse masses or the spins only where the law reads them.
+  void keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity, bool with_spin);
   // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated
   // as the sweeps left it) and keeps only those that touch. An item that does not touch needs
@@ -135,11 +128,7 @@ template <class Effects, bool one_material>
   const std::size_t items = batch.size;
   const std::uint32_t* __restrict row_grain = batch.row_grain;
   const std::uint32_t* __restrict partner = batch.partner;
-  const double* __restrict near_sx = batch.near_geometry.sx.data();
-  const double* __restrict near_sy = batch.near_geometry.sy.data();
-  const double* __restrict near_sz = batch.near_geometry.sz.data();
-  const double* __restrict near_ra = batch.near_geometry.ra.data();
-  const double* __restrict near_rb = batch.near_geometry.rb.data();
+  const KeptPairs& kept = batch.kept_pairs;
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict vz = p.vz.data();
@@ -195,7 +184,7 @@ template <class Effects, bool one_material>
     if constexpr (Effects::multi_contact)
       ra = pick_a(radius[i], radius[j]), rb = pick_b(radius[i], radius[j]);
     else
-      ra = near_ra[k], rb = near_rb[k];
+      ra = kept.ra[k], rb = kept.rb[k];
     const double radius_sum = ra + rb;
     Vec3 normal;
     double law_overlap, lever_overlap;
@@ -211,7 +200,7 @@ template <class Effects, bool one_material>
       lever_overlap = geometric;
       centres_coincide = false; // counted by the stage
     } else {
-      const Vec3 separation{near_sx[k], near_sy[k], near_sz[k]};
+      const Vec3 separation{kept.sx[k], kept.sy[k], kept.sz[k]};
       const PairGeometry pg = pair_geometry(separation, radius_sum);
       centres_coincide = pg.coincident_centres;
       touches = squared_norm(separation) < radius_sum * radius_sum && pg.overlap > 0.0;
@@ -222,21 +211,33 @@ template <class Effects, bool one_material>
     const ContactGeometry g{normal, law_overlap, contact_lever(ra, lever_overlap),
                             contact_lever(rb, lever_overlap)};
     BodyMotion motion_a, motion_b;
-    if constexpr (Effects::reads_velocity) {
-      const double vxj = vx[j], vyj = vy[j], vzj = vz[j];
-      const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
-      motion_a.velocity = {pick_a(vxi, vxj), pick_a(vyi, vyj), pick_a(vzi, vzj)};
-      motion_b.velocity = {pick_b(vxi, vxj), pick_b(vyi, vyj), pick_b(vzi, vzj)};
+    double inverse_mass_a, inverse_mass_b;
+    if constexpr (!Effects::multi_contact && Effects::reads_velocity) {
+      // b's velocity stays zero: the law reads only a.velocity − b.velocity, and x − 0 = x.
+      motion_a.velocity = {kept.dvx[k], kept.dvy[k], kept.dvz[k]};
+      inverse_mass_a = kept.inverse_mass_a[k], inverse_mass_b = kept.inverse_mass_b[k];
+    } else {
+      if constexpr (Effects::reads_velocity) {
+        const double vxj = vx[j], vyj = vy[j], vzj = vz[j];
+        const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
+        motion_a.velocity = {pick_a(vxi, vxj), pick_a(vyi, vyj), pick_a(vzi, vzj)};
+        motion_b.velocity = {pick_b(vxi, vxj), pick_b(vyi, vyj), pick_b(vzi, vzj)};
+      }
+      const double inv_mass_j = inv_mass[j];
+      inverse_mass_a = pick_a(inv_mass[i], inv_mass_j);
+      inverse_mass_b = pick_b(inv_mass[i], inv_mass_j);
     }
-    if constexpr (Effects::reads_spin) {
+    if constexpr (!Effects::multi_contact && Effects::reads_spin) {
+      motion_a.spin = {kept.wax[k], kept.way[k], kept.waz[k]};
+      motion_b.spin = {kept.wbx[k], kept.wby[k], kept.wbz[k]};
+    } else if constexpr (Effects::reads_spin) {
       const double wxj = wx[j], wyj = wy[j], wzj = wz[j];
       const double wxi = wx[i], wyi = wy[i], wzi = wz[i];
       motion_a.spin = {pick_a(wxi, wxj), pick_a(wyi, wyj), pick_a(wzi, wzj)};
       motion_b.spin = {pick_b(wxi, wxj), pick_b(wyi, wyj), pick_b(wzi, wzj)};
     }
     const double r_star = ra * rb / radius_sum;
-    const double inv_mass_j = inv_mass[j];
-    const double m_star = 1.0 / (pick_a(inv_mass[i], inv_mass_j) + pick_b(inv_mass[i], inv_mass_j));
+    const double m_star = 1.0 / (inverse_mass_a + inverse_mass_b);
     Vec3 spring{};
     if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
     std::size_t pair_index = 0;
@@ -298,7 +299,7 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   if constexpr (Effects::multi_contact)
     batch.keep_touching(p, *mc.rows, mc.lagged, mc.gap, first_spring);
   else
-    batch.keep_within_reach(p, first_spring);
+    batch.keep_within_reach(p, first_spring, Effects::reads_velocity, Effects::reads_spin);
   evaluate_items_of<Effects>(p, materials, dt, batch.near_spring.data(), mc, batch);
   batch.restore_kept(first_spring, Effects::multi_contact && mc.lagged);
 }
