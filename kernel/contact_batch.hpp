@@ -4,8 +4,9 @@
 // owns the whole block); a pair that leaves the block is evaluated by each side, as in a full-row
 // loop. The contacts of a batch (a run of the block's grains) are a run of the items made with
 // the neighbour list (kernel/contact_blocks.hpp), evaluated in one loop that the compiler turns
-// into vector instructions (gathers for the grains, selects for the branches), each in canonical
-// order by the same contact_force as everywhere else. The block is fixed by the grain index, not
+// into vector instructions (selects for the branches; the grains' values read in order from the
+// kept pairs, or gathered for the multiple-contact model), each in canonical order by the same
+// contact_force as everywhere else. The block is fixed by the grain index, not
 // by the thread, and the caller adds each batch's items in order, so the sums are the same for
 // any thread count or vector width. The multiple-contact model runs the same items on the
 // normal, δ_L and δ_eff of its stage (kernel/multi_contact) instead of the positions.
@@ -44,7 +45,8 @@ struct ItemRun {
 // index of the row grain and its partner) and in item order, so that the vector loop reads it in
 // order instead of gathering it. Scalar passes fill it (kernel/contact_batch.cpp): this
 // machine's AMD cores take longer over a vector gather than over the same scalar loads, and the
-// within-reach pass loads the centres and radii anyway (README "Performance").
+// within-reach pass loads the centres and radii anyway. The multiple-contact items gather
+// instead: for them the same copies measured slower (README "Performance").
 struct KeptPairs {
   AlignedVector<double> sx, sy, sz; // separation b − a
   AlignedVector<double> ra, rb;
