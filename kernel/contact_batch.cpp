@@ -41,6 +41,7 @@ std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restr
 copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
                  const std::uint32_t* __restrict partner, const Particles& p, bool with_velocity,
                  bool with_spin, KeptPairs& pairs) {
+  if (!with_velocity && !with_spin) return;
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict vz = p.vz.data();

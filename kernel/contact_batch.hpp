@@ -213,33 +213,37 @@ template <class Effects, bool one_material>
     const ContactGeometry g{normal, law_overlap, contact_lever(ra, lever_overlap),
                             contact_lever(rb, lever_overlap)};
     BodyMotion motion_a, motion_b;
-    double inverse_mass_a, inverse_mass_b;
-    if constexpr (!Effects::multi_contact && Effects::reads_velocity) {
-      // b's velocity stays zero: the law reads only a.velocity − b.velocity, and x − 0 = x.
-      motion_a.velocity = {kept.dvx[k], kept.dvy[k], kept.dvz[k]};
-      inverse_mass_a = kept.inverse_mass_a[k], inverse_mass_b = kept.inverse_mass_b[k];
-    } else {
+    double inverse_mass_a = 0.0, inverse_mass_b = 0.0; // read by the damping only
+    if constexpr (Effects::multi_contact) {
       if constexpr (Effects::reads_velocity) {
         const double vxj = vx[j], vyj = vy[j], vzj = vz[j];
         const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
         motion_a.velocity = {pick_a(vxi, vxj), pick_a(vyi, vyj), pick_a(vzi, vzj)};
         motion_b.velocity = {pick_b(vxi, vxj), pick_b(vyi, vyj), pick_b(vzi, vzj)};
+        const double inv_mass_j = inv_mass[j];
+        inverse_mass_a = pick_a(inv_mass[i], inv_mass_j);
+        inverse_mass_b = pick_b(inv_mass[i], inv_mass_j);
       }
-      const double inv_mass_j = inv_mass[j];
-      inverse_mass_a = pick_a(inv_mass[i], inv_mass_j);
-      inverse_mass_b = pick_b(inv_mass[i], inv_mass_j);
-    }
-    if constexpr (!Effects::multi_contact && Effects::reads_spin) {
-      motion_a.spin = {kept.wax[k], kept.way[k], kept.waz[k]};
-      motion_b.spin = {kept.wbx[k], kept.wby[k], kept.wbz[k]};
-    } else if constexpr (Effects::reads_spin) {
-      const double wxj = wx[j], wyj = wy[j], wzj = wz[j];
-      const double wxi = wx[i], wyi = wy[i], wzi = wz[i];
-      motion_a.spin = {pick_a(wxi, wxj), pick_a(wyi, wyj), pick_a(wzi, wzj)};
-      motion_b.spin = {pick_b(wxi, wxj), pick_b(wyi, wyj), pick_b(wzi, wzj)};
+      if constexpr (Effects::reads_spin) {
+        const double wxj = wx[j], wyj = wy[j], wzj = wz[j];
+        const double wxi = wx[i], wyi = wy[i], wzi = wz[i];
+        motion_a.spin = {pick_a(wxi, wxj), pick_a(wyi, wyj), pick_a(wzi, wzj)};
+        motion_b.spin = {pick_b(wxi, wxj), pick_b(wyi, wyj), pick_b(wzi, wzj)};
+      }
+    } else {
+      if constexpr (Effects::reads_velocity) {
+        // b's velocity stays zero: the law reads only a.velocity − b.velocity, and x − 0 = x.
+        motion_a.velocity = {kept.dvx[k], kept.dvy[k], kept.dvz[k]};
+        inverse_mass_a = kept.inverse_mass_a[k], inverse_mass_b = kept.inverse_mass_b[k];
+      }
+      if constexpr (Effects::reads_spin) {
+        motion_a.spin = {kept.wax[k], kept.way[k], kept.waz[k]};
+        motion_b.spin = {kept.wbx[k], kept.wby[k], kept.wbz[k]};
+      }
     }
     const double r_star = ra * rb / radius_sum;
-    const double m_star = 1.0 / (inverse_mass_a + inverse_mass_b);
+    double m_star = 0.0;
+    if constexpr (Effects::damping) m_star = 1.0 / (inverse_mass_a + inverse_mass_b);
     Vec3 spring{};
     if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
     std::size_t pair_index = 0;
