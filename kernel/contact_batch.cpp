@@ -7,6 +7,19 @@ namespace mcdem {
 
 namespace {
 
+// The partners' values are where a step at 10⁵ grains waits (README "Where the time goes"):
+// each scalar pass asks for those of the item this far ahead, so that they have arrived when it
+// gets there. 32 items measured faster than 8 and 16, and no slower than 64.
+constexpr std::size_t prefetch_distance = 32;
+
+std::uint32_t partner_ahead(std::size_t k, std::size_t items, const std::uint32_t* partner) {
+  return k + prefetch_distance < items ? partner[k + prefetch_distance] : partner[k];
+}
+
+template <class... Arrays> void prefetch(std::uint32_t grain, const Arrays*... arrays) {
+  (__builtin_prefetch(arrays + grain), ...);
+}
+
 // Restrict parameters, because GCC honours restrict only there. One scalar loop (a compaction
 // does not vectorise), without branches: it writes every item at the next place and only one
 // within reach advances it. It loads each pair's centres and radii once, for the test and for
@@ -24,6 +37,7 @@ std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restr
   std::size_t kept = 0;
   for (std::size_t k = 0; k < items; ++k) {
     const std::uint32_t i = grain[k], j = partner[k];
+    prefetch(partner_ahead(k, items, partner), x, y, z, radius);
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     const double dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
     const double radius_a = radius[a], radius_b = radius[b];
@@ -62,6 +76,9 @@ copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
   double* __restrict inverse_mass_b = pairs.inverse_mass_b.data();
   for (std::size_t k = 0; k < kept; ++k) {
     const std::uint32_t i = grain[k], j = partner[k];
+    const std::uint32_t ahead = partner_ahead(k, kept, partner);
+    if (with_velocity) prefetch(ahead, vx, vy, vz, inverse_mass);
+    if (with_spin) prefetch(ahead, wx, wy, wz);
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     if (with_velocity) {
       dvx[k] = vx[a] - vx[b], dvy[k] = vy[a] - vy[b], dvz[k] = vz[a] - vz[b];
