@@ -172,7 +172,7 @@ void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs, bool wit
 }
 
 void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,
-                                 double gap, Vec3* springs) {
+                                 double gap, Vec3* springs, bool with_velocity, bool with_spin) {
   // Under iterated coupling the sweeps have set δ_eff already: the items read it as it is.
   const auto set_effective =
       lagged ? item_effective_overlaps<true> : item_effective_overlaps<false>;
@@ -182,6 +182,14 @@ void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& row
   const std::size_t kept = compact_touching(
       size, row_grain, partner, entry, within.data(), effective.data(), near_grain.data(),
       near_partner.data(), near_slot.data(), near_entry.data(), near_effective.data());
+  // The whole batch at once, not a distance ahead: the law is a vector loop, whose gathers
+  // then find them in cache (contact_forces/multi_contact_lagged at 10⁵ grains, 6 % faster).
+  for (std::size_t k = 0; k < kept; ++k) {
+    const std::uint32_t j = near_partner[k];
+    prefetch(j, p.radius.data());
+    if (with_velocity) prefetch(j, p.vx.data(), p.vy.data(), p.vz.data(), p.inv_mass.data());
+    if (with_spin) prefetch(j, p.wx.data(), p.wy.data(), p.wz.data());
+  }
   move_kept_springs(size, kept, near_slot.data(), springs, near_spring.data());
   size = kept;
   row_grain = near_grain.data(), partner = near_partner.data(), entry = near_entry.data();

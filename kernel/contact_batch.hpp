@@ -113,8 +113,9 @@ struct ContactBatch {
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated
   // as the sweeps left it) and keeps only those that touch. An item that does not touch needs
   // no law: 30 % of a settled packing's (15 % candidates inside the gap, 14 % not candidates).
+  // Then asks for the kept items' partner values that the law will gather.
   void keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged, double gap,
-                     Vec3* springs);
+                     Vec3* springs, bool with_velocity, bool with_spin);
   // After the law: the kept items' springs, and their elastic forces (0 for the others), back in
   // item order.
   void restore_kept(Vec3* springs, bool with_elastic);
@@ -303,7 +304,8 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
   Vec3* first_spring = nullptr;
   if constexpr (Effects::friction) first_spring = state.grain_springs.data() + first_item;
   if constexpr (Effects::multi_contact)
-    batch.keep_touching(p, *mc.rows, mc.lagged, mc.gap, first_spring);
+    batch.keep_touching(p, *mc.rows, mc.lagged, mc.gap, first_spring, Effects::reads_velocity,
+                        Effects::reads_spin);
   else
     batch.keep_within_reach(p, first_spring, Effects::reads_velocity, Effects::reads_spin);
   evaluate_items_of<Effects>(p, materials, dt, batch.near_spring.data(), mc, batch);
