@@ -183,7 +183,8 @@ void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& row
       size, row_grain, partner, entry, within.data(), effective.data(), near_grain.data(),
       near_partner.data(), near_slot.data(), near_entry.data(), near_effective.data());
   // The whole batch at once, not a distance ahead: the law is a vector loop, whose gathers
-  // then find them in cache (contact_forces/multi_contact_lagged at 10⁵ grains, 6 % faster).
+  // then find them in cache (the lagged step of bench/multi_contact_cost at 10⁵ grains about
+  // 5 % faster, the same at 10⁴). For the classical scalar passes this shape measured slower.
   for (std::size_t k = 0; k < kept; ++k) {
     const std::uint32_t j = near_partner[k];
     prefetch(j, p.radius.data());
