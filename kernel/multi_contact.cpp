@@ -61,9 +61,10 @@ struct GrainContacts {
       for (auto* v :
            {&px, &py, &pz, &mx, &my, &mz, &source_scale, &inverse_floor, &is_target, &sum})
         v->resize(padded);
-    // Padding sits at the centre with no normal: finite terms, masked out of the sums.
+    // Padding lanes keep the points and normals an earlier grain left there: no target, so the
+    // sums' select drops their terms, finite or not, and only is_target needs a store.
     for (std::size_t k = contacts; k < padded; ++k)
-      px[k] = py[k] = pz[k] = mx[k] = my[k] = mz[k] = source_scale[k] = is_target[k] = 0.0;
+      is_target[k] = 0.0;
   }
   // `lever` from the centre along `outward`; floor_squared is a², the source's contact radius.
   void set(std::size_t k, const Vec3& outward, double lever, bool target, double scale,
