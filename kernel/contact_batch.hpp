@@ -107,7 +107,9 @@ struct ContactBatch {
 
   // After take(): keeps only the items within reach (kernel/contact_batch.cpp), so that the vector
   // loop and the sums skip the skin's entries, a quarter of a settled packing's, and fills
-  // kept_pairs, with the velocities and inverse masses or the spins only where the law reads them.
+  // kept_pairs, with the velocities or the spins only where the law reads them. The inverse masses
+  // go with the velocities, though only damping reads them: friction without damping copying
+  // none measured no faster (README "What each effect costs").
   void keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity, bool with_spin);
   // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated
