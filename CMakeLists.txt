@@ -17,7 +17,7 @@ option(MCDEM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MCDEM_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 
 find_package(OpenMP REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt 9 REQUIRED)
 
 add_library(mcdem_warnings INTERFACE)
 target_compile_options(mcdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)

@@ -1,6 +1,7 @@
 // Neighbour update, first half: the counting sort of grains into cells.
 #include "settled_packing.hpp"
 #include "stage_arguments.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/cell_grid.hpp"
 #include "kernel/parallel.hpp"
@@ -10,8 +11,8 @@ namespace {
 void cell_grid_build(benchmark::State& state) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
-  const mcdem::Simulation sim =
-      mcdem::bench::settled_simulation(grains, {true, true, false, false});
+  const mcdem::Simulation sim = mcdem::bench::settled_simulation(
+      grains, mcdem::support::model_with(true, true, false, false));
   mcdem::CellGrid grid;
   const double cell = 2.0 * 1.2e-3 + sim.skin();
   for (auto _ : state) {

@@ -4,15 +4,13 @@
 // so no row pays for neighbour rebuilds the others do not. Items are grain-steps.
 #include "settled_packing.hpp"
 #include "stage_arguments.hpp"
+#include "support/model_choices.hpp"
 
-#include "kernel/effect_registry.hpp"
 #include "kernel/parallel.hpp"
-
-#include <variant>
 
 namespace {
 
-void contact_forces(benchmark::State& state, mcdem::EffectFlags effects) {
+void contact_forces(benchmark::State& state, mcdem::ModelChoice effects) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
   mcdem::MultiContactSettings mc;
@@ -22,14 +20,9 @@ void contact_forces(benchmark::State& state, mcdem::EffectFlags effects) {
   std::vector<mcdem::Wall> walls = sim.walls();
   mcdem::ContactState contacts = sim.contact_state();
   const mcdem::ForceSettings settings{{}, sim.dt(), sim.multi_contact()};
-  auto loop = mcdem::select_contact_forces(effects);
+  const mcdem::ContactLoop loop = sim.selected_model().evaluate;
   for (auto _ : state) {
-    std::visit(
-        [&](auto& forces) {
-          forces.evaluate(particles, walls, sim.materials(), sim.neighbor_list(), contacts,
-                          settings);
-        },
-        loop);
+    loop(particles, walls, sim.materials(), sim.neighbor_list(), contacts, settings, nullptr);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grains));
@@ -38,16 +31,19 @@ void contact_forces(benchmark::State& state, mcdem::EffectFlags effects) {
   state.counters["bytes_per_grain"] =
       static_cast<double>(sim.memory().total()) / static_cast<double>(grains);
 }
-BENCHMARK_CAPTURE(contact_forces, hertz, mcdem::EffectFlags{false, false, false, false})
+BENCHMARK_CAPTURE(contact_forces, hertz, mcdem::support::model_with(false, false, false, false))
     ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(contact_forces, hertz_damping, mcdem::EffectFlags{true, false, false, false})
+BENCHMARK_CAPTURE(contact_forces, hertz_damping,
+                  mcdem::support::model_with(true, false, false, false))
     ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(contact_forces, hertz_mindlin, mcdem::EffectFlags{true, true, false, false})
+BENCHMARK_CAPTURE(contact_forces, hertz_mindlin,
+                  mcdem::support::model_with(true, true, false, false))
     ->Apply(mcdem::bench::grains_and_threads);
 BENCHMARK_CAPTURE(contact_forces, hertz_mindlin_rolling,
-                  mcdem::EffectFlags{true, true, true, false})
+                  mcdem::support::model_with(true, true, true, false))
     ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(contact_forces, multi_contact_lagged, mcdem::EffectFlags{true, true, true, true})
+BENCHMARK_CAPTURE(contact_forces, multi_contact_lagged,
+                  mcdem::support::model_with(true, true, true, true))
     ->Apply(mcdem::bench::grains_and_threads);
 
 } // namespace

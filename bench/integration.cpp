@@ -2,6 +2,7 @@
 // step that touches no contact. Items are grain-steps.
 #include "settled_packing.hpp"
 #include "stage_arguments.hpp"
+#include "support/model_choices.hpp"
 
 #include "integrator/velocity_verlet.hpp"
 #include "kernel/parallel.hpp"
@@ -11,8 +12,8 @@ namespace {
 void integration(benchmark::State& state) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
-  const mcdem::Simulation sim =
-      mcdem::bench::settled_simulation(grains, {true, true, false, false});
+  const mcdem::Simulation sim = mcdem::bench::settled_simulation(
+      grains, mcdem::support::model_with(true, true, false, false));
   mcdem::Particles particles = sim.particles();
   // A step a billionth of the run's keeps the packing where it is over millions of iterations.
   const double dt = 1e-9 * sim.dt();

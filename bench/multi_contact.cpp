@@ -2,6 +2,7 @@
 // induced-displacement sums and (iterated) the sweeps to the fixed point. Items are grain-steps.
 #include "settled_packing.hpp"
 #include "stage_arguments.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/multi_contact.hpp"
 #include "kernel/parallel.hpp"
@@ -15,8 +16,8 @@ void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling) {
   mc.coupling = coupling;
   mc.gap = mcdem::bench::benchmark_gap();
   mc.tolerance = 1e-6;
-  const mcdem::Simulation sim =
-      mcdem::bench::settled_simulation(grains, {true, true, false, true}, mc);
+  const mcdem::Simulation sim = mcdem::bench::settled_simulation(
+      grains, mcdem::support::model_with(true, true, false, true), mc);
   mcdem::MultiContactRows rows = sim.contact_state().multi;
   const mcdem::MultiContactInputs in{sim.particles(), sim.walls(), sim.materials(),
                                      sim.neighbor_list()};

@@ -5,6 +5,7 @@
 //
 //   multi_contact_cost [grains] [steps per repeat] [repeats] [threads]
 #include "settled_packing.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/parallel.hpp"
 
@@ -21,7 +22,7 @@ namespace {
 
 struct Mode {
   std::string name;
-  EffectFlags effects;
+  ModelChoice model;
   MultiContactSettings settings;
   std::vector<double> seconds_per_step;
   double sweeps_per_step = 0.0;
@@ -32,7 +33,7 @@ Mode multi_contact_mode(std::string name, Coupling coupling, double tolerance) {
   s.coupling = coupling;
   s.tolerance = tolerance;
   s.gap = bench::benchmark_gap();
-  return {std::move(name), {true, true, false, true}, s, {}, 0.0};
+  return {std::move(name), support::model_with(true, true, false, true), s, {}, 0.0};
 }
 
 double median(std::vector<double> v) {
@@ -50,14 +51,15 @@ int main(int argc, char** argv) {
   set_thread_count(threads);
 
   std::vector<Mode> modes;
-  modes.push_back({"classical Hertz-Mindlin", {true, true, false, false}, {}, {}, 0.0});
+  modes.push_back(
+      {"classical Hertz-Mindlin", support::model_with(true, true, false, false), {}, {}, 0.0});
   modes.push_back(multi_contact_mode("multi-contact, lagged", Coupling::lagged, 0.0));
   modes.push_back(multi_contact_mode("multi-contact, iterated 1e-4", Coupling::iterated, 1e-4));
   modes.push_back(multi_contact_mode("multi-contact, iterated 1e-7", Coupling::iterated, 1e-7));
 
   std::vector<Simulation> runs;
   for (const Mode& m : modes)
-    runs.push_back(bench::settled_simulation(grains, m.effects, m.settings));
+    runs.push_back(bench::settled_simulation(grains, m.model, m.settings));
   for (int r = 0; r < repeats; ++r)
     for (std::size_t k = 0; k < modes.size(); ++k) {
       long sweeps = 0;

@@ -2,6 +2,7 @@
 // grains along the space-filling curve that precedes it.
 #include "settled_packing.hpp"
 #include "stage_arguments.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/neighbor_list.hpp"
 #include "kernel/parallel.hpp"
@@ -12,8 +13,8 @@ namespace {
 void neighbor_list_build(benchmark::State& state) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
-  const mcdem::Simulation sim =
-      mcdem::bench::settled_simulation(grains, {true, true, false, false});
+  const mcdem::Simulation sim = mcdem::bench::settled_simulation(
+      grains, mcdem::support::model_with(true, true, false, false));
   mcdem::CellGrid grid;
   std::size_t entries = 0;
   for (auto _ : state) {
@@ -29,8 +30,8 @@ BENCHMARK(neighbor_list_build)->Apply(mcdem::bench::grains_and_threads);
 void space_filling_reorder(benchmark::State& state) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
-  const mcdem::Simulation sim =
-      mcdem::bench::settled_simulation(grains, {true, true, false, false});
+  const mcdem::Simulation sim = mcdem::bench::settled_simulation(
+      grains, mcdem::support::model_with(true, true, false, false));
   mcdem::Particles particles = sim.particles();
   for (auto _ : state) {
     const auto order = mcdem::space_filling_order(particles);

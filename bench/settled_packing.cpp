@@ -44,21 +44,21 @@ double benchmark_gap() {
   return 0.05 * mean_radius;
 }
 
-SimulationSetup settled_setup(std::size_t grain_count, const EffectFlags& effects,
+SimulationSetup settled_setup(std::size_t grain_count, const ModelChoice& effects,
                               const MultiContactSettings& multi_contact) {
   const SettledPacking& packing = settled_packing(grain_count);
   SimulationSetup setup;
   setup.materials = MaterialTable({grain_material}, {{0, 0, 0.5, 0.5, rolling_friction}});
   setup.particles = packing.particles;
   setup.walls = packing.walls;
-  setup.effects = effects;
+  setup.model = effects;
   setup.multi_contact = multi_contact;
   setup.dt = 0.5 * time_step_bound(setup.particles, setup.materials).safe_dt;
   setup.skin = 0.1 * mean_radius;
   return setup;
 }
 
-Simulation settled_simulation(std::size_t grain_count, const EffectFlags& effects,
+Simulation settled_simulation(std::size_t grain_count, const ModelChoice& effects,
                               const MultiContactSettings& multi_contact) {
   Simulation sim(settled_setup(grain_count, effects, multi_contact));
   sim.run(5);

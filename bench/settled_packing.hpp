@@ -10,11 +10,11 @@ namespace mcdem::bench {
 
 // A set-up on the settled packing: grains at rest at their settled positions, the given
 // effects, restitution 0.5, friction 0.5 and rolling friction 0.05.
-SimulationSetup settled_setup(std::size_t grain_count, const EffectFlags& effects,
+SimulationSetup settled_setup(std::size_t grain_count, const ModelChoice& effects,
                               const MultiContactSettings& multi_contact = {});
 
 // A simulation on that set-up, advanced a few steps so springs and lagged forces are warm.
-Simulation settled_simulation(std::size_t grain_count, const EffectFlags& effects,
+Simulation settled_simulation(std::size_t grain_count, const ModelChoice& effects,
                               const MultiContactSettings& multi_contact = {});
 
 // The gap of the multiple-contact model the benchmarks use: 0.05 r̄, the scene default.

@@ -2,12 +2,13 @@
 // packing: particle-steps per second, and bytes of memory per grain and per contact.
 #include "settled_packing.hpp"
 #include "stage_arguments.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/parallel.hpp"
 
 namespace {
 
-void step(benchmark::State& state, mcdem::EffectFlags effects) {
+void step(benchmark::State& state, mcdem::ModelChoice effects) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
   mcdem::MultiContactSettings mc;
@@ -21,9 +22,9 @@ void step(benchmark::State& state, mcdem::EffectFlags effects) {
   state.counters["bytes_per_contact"] = bytes / static_cast<double>(sim.contact_count());
   state.counters["rebuilds"] = static_cast<double>(sim.rebuild_count());
 }
-BENCHMARK_CAPTURE(step, hertz_mindlin, mcdem::EffectFlags{true, true, false, false})
+BENCHMARK_CAPTURE(step, hertz_mindlin, mcdem::support::model_with(true, true, false, false))
     ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(step, multi_contact_lagged, mcdem::EffectFlags{true, true, false, true})
+BENCHMARK_CAPTURE(step, multi_contact_lagged, mcdem::support::model_with(true, true, false, true))
     ->Apply(mcdem::bench::grains_and_threads);
 
 } // namespace

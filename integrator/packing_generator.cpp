@@ -190,7 +190,7 @@ std::pair<double, double> settle(Particles& p, const std::vector<Wall>& walls,
   setup.walls = walls;
   setup.materials =
       MaterialTable({recipe.material}, {{0, 0, settle_restitution, settle_friction, 0.0}});
-  setup.effects = {true, true, false, false};
+  setup.model = ModelChoice{};
   setup.dt = 0.5 * time_step_bound(p, setup.materials).safe_dt;
   setup.skin = 0.1 * mean_radius(p);
   Simulation simulation(std::move(setup));

@@ -9,22 +9,27 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <variant>
 
 namespace mcdem {
+
+namespace {
+SelectedModel select_model_for(const SimulationSetup& setup);
+} // namespace
 
 Simulation::Simulation(SimulationSetup setup)
     : particles_(std::move(setup.particles)), walls_(std::move(setup.walls)),
       materials_(std::move(setup.materials)),
-      effects_(setup.effects), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
-      contact_forces_(select_contact_forces(setup.effects)), skin_(setup.skin) {
-  if (!effects_.multi_contact) force_settings_.multi_contact.gap = 0.0;
+      model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
+      selected_(select_model_for(setup)), skin_(setup.skin) {
+  if (!model_.induced_overlap()) force_settings_.multi_contact.gap = 0.0;
   for (Wall& w : walls_)
     w.move_to(0.0);
   rebuild();
-  if (effects_.multi_contact && force_settings_.multi_contact.coupling == Coupling::lagged)
+  if (model_.induced_overlap() && force_settings_.multi_contact.coupling == Coupling::lagged)
     start_lagging_from_the_fixed_point();
+  recording_ = true;
   evaluate_forces();
+  recording_ = false;
 }
 
 // Lagged coupling takes the induced overlaps from the previous step's forces; at the start there
@@ -43,6 +48,14 @@ void Simulation::start_lagging_from_the_fixed_point() {
 }
 
 namespace {
+
+SelectedModel select_model_for(const SimulationSetup& setup) {
+  if (setup.materials.normal_law() != setup.model.normal)
+    throw std::invalid_argument("the material table was made for the " +
+                                std::string(setup.materials.normal_law()) +
+                                " normal law, the model asks for " + setup.model.normal);
+  return select_model(setup.model, setup.multi_contact.coupling, setup.materials.size() == 1);
+}
 
 // Catches a checkpoint of another scene before it indexes out of bounds; a state of the same
 // scene always passes.
@@ -69,12 +82,13 @@ void check_state_fits(const SimulationSetup& setup, const SimulationState& state
     fail("a neighbour list whose offsets do not match its entries");
   if (c.wall_forces.size() != list.walls.size()) fail("wall forces not aligned with the list");
   ContactState layout;
-  layout.index_springs(list, setup.effects);
-  if (setup.effects.friction && (c.grain_springs.size() != layout.items.offsets.back() ||
-                                 c.wall_springs.size() != list.walls.size()))
-    fail("springs not aligned with the list (was friction on?)");
-  if (setup.effects.multi_contact && (c.multi.effective_overlap.size() != list.partners.size() ||
-                                      c.multi.wall_effective_overlap.size() != list.walls.size()))
+  const ContactHistory kept = select_model_for(setup).history;
+  layout.index_springs(list, kept);
+  if (kept.springs && (c.grain_springs.size() != layout.items.offsets.back() ||
+                       c.wall_springs.size() != list.walls.size()))
+    fail("springs not aligned with the list (was the tangential law on?)");
+  if (kept.induced_overlap && (c.multi.effective_overlap.size() != list.partners.size() ||
+                               c.multi.wall_effective_overlap.size() != list.walls.size()))
     fail("multiple-contact rows not aligned with the list (was the model on?)");
   for (std::uint32_t material : state.particles.material)
     if (material >= setup.materials.size()) fail("a grain of a material the scene lacks");
@@ -85,16 +99,16 @@ void check_state_fits(const SimulationSetup& setup, const SimulationState& state
 Simulation::Simulation(SimulationSetup setup, SimulationState state)
     : particles_((check_state_fits(setup, state), std::move(state.particles))),
       walls_(std::move(setup.walls)), materials_(std::move(setup.materials)),
-      effects_(setup.effects), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
-      contact_forces_(select_contact_forces(setup.effects)), skin_(setup.skin), time_(state.time),
-      step_(state.step), rebuilds_(state.rebuilds), list_(std::move(state.neighbor_list)),
+      model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
+      selected_(select_model_for(setup)), skin_(setup.skin), time_(state.time), step_(state.step),
+      rebuilds_(state.rebuilds), list_(std::move(state.neighbor_list)),
       state_(std::move(state.contacts)), report_(state.report),
       x_at_rebuild_(std::move(state.x_at_rebuild)), y_at_rebuild_(std::move(state.y_at_rebuild)),
       z_at_rebuild_(std::move(state.z_at_rebuild)),
       wall_points_at_rebuild_(std::move(state.wall_points_at_rebuild)),
       rebuild_pending_(state.rebuild_pending) {
-  state_.index_springs(list_, effects_); // a checkpoint keeps the springs, not their layout
-  force_settings_.multi_contact.gap = effects_.multi_contact ? state.multi_contact_gap : 0.0;
+  state_.index_springs(list_, selected_.history); // a checkpoint keeps the springs only
+  force_settings_.multi_contact.gap = model_.induced_overlap() ? state.multi_contact_gap : 0.0;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const WallState& saved = state.walls[w];
     walls_[w].point = saved.point, walls_[w].velocity = saved.velocity;
@@ -121,12 +135,10 @@ SimulationState Simulation::state() const {
 }
 
 void Simulation::evaluate_forces() {
-  std::visit(
-      [&](auto& loop) {
-        report_ = loop.evaluate(particles_, walls_, materials_, list_, state_, force_settings_);
-      },
-      contact_forces_);
-  if (effects_.multi_contact) check_gap();
+  report_ = selected_.evaluate(particles_, walls_, materials_, list_, state_, force_settings_,
+                               recording_ ? &record_ : nullptr);
+  if (recording_) record_.step = step_;
+  if (model_.induced_overlap()) check_gap();
 }
 
 void Simulation::check_gap() {
@@ -202,7 +214,7 @@ void Simulation::rebuild() {
   particles_.permute(order);
   NeighborList fresh =
       build_neighbor_list(particles_, walls_, skin_ + force_settings_.multi_contact.gap, grid_);
-  state_.rebuild(list_, fresh, order, effects_);
+  state_.rebuild(list_, fresh, order, selected_.history);
   list_ = std::move(fresh);
   x_at_rebuild_ = particles_.x, y_at_rebuild_ = particles_.y, z_at_rebuild_ = particles_.z;
   wall_points_at_rebuild_.clear();

@@ -1,11 +1,13 @@
 #pragma once
 // One run of the engine: owns the state, decides when to rebuild the neighbour list and reorder
 // the grains, and advances time with velocity Verlet around the contact loop chosen once for the
-// run's effects.
-#include "kernel/contact_forces.hpp"
+// run's contact model.
+#include "kernel/contact_force_record.hpp"
+#include "kernel/contact_loop.hpp"
 #include "kernel/contact_state.hpp"
-#include "kernel/effect_registry.hpp"
 #include "kernel/materials.hpp"
+#include "kernel/model/model_choice.hpp"
+#include "kernel/model/registry.hpp"
 #include "kernel/neighbor_list.hpp"
 #include "kernel/particles.hpp"
 #include "kernel/walls.hpp"
@@ -21,8 +23,8 @@ struct SimulationSetup {
   std::vector<Wall> walls;
   MaterialTable materials;
   Vec3 gravity;
-  EffectFlags effects;
-  MultiContactSettings multi_contact; // used when effects.multi_contact
+  ModelChoice model;                  // MaterialTable must be made for model.normal
+  MultiContactSettings multi_contact; // used with an induced overlap
   double dt = 0.0;
   double skin = 0.0; // [m]; the list is rebuilt when anything has moved half of it
 };
@@ -50,7 +52,8 @@ public:
   const NeighborList& neighbor_list() const { return list_; }
   const ContactState& contact_state() const { return state_; }
   const ContactReport& last_report() const { return report_; }
-  const EffectFlags& effects() const { return effects_; }
+  const ModelChoice& model() const { return model_; }
+  const SelectedModel& selected_model() const { return selected_; }
   const MultiContactSettings& multi_contact() const { return force_settings_.multi_contact; }
   double time() const { return time_; }
   double dt() const { return force_settings_.dt; }
@@ -61,6 +64,12 @@ public:
 
   // Contacts that carry force now: touching pairs (counted once) plus grain–wall contacts.
   std::uint64_t contact_count() const;
+
+  // While on, each force evaluation records every contact's forces
+  // (kernel/contact_force_record.hpp) for the outputs; the record of the construction's evaluation
+  // is always kept.
+  void record_contacts(bool on) { recording_ = on; }
+  const ContactForceRecord& contact_record() const { return record_; }
 
 private:
   void evaluate_forces();
@@ -73,9 +82,9 @@ private:
   Particles particles_;
   std::vector<Wall> walls_;
   MaterialTable materials_;
-  EffectFlags effects_;
+  ModelChoice model_;
   ForceSettings force_settings_;
-  AnyContactForces contact_forces_;
+  SelectedModel selected_;
   double skin_;
   double time_ = 0.0;
   std::uint64_t step_ = 0;
@@ -87,6 +96,8 @@ private:
   AlignedVector<double> x_at_rebuild_, y_at_rebuild_, z_at_rebuild_;
   std::vector<Vec3> wall_points_at_rebuild_;
   bool rebuild_pending_ = false; // the gap grew: the candidate list must widen
+  bool recording_ = false;
+  ContactForceRecord record_;
 };
 
 } // namespace mcdem

@@ -1,5 +1,8 @@
 #include "time_step.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -12,7 +15,31 @@ double rayleigh_time(const Material& m, double radius) {
          (0.1631 * m.poisson_ratio + 0.8766);
 }
 
-TimeStepBound time_step_bound(const Particles& p, const MaterialTable& materials) {
+namespace {
+
+TimeStepBound spring_bound(const Particles& p, const MaterialTable& materials) {
+  TimeStepBound bound;
+  bound.rayleigh_time = std::numeric_limits<double>::infinity();
+  double stiffest = 0.0;
+  for (std::size_t pair = 0; pair < materials.columns().normal_stiffness.size(); ++pair)
+    stiffest = std::max(stiffest, materials.columns().normal_stiffness[pair]);
+  double lightest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (1.0 / p.inv_mass[i] < lightest)
+      lightest = 1.0 / p.inv_mass[i], bound.limiting_tag = p.tag[i];
+  const double contact_time = laws::Hooke::contact_time(0.5 * lightest, stiffest);
+  bound.safe_dt = safe_contact_time_fraction * contact_time;
+  bound.basis = fmt::format("{} × the contact time {:.4g} s of two grains like grain {} on the "
+                            "spring k = {:.4g} N/m",
+                            safe_contact_time_fraction, contact_time, bound.limiting_tag, stiffest);
+  return bound;
+}
+
+} // namespace
+
+TimeStepBound time_step_bound(const Particles& p, const MaterialTable& materials,
+                              model::TimeStepBasis basis) {
+  if (basis == model::TimeStepBasis::spring_period) return spring_bound(p, materials);
   TimeStepBound bound;
   bound.rayleigh_time = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -23,6 +50,8 @@ TimeStepBound time_step_bound(const Particles& p, const MaterialTable& materials
     if (t < bound.rayleigh_time) bound.rayleigh_time = t, bound.limiting_tag = p.tag[i];
   }
   bound.safe_dt = safe_rayleigh_fraction * bound.rayleigh_time;
+  bound.basis = fmt::format("{} × the Rayleigh time {:.4g} s of grain {}", safe_rayleigh_fraction,
+                            bound.rayleigh_time, bound.limiting_tag);
   return bound;
 }
 

@@ -1,6 +1,5 @@
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
-find_package(fmt 9 REQUIRED)
 enable_language(C) # FindHDF5 probes the C library with a C compiler
 find_package(HDF5 REQUIRED COMPONENTS C)
 

@@ -123,7 +123,7 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     hdf5::write_attribute<double>(root, "multi_contact_gap", state.multi_contact_gap);
     hdf5::write_attribute<std::uint32_t>(root, "rebuild_pending", state.rebuild_pending);
     hdf5::write_attribute<double>(root, "dt", simulation.dt());
-    hdf5::write_string_attribute(root, "effects", simulation.effects().describe());
+    hdf5::write_string_attribute(root, "effects", simulation.model().describe());
     hdf5::write_string_attribute(root, "wall_names", wall_names(simulation.walls()));
     const ContactReport& r = state.report;
     hdf5::write_attribute<std::uint64_t>(root, "report.coincident_centres", r.coincident_centres);
@@ -164,10 +164,10 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
       refuse(file, "not an mcdem checkpoint of this version");
     if (hdf5::read_attribute<double>(root, "dt") != setup.dt)
       refuse(file, "written with another time step than the scene's");
-    if (hdf5::read_string_attribute(root, "effects") != setup.effects.describe())
+    if (hdf5::read_string_attribute(root, "effects") != setup.model.describe())
       refuse(file,
              fmt::format("written with effects '{}', the scene has '{}'",
-                         hdf5::read_string_attribute(root, "effects"), setup.effects.describe()));
+                         hdf5::read_string_attribute(root, "effects"), setup.model.describe()));
     if (hdf5::read_string_attribute(root, "wall_names") != wall_names(setup.walls))
       refuse(file, "written for other walls than the scene's");
     SimulationState state;

@@ -1,9 +1,10 @@
 #include "hdf5_frames.hpp"
 
-#include "kernel/contact_snapshot.hpp"
+#include "kernel/contact_stress.hpp"
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 
 namespace mcdem::io {
 
@@ -76,7 +77,7 @@ FrameWriter FrameWriter::resume(const std::filesystem::path& directory, const Fr
 
 FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
                          const Simulation& simulation, bool create)
-    : directory_(directory), fields_(fields), multi_contact_(simulation.effects().multi_contact),
+    : directory_(directory), fields_(fields), multi_contact_(simulation.model().induced_overlap()),
       xdmf_(frames_file_name, simulation.particles().size(), fields, multi_contact_) {
   if (create) {
     file_ = hdf5::create_file(directory / frames_file_name);
@@ -111,7 +112,7 @@ void FrameWriter::create_layout(const Simulation& simulation) {
   hdf5::write_string_attribute(root, "format", "mcdem frames");
   hdf5::write_attribute<std::uint32_t>(root, "version", frames_format_version);
   hdf5::write_string_attribute(root, "fields", field_list(fields_));
-  hdf5::write_string_attribute(root, "effects", simulation.effects().describe());
+  hdf5::write_string_attribute(root, "effects", simulation.model().describe());
   hdf5::write_attribute<std::uint8_t>(root, "multi_contact", multi_contact_ ? 1 : 0);
   hdf5::write_attribute<double>(root, "dt", simulation.dt());
   hdf5::write_attribute<std::uint64_t>(root, "particle_count", n);
@@ -301,15 +302,15 @@ void FrameWriter::write(const Simulation& simulation) {
 
   XdmfFrame frame{simulation.time(), 0, 0, 0, 0};
   if (fields_.stress || fields_.contacts) {
-    const ContactSnapshot snapshot = take_contact_snapshot(
-        {p, simulation.walls(), simulation.materials(), simulation.neighbor_list(),
-         simulation.contact_state(), simulation.effects(),
-         simulation.step_count() == 0 ? 0.0 : 0.5 * simulation.dt()},
-        fields_.contacts, fields_.stress);
-    if (fields_.stress)
+    const ContactForceRecord& snapshot = simulation.contact_record();
+    if (snapshot.step != simulation.step_count())
+      throw std::logic_error("a frame of contacts needs the step's contact record");
+    if (fields_.stress) {
+      const std::vector<StressTensor> stress = grain_stress(snapshot, p);
       frame_of(d_.stress, gather(order, 9, [&](std::uint32_t i, double* out) {
-                 std::copy(snapshot.stress[i].begin(), snapshot.stress[i].end(), out);
+                 std::copy(stress[i].begin(), stress[i].end(), out);
                }));
+    }
     if (fields_.contacts) {
       // Pairs by (lower tag, higher tag), forces on the lower tag's grain, so a frame does not
       // depend on the memory order of the moment.

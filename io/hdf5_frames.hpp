@@ -36,7 +36,9 @@ public:
   FrameWriter(FrameWriter&&) = default;
   FrameWriter& operator=(FrameWriter&&) = default;
 
+  // Contact and stress fields read the simulation's contact record of this step.
   void write(const Simulation& simulation);
+  bool needs_contact_record() const { return fields_.contacts || fields_.stress; }
   std::uint64_t frame_count() const { return steps_.size(); }
   // The step of the last frame, or none before the first.
   std::optional<std::uint64_t> last_step() const;

@@ -5,7 +5,6 @@
 #include "input_error.hpp"
 #include "integrator/blow_up.hpp"
 #include "interrupt.hpp"
-#include "kernel/laws/hertz.hpp"
 #include "kernel/parallel.hpp"
 #include "probes.hpp"
 #include "progress.hpp"
@@ -66,15 +65,20 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "gravity        ({:.6g}, {:.6g}, {:.6g}) m/s^2\n", s.gravity.x, s.gravity.y,
              s.gravity.z);
   const TimeStepBound& bound = scene.time_step_bound;
-  fmt::print(out,
-             "time step      {:.6g} s{} = {:.3g} of the safe bound {:.6g} s ({} x Rayleigh "
-             "time {:.6g} s of grain {})\n",
+  fmt::print(out, "time step      {:.6g} s{} = {:.3g} of the safe bound {:.6g} s ({})\n",
              simulation.dt(), scene.automatic_dt ? " (auto)" : "", simulation.dt() / bound.safe_dt,
-             bound.safe_dt, safe_rayleigh_fraction, bound.rayleigh_time, bound.limiting_tag);
+             bound.safe_dt, bound.basis);
   fmt::print(out, "steps          {} ({:.6g} s simulated)\n", scene.steps,
              static_cast<double>(scene.steps) * simulation.dt());
-  fmt::print(out, "effects        {}\n", simulation.effects().describe());
-  if (simulation.effects().multi_contact) {
+  fmt::print(out, "contact model  {}\n", simulation.model().describe());
+  std::string compiled;
+  for (const model::SlotNames& slot : model::slot_names()) {
+    compiled += fmt::format("{}{}:", compiled.empty() ? "" : "; ", slot.slot);
+    for (std::string_view name : slot.names)
+      compiled += fmt::format(" {}", name);
+  }
+  fmt::print(out, "compiled laws  {}\n", compiled);
+  if (simulation.model().induced_overlap()) {
     const MultiContactSettings& mc = simulation.multi_contact();
     fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, gap {:.6g} m", mc.geometric_factor,
                to_string(mc.coupling), mc.gap);
@@ -96,7 +100,7 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "threads        {}\n", thread_count());
 }
 
-// What the sources can have given the grains: their kinetic and Hertz energy at the start, the
+// What the sources can have given the grains: their kinetic and elastic energy at the start, the
 // work of gravity on their displacement since, and the work of the moving walls (summed as
 // |F·Δx| per step, so an upper bound whatever the sign). A kinetic energy far above that did
 // not come from physics but from an integration that runs away, possibly slower than the
@@ -110,22 +114,23 @@ public:
     const Particles& p = simulation.particles();
     const NeighborList& list = simulation.neighbor_list();
     initial_ = kinetic_energy(p);
-    const auto hertz = [&](std::uint32_t a, std::uint32_t b, double r_star, double overlap) {
+    const auto elastic_energy = simulation.selected_model().normal.elastic_energy;
+    const auto stored = [&](std::uint32_t a, std::uint32_t b, double r_star, double overlap) {
       if (overlap > 0.0)
-        initial_ += laws::Hertz::elastic_energy(simulation.materials().pair(a, b).effective_modulus,
-                                                r_star, overlap);
+        initial_ += elastic_energy(simulation.materials().pair(a, b), r_star, overlap);
     };
     for (std::size_t i = 0; i < p.size(); ++i) {
       for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
         const std::uint32_t j = list.partners[s];
         if (j < i) continue;
-        hertz(p.material[i], p.material[j], p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]),
-              p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i)));
+        stored(p.material[i], p.material[j],
+               p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]),
+               p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i)));
       }
       for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
         const Wall& wall = simulation.walls()[list.walls[w]];
-        hertz(p.material[i], wall.material, p.radius[i],
-              p.radius[i] - wall.signed_distance(p.position(i)));
+        stored(p.material[i], wall.material, p.radius[i],
+               p.radius[i] - wall.signed_distance(p.position(i)));
       }
     }
     for (const Wall& wall : simulation.walls())
@@ -240,7 +245,9 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     if (frame_settings.enabled) {
       frames.emplace(restart_state ? FrameWriter::resume(directory, frame_settings.fields, *started)
                                    : FrameWriter(directory, frame_settings.fields, *started));
-      if (!frames->last_step()) frames->write(*started);
+      // A restarted state has no contact record until its first step.
+      if (!frames->last_step() && !(restart_state && frames->needs_contact_record()))
+        frames->write(*started);
     }
   } catch (const std::invalid_argument& error) {
     fmt::print(stderr, "mcdem: {}: {}\n", options.restart->string(), error.what());
@@ -259,7 +266,10 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const InterruptGuard interrupt;
   const auto start = std::chrono::steady_clock::now();
   try {
+    const bool frames_need_record = frames && frames->needs_contact_record();
     for (std::uint64_t step = first + 1; step <= steps; ++step) {
+      const bool frame_step = step % frame_settings.every == 0 || step == steps;
+      simulation.record_contacts(frames_need_record && frame_step);
       simulation.step();
       budget.after_step(simulation);
       probes->accumulate(simulation.last_report());
@@ -267,7 +277,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
         probes->write_row(simulation);
         budget.check(simulation);
       }
-      if (frames && (step % frame_settings.every == 0 || step == steps)) frames->write(simulation);
+      if (frames && frame_step) frames->write(simulation);
       if (checkpoint_every != 0 && step % checkpoint_every == 0)
         write_checkpoint(checkpoint_file, simulation);
       progress.update(step, simulation.time());

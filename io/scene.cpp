@@ -40,7 +40,7 @@ struct MaterialNames {
 };
 
 struct ModelSettings {
-  EffectFlags effects;
+  ModelChoice model;
   std::optional<double> skin;
   MultiContactSettings multi_contact;
   std::optional<double> gap;
@@ -66,8 +66,9 @@ void refuse_if_off(TomlTable& table, std::string_view key, bool effect_on,
 void read_multi_contact(TomlTable& model, ModelSettings& settings) {
   auto table = model.optional_table("multi_contact");
   if (!table) return;
-  settings.effects.multi_contact = table->optional_boolean("enabled").value_or(true);
-  const bool on = settings.effects.multi_contact;
+  const bool on = table->optional_boolean("enabled").value_or(true);
+  settings.model.overlap =
+      on ? model::InducedOverlap<Coupling::lagged>::name : model::GeometricOverlap::name;
   const std::string switch_key = table->key_path("enabled");
   MultiContactSettings& mc = settings.multi_contact;
   for (const char* key :
@@ -118,13 +119,35 @@ ModelSettings read_model(TomlTable& top) {
   ModelSettings settings;
   auto model = top.optional_table("model");
   if (!model) return settings;
-  EffectFlags& e = settings.effects;
-  e.damping = model->optional_boolean("damping").value_or(e.damping);
-  e.friction = model->optional_boolean("friction").value_or(e.friction);
-  e.rolling = model->optional_boolean("rolling").value_or(e.rolling);
-  if (e.rolling && !e.friction)
+  ModelChoice& m = settings.model;
+  // The switches of the optional slots choose between their law and none.
+  const auto choose = [&](const char* key, std::string& slot, std::string_view law,
+                          std::string_view none) {
+    if (auto on = model->optional_boolean(key)) slot = *on ? law : none;
+  };
+  choose("damping", m.damping, model::RestitutionDamping::name, model::NoDamping::name);
+  choose("friction", m.tangential, model::MindlinCoulomb::name, model::NoTangential::name);
+  choose("rolling", m.rolling, model::ConstantTorqueRolling::name, model::NoRolling::name);
+  if (m.has_rolling() && !m.has_tangential())
     model->fail("rolling", "rolling resistance needs friction (model.friction = false): it acts "
                            "through the tangential contact");
+  if (auto normal = model->optional_string("normal")) {
+    m.normal = *normal;
+    try {
+      normal_law(m.normal);
+    } catch (const std::invalid_argument& error) {
+      model->fail("normal", error.what());
+    }
+  }
+  const bool linear = m.normal == model::HookeNormal::name;
+  if (!linear && model->contains("stiffness"))
+    model->fail("stiffness", fmt::format("is the spring of normal = \"{}\"; normal = \"{}\" "
+                                         "takes its stiffness from the materials",
+                                         model::HookeNormal::name, m.normal));
+  if (linear) {
+    m.normal_stiffness = model->number("stiffness");
+    require_positive(*model, "stiffness", m.normal_stiffness);
+  }
   if (auto skin = model->optional_number("skin")) {
     require_positive(*model, "skin", *skin);
     settings.skin = *skin;
@@ -164,7 +187,7 @@ struct InteractionEntry {
 };
 
 std::vector<InteractionEntry> read_interactions(TomlTable& top, const MaterialNames& names,
-                                                const EffectFlags& effects) {
+                                                const ModelChoice& model) {
   std::vector<InteractionEntry> entries;
   std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
   for (TomlTable& t : top.tables("interactions")) {
@@ -177,19 +200,19 @@ std::vector<InteractionEntry> read_interactions(TomlTable& top, const MaterialNa
     if (!seen.insert(std::minmax(pair.first, pair.second)).second)
       t.fail("materials",
              fmt::format("the pair '{}'–'{}' is listed twice", pair_names[0], pair_names[1]));
-    refuse_if_off(t, "restitution", effects.damping, "model.damping");
-    refuse_if_off(t, "friction", effects.friction, "model.friction");
-    refuse_if_off(t, "rolling_friction", effects.rolling, "model.rolling");
-    if (effects.damping) {
+    refuse_if_off(t, "restitution", model.has_damping(), "model.damping");
+    refuse_if_off(t, "friction", model.has_tangential(), "model.friction");
+    refuse_if_off(t, "rolling_friction", model.has_rolling(), "model.rolling");
+    if (model.has_damping()) {
       pair.restitution = t.number("restitution");
       if (!(pair.restitution > 0.0 && pair.restitution <= 1.0))
         t.fail("restitution", fmt::format("is {}; it must lie in (0, 1]", pair.restitution));
     }
-    if (effects.friction) {
+    if (model.has_tangential()) {
       pair.friction = t.number("friction");
       require_non_negative(t, "friction", pair.friction);
     }
-    if (effects.rolling) {
+    if (model.has_rolling()) {
       pair.rolling_friction = t.number("rolling_friction");
       require_non_negative(t, "rolling_friction", pair.rolling_friction);
     }
@@ -386,8 +409,8 @@ WallInput read_walls(TomlTable& top, const MaterialNames& names) {
 void check_interactions_cover(TomlTable& top, const std::vector<InteractionEntry>& entries,
                               const std::set<std::uint32_t>& grain_materials,
                               const std::vector<Wall>& walls, const MaterialNames& names,
-                              const EffectFlags& effects) {
-  if (!effects.damping && !effects.friction) return;
+                              const ModelChoice& model) {
+  if (!model.has_damping() && !model.has_tangential()) return;
   std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   for (const auto& e : entries)
     listed.insert(std::minmax(e.pair.first, e.pair.second));
@@ -442,9 +465,9 @@ std::uint64_t steps_for(double duration, double dt) {
 }
 
 OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, double dt,
-                           std::uint64_t steps, const EffectFlags& effects) {
+                           std::uint64_t steps, const ModelChoice& model) {
   OutputSettings output;
-  output.probes.multi_contact = effects.multi_contact;
+  output.probes.multi_contact = model.induced_overlap();
   // A hundred rows by default: enough for a curve, small enough to read by eye.
   output.every = std::max<std::uint64_t>(1, steps / 100);
   auto table = top.optional_table("output");
@@ -472,7 +495,7 @@ OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, 
         p.contacts = true;
       else if (name == "walls")
         p.walls = true;
-      else if (name == "multi_contact" && effects.multi_contact)
+      else if (name == "multi_contact" && model.induced_overlap())
         p.multi_contact = true;
       else if (name == "multi_contact")
         table->fail("probes", "multi_contact probes need the multiple-contact model "
@@ -508,14 +531,14 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
 
   const ModelSettings model = read_model(top);
   MaterialNames names = read_materials(top);
-  const auto interactions = read_interactions(top, names, model.effects);
+  const auto interactions = read_interactions(top, names, model.model);
   const ParticleInput particles = read_particles(top, folder, names);
   WallInput walls = read_walls(top, names);
   const Vec3 gravity = top.optional_vector("gravity").value_or(Vec3{});
   TimeInput time = read_time(top);
 
   check_interactions_cover(top, interactions, particles.materials_used, walls.walls, names,
-                           model.effects);
+                           model.model);
   check_wall_layout(walls.walls, walls.knot_times, walls.fail_at);
   check_grains_inside_walls(particles.grains, walls.walls, [&](std::string_view message) {
     TomlTable(root, "", file).optional_table("particles")->fail("lattice", message);
@@ -531,10 +554,12 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   std::vector<PairInteraction> pairs;
   for (const auto& e : interactions)
     pairs.push_back(e.pair);
-  setup.materials = MaterialTable(names.materials, pairs);
+  const model::NormalLaw normal = normal_law(model.model.normal);
+  setup.materials = MaterialTable(
+      names.materials, pairs, {normal.name, normal.damping_factor, model.model.normal_stiffness});
   setup.walls = std::move(walls.walls);
   setup.gravity = gravity;
-  setup.effects = model.effects;
+  setup.model = model.model;
   setup.multi_contact = model.multi_contact;
   // Defaults scale with the grains: a skin of a tenth of a radius rebuilds the list every few
   // hundred steps at typical speeds. The gap starts at 0.05 r̄ and, unless the scene fixes it,
@@ -543,17 +568,16 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   setup.multi_contact.gap = model.gap.value_or(0.05 * mean_radius);
   setup.multi_contact.grow_gap = !model.gap.has_value();
 
-  scene.time_step_bound = time_step_bound(setup.particles, setup.materials);
+  scene.time_step_bound = time_step_bound(setup.particles, setup.materials, normal.time_step_basis);
   scene.automatic_dt = !time.dt.has_value();
   setup.dt = time.dt.value_or(scene.time_step_bound.safe_dt);
   if (setup.dt > scene.time_step_bound.safe_dt)
-    time.table->fail("dt", fmt::format("{} s is above the safe bound {:.4g} s ({} × the Rayleigh "
-                                       "time {:.4g} s of grain {}); use a smaller dt or \"auto\"",
+    time.table->fail("dt", fmt::format("{} s is above the safe bound {:.4g} s ({}); use a smaller "
+                                       "dt or \"auto\"",
                                        setup.dt, scene.time_step_bound.safe_dt,
-                                       safe_rayleigh_fraction, scene.time_step_bound.rayleigh_time,
-                                       scene.time_step_bound.limiting_tag));
+                                       scene.time_step_bound.basis));
   scene.steps = time.steps.value_or(time.duration ? steps_for(*time.duration, setup.dt) : 0);
-  scene.output = read_output(top, folder, setup.dt, scene.steps, model.effects);
+  scene.output = read_output(top, folder, setup.dt, scene.steps, model.model);
   scene.particle_source = particles.grains.source;
   top.reject_unknown_keys();
   return scene;

@@ -12,10 +12,10 @@
 // normal, δ_L and δ_eff of its stage (kernel/multi_contact) instead of the positions.
 #include "aligned_vector.hpp"
 #include "contact_blocks.hpp"
-#include "contact_law.hpp"
 #include "contact_lever.hpp"
 #include "contact_state.hpp"
 #include "materials.hpp"
+#include "model/contact_model.hpp"
 #include "neighbor_list.hpp"
 #include "pair_geometry.hpp"
 #include "particles.hpp"
@@ -30,7 +30,6 @@ namespace mcdem {
 // set both already.
 struct MultiContactPass {
   MultiContactRows* rows = nullptr;
-  bool lagged = false;
   double gap = 0.0; // candidates have δ_L > −gap
 };
 
@@ -78,6 +77,7 @@ struct ContactBatch {
   AlignedVector<double> tx, ty, tz;
   AlignedVector<double> px, py, pz;
   AlignedVector<double> rx, ry, rz;
+  AlignedVector<double> normal_force; // N of the normal force −N n on a, for the force record
 
   // The items kept for the law this step (classical: centres closer than the radius sum;
   // multiple-contact: δ_eff > 0): whether each taken item is, and the kept ones' grain, partner,
@@ -99,8 +99,9 @@ struct ContactBatch {
          {&touching, &coincident, &within, &near_grain, &near_partner, &near_slot, &near_entry})
       v->resize(size);
     near_spring.resize(size);
-    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &overlap_change,
-                    &induced, &effective, &elastic, &near_effective, &near_elastic})
+    for (auto* v :
+         {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &normal_force,
+          &overlap_change, &induced, &effective, &elastic, &near_effective, &near_elastic})
       v->resize(size);
     kept_pairs.resize(size);
   }
@@ -123,10 +124,10 @@ struct ContactBatch {
   void restore_kept(Vec3* springs, bool with_elastic);
 };
 
-// One_material is a template parameter (a run whose grains and walls share one material: every
-// pair has the same constants): then the loop reads them once instead of gathering two material
-// indices and four constants per item, a fifth of its gathers.
-template <class Effects, bool one_material>
+// With one_material (a run whose grains and walls share one material: every pair has the same
+// constants) the loop reads them once instead of gathering two material indices and four
+// constants per item, a fifth of its gathers.
+template <class Model, bool one_material>
 [[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
                                       Vec3* first_spring, const MultiContactPass& mc,
                                       ContactBatch& batch) {
@@ -159,12 +160,13 @@ template <class Effects, bool one_material>
   double* __restrict rx = batch.rx.data();
   double* __restrict ry = batch.ry.data();
   double* __restrict rz = batch.rz.data();
+  double* __restrict normal_force = batch.normal_force.data();
   [[maybe_unused]] const std::uint32_t* __restrict entry = batch.entry;
   [[maybe_unused]] const double* __restrict kept_effective = batch.near_effective.data();
   [[maybe_unused]] double* __restrict kept_elastic = batch.near_elastic.data();
   [[maybe_unused]] const Vec3* __restrict stage_normal = nullptr;
   [[maybe_unused]] const double* __restrict stage_overlap = nullptr;
-  if constexpr (Effects::multi_contact)
+  if constexpr (Model::induced_overlap)
     stage_normal = mc.rows->normal.data(), stage_overlap = mc.rows->overlap.data();
 
   // The pair constants by column (kernel/materials.hpp): the loop reads only those it uses.
@@ -175,6 +177,7 @@ template <class Effects, bool one_material>
   const double* __restrict pair_damping = columns.damping_factor.data();
   const double* __restrict pair_friction = columns.friction.data();
   const double* __restrict pair_rolling = columns.rolling_friction.data();
+  const double* __restrict pair_stiffness = columns.normal_stiffness.data();
 
   // ivdep, not omp simd: under omp simd GCC keeps the law's small structs in per-lane memory
   // and gives up; the entries are independent, which is all ivdep asserts.
@@ -186,7 +189,7 @@ template <class Effects, bool one_material>
     const auto pick_a = [&](double own, double partners) { return i_is_a ? own : partners; };
     const auto pick_b = [&](double own, double partners) { return i_is_a ? partners : own; };
     double ra, rb;
-    if constexpr (Effects::multi_contact)
+    if constexpr (Model::induced_overlap)
       ra = pick_a(radius[i], radius[j]), rb = pick_b(radius[i], radius[j]);
     else
       ra = kept.ra[k], rb = kept.rb[k];
@@ -194,7 +197,7 @@ template <class Effects, bool one_material>
     Vec3 normal;
     double law_overlap, lever_overlap;
     bool touches, centres_coincide;
-    if constexpr (Effects::multi_contact) {
+    if constexpr (Model::induced_overlap) {
       const std::uint32_t s = entry[k];
       const double side = i_is_a ? 1.0 : -1.0; // the stage's normal points from the row's grain
       normal = {side * stage_normal[s].x, side * stage_normal[s].y, side * stage_normal[s].z};
@@ -217,8 +220,8 @@ template <class Effects, bool one_material>
                             contact_lever(rb, lever_overlap)};
     BodyMotion motion_a, motion_b;
     double inverse_mass_a = 0.0, inverse_mass_b = 0.0; // read by the damping only
-    if constexpr (Effects::multi_contact) {
-      if constexpr (Effects::reads_velocity) {
+    if constexpr (Model::induced_overlap) {
+      if constexpr (Model::needs.velocity) {
         const double vxj = vx[j], vyj = vy[j], vzj = vz[j];
         const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
         motion_a.velocity = {pick_a(vxi, vxj), pick_a(vyi, vyj), pick_a(vzi, vzj)};
@@ -227,28 +230,28 @@ template <class Effects, bool one_material>
         inverse_mass_a = pick_a(inv_mass[i], inv_mass_j);
         inverse_mass_b = pick_b(inv_mass[i], inv_mass_j);
       }
-      if constexpr (Effects::reads_spin) {
+      if constexpr (Model::needs.spin) {
         const double wxj = wx[j], wyj = wy[j], wzj = wz[j];
         const double wxi = wx[i], wyi = wy[i], wzi = wz[i];
         motion_a.spin = {pick_a(wxi, wxj), pick_a(wyi, wyj), pick_a(wzi, wzj)};
         motion_b.spin = {pick_b(wxi, wxj), pick_b(wyi, wyj), pick_b(wzi, wzj)};
       }
     } else {
-      if constexpr (Effects::reads_velocity) {
+      if constexpr (Model::needs.velocity) {
         // b's velocity stays zero: the law reads only a.velocity − b.velocity, and x − 0 = x.
         motion_a.velocity = {kept.dvx[k], kept.dvy[k], kept.dvz[k]};
         inverse_mass_a = kept.inverse_mass_a[k], inverse_mass_b = kept.inverse_mass_b[k];
       }
-      if constexpr (Effects::reads_spin) {
+      if constexpr (Model::needs.spin) {
         motion_a.spin = {kept.wax[k], kept.way[k], kept.waz[k]};
         motion_b.spin = {kept.wbx[k], kept.wby[k], kept.wbz[k]};
       }
     }
     const double r_star = ra * rb / radius_sum;
     double m_star = 0.0;
-    if constexpr (Effects::damping) m_star = 1.0 / (inverse_mass_a + inverse_mass_b);
+    if constexpr (Model::has_damping) m_star = 1.0 / (inverse_mass_a + inverse_mass_b);
     Vec3 spring{};
-    if constexpr (Effects::friction) spring = {springs[k].x, springs[k].y, springs[k].z};
+    if constexpr (Model::has_tangential) spring = {springs[k].x, springs[k].y, springs[k].z};
     std::size_t pair_index = 0;
     if constexpr (!one_material) {
       const std::uint32_t material_a = i_is_a ? material[i] : material[j];
@@ -257,11 +260,11 @@ template <class Effects, bool one_material>
     }
     const PairConstants pair{pair_modulus[pair_index], pair_shear_modulus[pair_index],
                              pair_damping[pair_index], pair_friction[pair_index],
-                             pair_rolling[pair_index]};
+                             pair_rolling[pair_index], pair_stiffness[pair_index]};
     const ContactForce cf =
-        contact_force<Effects>(g, motion_a, motion_b, r_star, m_star, pair, spring, dt);
-    if constexpr (Effects::multi_contact) kept_elastic[k] = touches ? cf.elastic_normal_force : 0.0;
-    if constexpr (Effects::friction) {
+        Model::evaluate(g, motion_a, motion_b, r_star, m_star, pair, spring, dt);
+    if constexpr (Model::induced_overlap) kept_elastic[k] = touches ? cf.elastic_normal_force : 0.0;
+    if constexpr (Model::has_tangential) {
       springs[k].x = touches ? spring.x : 0.0;
       springs[k].y = touches ? spring.y : 0.0;
       springs[k].z = touches ? spring.z : 0.0;
@@ -276,42 +279,34 @@ template <class Effects, bool one_material>
     const Vec3 partner_torque =
         cross((i_is_a ? g.lever_b : g.lever_a) * g.normal, cf.tangential_on_a);
     fx[k] = force.x, fy[k] = force.y, fz[k] = force.z;
+    normal_force[k] = cf.normal_force;
     tx[k] = tangential_torque.x, ty[k] = tangential_torque.y, tz[k] = tangential_torque.z;
     px[k] = partner_torque.x, py[k] = partner_torque.y, pz[k] = partner_torque.z;
-    if constexpr (Effects::rolling) {
+    if constexpr (Model::has_rolling) {
       const Vec3 rolling = side * cf.rolling_torque_on_a;
       rx[k] = rolling.x, ry[k] = rolling.y, rz[k] = rolling.z;
     }
   }
 }
 
-template <class Effects>
-void evaluate_items_of(const Particles& p, const MaterialTable& materials, double dt,
-                       Vec3* first_spring, const MultiContactPass& mc, ContactBatch& batch) {
-  if (materials.size() == 1)
-    evaluate_items<Effects, true>(p, materials, dt, first_spring, mc, batch);
-  else
-    evaluate_items<Effects, false>(p, materials, dt, first_spring, mc, batch);
-}
-
 // The grains [first_grain, last_grain) of the block that starts at their block_start(): their
 // items, and their springs when the effects have them, are the slots from
 // state.items.offsets[first_grain] on.
-template <class Effects>
+template <class Model, bool one_material>
 void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Particles& p,
                     const MaterialTable& materials, ContactState& state, double dt,
                     const MultiContactPass& mc, ContactBatch& batch) {
   const std::size_t first_item = state.items.offsets[first_grain];
   batch.take(state.items, first_item, state.items.offsets[last_grain]);
   Vec3* first_spring = nullptr;
-  if constexpr (Effects::friction) first_spring = state.grain_springs.data() + first_item;
-  if constexpr (Effects::multi_contact)
-    batch.keep_touching(p, *mc.rows, mc.lagged, mc.gap, first_spring, Effects::reads_velocity,
-                        Effects::reads_spin);
+  if constexpr (Model::has_tangential) first_spring = state.grain_springs.data() + first_item;
+  if constexpr (Model::induced_overlap)
+    batch.keep_touching(p, *mc.rows, Model::Overlap::lagged, mc.gap, first_spring,
+                        Model::needs.velocity, Model::needs.spin);
   else
-    batch.keep_within_reach(p, first_spring, Effects::reads_velocity, Effects::reads_spin);
-  evaluate_items_of<Effects>(p, materials, dt, batch.near_spring.data(), mc, batch);
-  batch.restore_kept(first_spring, Effects::multi_contact && mc.lagged);
+    batch.keep_within_reach(p, first_spring, Model::needs.velocity, Model::needs.spin);
+  evaluate_items<Model, one_material>(p, materials, dt, batch.near_spring.data(), mc, batch);
+  batch.restore_kept(first_spring, Model::Overlap::lagged);
 }
 
 } // namespace mcdem

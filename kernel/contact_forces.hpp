@@ -5,10 +5,10 @@
 // the induced-displacement stage (kernel/multi_contact); otherwise they are computed here from
 // the positions, so the classical model reads nothing it does not use.
 #include "contact_batch.hpp"
-#include "contact_law.hpp"
+#include "contact_force_record.hpp"
 #include "contact_lever.hpp"
+#include "contact_loop.hpp"
 #include "contact_state.hpp"
-#include "effects.hpp"
 #include "materials.hpp"
 #include "multi_contact.hpp"
 #include "neighbor_list.hpp"
@@ -22,46 +22,49 @@
 
 namespace mcdem {
 
-struct ForceSettings {
-  Vec3 gravity;
-  double dt = 0.0;
-  MultiContactSettings multi_contact;
-};
-
-struct ContactReport {
-  std::uint64_t coincident_centres = 0;
-  MultiContactReport multi; // zero without the multiple-contact model
-};
-
-template <class Effects> class ContactForces {
+// One compiled contact loop: Model is a ContactModel (kernel/model/contact_model.hpp), and
+// one_material says that every pair has the same constants (read once instead of gathered).
+template <class Model, bool one_material> class ContactForces {
 public:
   static ContactReport evaluate(Particles& p, std::vector<Wall>& walls,
                                 const MaterialTable& materials, const NeighborList& list,
-                                ContactState& state, const ForceSettings& settings) {
+                                ContactState& state, const ForceSettings& settings,
+                                ContactForceRecord* record) {
     ContactReport report;
-    if constexpr (Effects::multi_contact) {
+    if constexpr (Model::induced_overlap) {
       const MultiContactInputs in{p, walls, materials, list};
       multi_contact_overlaps(in, settings.multi_contact, state.multi, report.multi);
     }
     MultiContactPass mc;
-    if constexpr (Effects::multi_contact)
-      mc = {&state.multi, settings.multi_contact.coupling == Coupling::lagged,
-            settings.multi_contact.gap};
+    if constexpr (Model::induced_overlap) mc = {&state.multi, settings.multi_contact.gap};
+    // Each block records its own contacts; joined in block order they are in grain order.
+    std::vector<ContactForceRecord> block_records;
+    if (record) block_records.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
     const Tally tally = parallel_tally_ranges(
         p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
           static thread_local ContactBatch batch;
           static thread_local std::vector<GrainSums> block;
+          ContactForceRecord* block_record =
+              record ? &block_records[first / contact_block_grains] : nullptr;
           block.assign(last - first, GrainSums{});
           for (std::size_t run = first; run < last; run += batch_grains) {
             const std::size_t run_end = std::min(run + batch_grains, last);
-            evaluate_batch<Effects>(run, run_end, p, materials, state, settings.dt, mc, batch);
+            evaluate_batch<Model, one_material>(run, run_end, p, materials, state, settings.dt, mc,
+                                                batch);
+            if (block_record) record_batch(batch, p, mc, *block_record);
             add_batch(batch, first, last, mc, block.data(), t);
           }
           for (std::size_t i = first; i < last; ++i)
-            finish_grain(i, block[i - first], p, walls, materials, list, state, settings, t);
+            finish_grain(i, block[i - first], p, walls, materials, list, state, settings,
+                         block_record, t);
         });
+    if (record) {
+      record->clear();
+      for (const ContactForceRecord& block_record : block_records)
+        record->append(block_record);
+    }
     report.coincident_centres = tally.counts[coincident];
-    if (Effects::multi_contact && settings.multi_contact.coupling == Coupling::lagged) {
+    if constexpr (Model::Overlap::lagged) {
       report.multi.residual = tally.maxima[residual];
       report.multi.largest_induced = tally.maxima[induced];
     }
@@ -86,8 +89,8 @@ private:
   // so that its stores do not make GCC reload the batch's arrays.
   static void add_batch(const ContactBatch& batch, std::size_t block_first, std::size_t block_last,
                         const MultiContactPass& mc, GrainSums* __restrict block, Tally& t) {
-    if constexpr (Effects::multi_contact)
-      if (mc.lagged) note_lagged_entries(batch, block_first, block_last, *mc.rows, t);
+    if constexpr (Model::Overlap::lagged)
+      note_lagged_entries(batch, block_first, block_last, *mc.rows, t);
     std::uint64_t coincident_centres = 0;
     for (std::size_t k = 0; k < batch.size; ++k) {
       if (!batch.touching[k]) continue;
@@ -95,7 +98,7 @@ private:
       GrainSums& row = block[batch.row_grain[k] - block_first];
       row.force += force;
       row.torque += Vec3{batch.tx[k], batch.ty[k], batch.tz[k]};
-      if constexpr (Effects::rolling) row.torque += Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
+      if constexpr (Model::has_rolling) row.torque += Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
       ++row.touching_grains;
       coincident_centres += batch.coincident[k];
       const std::size_t j = batch.partner[k];
@@ -103,11 +106,42 @@ private:
       GrainSums& partner = block[j - block_first];
       partner.force -= force;
       partner.torque += Vec3{batch.px[k], batch.py[k], batch.pz[k]};
-      if constexpr (Effects::rolling) partner.torque -= Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
+      if constexpr (Model::has_rolling)
+        partner.torque -= Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
       ++partner.touching_grains;
       coincident_centres += batch.coincident[k];
     }
     t.counts[coincident] += coincident_centres;
+  }
+
+  // Each touching pair of the batch at its lower grain, with the geometry the law saw: the
+  // normal force is the loop's −N n to the bit, the tangential force the rest of the loop's
+  // total, so that the two add up to it to rounding.
+  static void record_batch(const ContactBatch& batch, const Particles& p,
+                           const MultiContactPass& mc, ContactForceRecord& out) {
+    for (std::size_t k = 0; k < batch.size; ++k) {
+      const std::uint32_t i = batch.row_grain[k], j = batch.partner[k];
+      if (!batch.touching[k] || j < i) continue; // the partner's row records it
+      Vec3 normal;
+      double geometric, law_overlap;
+      if constexpr (Model::induced_overlap) {
+        const std::uint32_t s = batch.entry[k];
+        normal = mc.rows->normal[s];
+        geometric = mc.rows->overlap[s];
+        law_overlap = batch.near_effective[k];
+      } else {
+        const KeptPairs& kept = batch.kept_pairs;
+        const PairGeometry pg =
+            pair_geometry({kept.sx[k], kept.sy[k], kept.sz[k]}, kept.ra[k] + kept.rb[k]);
+        normal = pg.normal;
+        geometric = law_overlap = pg.overlap;
+      }
+      const Vec3 force{batch.fx[k], batch.fy[k], batch.fz[k]};
+      const Vec3 normal_force = -batch.normal_force[k] * normal;
+      out.grain_contacts.push_back({i, j,
+                                    p.position(i) + contact_lever(p.radius[i], geometric) * normal,
+                                    normal_force, force - normal_force, geometric, law_overlap});
+    }
   }
 
   // Under lagged multiple-contact coupling each taken item's δ_eff and elastic force (0 for one
@@ -140,26 +174,26 @@ private:
 
   static BodyMotion motion_of(const Particles& p, std::size_t i) {
     BodyMotion m;
-    if constexpr (Effects::reads_velocity) m.velocity = p.velocity(i);
-    if constexpr (Effects::reads_spin) m.spin = p.spin(i);
+    if constexpr (Model::needs.velocity) m.velocity = p.velocity(i);
+    if constexpr (Model::needs.spin) m.spin = p.spin(i);
     return m;
   }
 
   // Without friction there are no springs, and the law gets a scratch one it ignores.
   static Vec3& spring_at(AlignedVector<Vec3>& springs, std::uint32_t entry, Vec3& unused) {
-    if constexpr (Effects::friction) return springs[entry];
+    if constexpr (Model::has_tangential) return springs[entry];
     return unused;
   }
 
   static void forget(Vec3& spring) {
-    if constexpr (Effects::friction) spring = Vec3{};
+    if constexpr (Model::has_tangential) spring = Vec3{};
   }
 
   // The grain's wall contacts, then its totals: written only by this grain.
   static void finish_grain(std::size_t i, const GrainSums& sums, Particles& p,
                            const std::vector<Wall>& walls, const MaterialTable& materials,
                            const NeighborList& list, ContactState& state,
-                           const ForceSettings& settings, Tally& t) {
+                           const ForceSettings& settings, ContactForceRecord* record, Tally& t) {
     Vec3 unused_spring;
     const Vec3 xi = p.position(i);
     const double ri = p.radius[i];
@@ -167,16 +201,15 @@ private:
     Vec3 force = sums.force, torque = sums.torque;
     std::uint32_t touching_walls = 0;
     [[maybe_unused]] MultiContactRows& rows = state.multi;
-    [[maybe_unused]] const bool lagged = settings.multi_contact.coupling == Coupling::lagged;
     [[maybe_unused]] const double gap = settings.multi_contact.gap;
 
     for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
       const Wall& wall = walls[list.walls[w]];
       Vec3& spring = spring_at(state.wall_springs, w, unused_spring);
       double geometric, overlap;
-      if constexpr (Effects::multi_contact) {
+      if constexpr (Model::induced_overlap) {
         geometric = rows.wall_overlap[w];
-        if (lagged) {
+        if constexpr (Model::Overlap::lagged) {
           if (geometric > -gap)
             track_lagged_change(rows.wall_effective_overlap[w], wall_target_overlap(rows, w), ri,
                                 t);
@@ -196,14 +229,19 @@ private:
       const ContactGeometry g{-wall.normal, overlap, contact_lever(ri, geometric), 0.0};
       const BodyMotion wall_motion{wall.velocity, Vec3{}};
       const ContactForce cf =
-          contact_force<Effects>(g, motion_i, wall_motion, ri, 1.0 / p.inv_mass[i],
-                                 materials.pair(p.material[i], wall.material), spring, settings.dt);
-      if constexpr (Effects::multi_contact)
-        if (lagged) rows.wall_elastic_force[w] = cf.elastic_normal_force;
+          Model::evaluate(g, motion_i, wall_motion, ri, 1.0 / p.inv_mass[i],
+                          materials.pair(p.material[i], wall.material), spring, settings.dt);
+      if constexpr (Model::Overlap::lagged) rows.wall_elastic_force[w] = cf.elastic_normal_force;
       force += cf.force_on_a;
       torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
-      if constexpr (Effects::rolling) torque += cf.rolling_torque_on_a;
+      if constexpr (Model::has_rolling) torque += cf.rolling_torque_on_a;
       state.wall_forces[w] = cf.force_on_a;
+      if (record) {
+        const Vec3 normal_force = -cf.normal_force * g.normal;
+        record->wall_contacts.push_back({static_cast<std::uint32_t>(i), list.walls[w],
+                                         xi + g.lever_a * g.normal, normal_force,
+                                         cf.force_on_a - normal_force, geometric, overlap});
+      }
       ++touching_walls;
     }
 

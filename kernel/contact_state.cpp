@@ -69,7 +69,7 @@ AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
 
 void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new_list,
                            const std::vector<std::uint32_t>& new_to_old,
-                           const EffectFlags& effects) {
+                           const ContactHistory& kept) {
   const std::size_t n = new_list.size();
   std::vector<std::int64_t> old_grain_entry(new_list.partners.size(), -1);
   std::vector<std::int64_t> old_wall_entry(new_list.walls.size(), -1);
@@ -83,19 +83,19 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
   });
 
-  ContactItems new_items = contact_items(new_list, effects.multi_contact);
-  if (effects.friction)
+  ContactItems new_items = contact_items(new_list, kept.induced_overlap);
+  if (kept.springs)
     grain_springs = carry_springs(grain_springs, items.offsets, old_grain_entry, old_list, new_list,
                                   new_items.offsets, new_to_old);
   else
     AlignedVector<Vec3>().swap(grain_springs);
   items = std::move(new_items);
-  carry(wall_springs, old_wall_entry, effects.friction);
+  carry(wall_springs, old_wall_entry, kept.springs);
   wall_forces.assign(new_list.walls.size(), Vec3{});
   grain_contacts.assign(n, 0);
   wall_contacts.assign(n, 0);
 
-  const bool mc = effects.multi_contact;
+  const bool mc = kept.induced_overlap;
   // The forces and effective overlaps seed the next step's sums (lagged) or sweeps (iterated).
   carry(multi.effective_overlap, old_grain_entry, mc);
   carry(multi.elastic_force, old_grain_entry, mc);
@@ -113,8 +113,8 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
   }
 }
 
-void ContactState::index_springs(const NeighborList& list, const EffectFlags& effects) {
-  items = contact_items(list, effects.multi_contact);
+void ContactState::index_springs(const NeighborList& list, const ContactHistory& kept) {
+  items = contact_items(list, kept.induced_overlap);
 }
 
 std::size_t ContactState::grain_spring_slot(const NeighborList& list, std::size_t i,

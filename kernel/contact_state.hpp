@@ -1,6 +1,6 @@
 #pragma once
 // What the contact loop keeps per neighbour-list entry between steps, allocated only for the
-// effects a run uses: the Mindlin springs (friction), and the geometry, forces and induced sums
+// laws a run uses: the tangential springs, and the geometry, forces and induced sums
 // of the multiple-contact model. A pair evaluated by both grains has a copy on each side,
 // updated by the same canonical arithmetic, so no thread reads what another writes in the same
 // stage. The contact loop evaluates a pair inside a block of grains once
@@ -8,7 +8,6 @@
 // pair's spring at the lower grain's entry through grain_spring_slot().
 #include "aligned_vector.hpp"
 #include "contact_blocks.hpp"
-#include "effects.hpp"
 #include "neighbor_list.hpp"
 #include "vec3.hpp"
 
@@ -30,6 +29,12 @@ struct MultiContactRows {
   AlignedVector<double> wall_elastic_force;
 };
 
+// What the run's contact model keeps per neighbour-list entry between steps.
+struct ContactHistory {
+  bool springs = false;         // a tangential law's spring
+  bool induced_overlap = false; // the multiple-contact model's rows
+};
+
 struct ContactState {
   // Friction only: one per item, in slot order (grain i's are items.offsets[i] ..
   // items.offsets[i+1], kernel/contact_blocks.hpp).
@@ -44,10 +49,10 @@ struct ContactState {
   // Sizes the arrays for a new list and carries every per-entry value of a pair that is in both
   // lists; new_to_old maps the new grain indices to those of the old list.
   void rebuild(const NeighborList& old_list, const NeighborList& new_list,
-               const std::vector<std::uint32_t>& new_to_old, const EffectFlags& effects);
+               const std::vector<std::uint32_t>& new_to_old, const ContactHistory& kept);
   // Lays the items and the grain springs out for `list` (kernel/contact_blocks.hpp) without
   // values: for a state restored from a checkpoint, whose springs are already in that layout.
-  void index_springs(const NeighborList& list, const EffectFlags& effects);
+  void index_springs(const NeighborList& list, const ContactHistory& kept);
   // Where row i's entry s keeps its spring, or no_spring (kernel/contact_blocks.hpp).
   std::size_t grain_spring_slot(const NeighborList& list, std::size_t i, std::uint32_t s) const;
   std::size_t bytes() const;

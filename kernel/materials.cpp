@@ -1,7 +1,6 @@
 #include "materials.hpp"
 
-#include <cmath>
-#include <numbers>
+#include "laws/hertz.hpp"
 
 namespace mcdem {
 
@@ -19,15 +18,13 @@ double effective_shear_modulus(const Material& a, const Material& b) {
   return 1.0 / (compliance(a) + compliance(b));
 }
 
-double damping_factor(double restitution) {
-  const double log_e = std::log(restitution);
-  const double beta = log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
-  return -2.0 * std::sqrt(5.0 / 6.0) * beta;
-}
-
 MaterialTable::MaterialTable(std::vector<Material> materials,
-                             const std::vector<PairInteraction>& pairs)
-    : materials_(std::move(materials)), constants_(materials_.size() * materials_.size()) {
+                             const std::vector<PairInteraction>& pairs,
+                             NormalLawConstants normal_law)
+    : normal_law_(normal_law.law), materials_(std::move(materials)),
+      constants_(materials_.size() * materials_.size()) {
+  const auto damping_factor =
+      normal_law.damping_factor ? normal_law.damping_factor : laws::Hertz::damping_factor;
   const std::size_t n = materials_.size();
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) {
@@ -35,6 +32,7 @@ MaterialTable::MaterialTable(std::vector<Material> materials,
       c.effective_modulus = effective_modulus(materials_[a], materials_[b]);
       c.effective_shear_modulus = effective_shear_modulus(materials_[a], materials_[b]);
       c.damping_factor = damping_factor(1.0);
+      c.normal_stiffness = normal_law.stiffness;
     }
   for (const auto& p : pairs)
     for (auto [a, b] : {std::pair{p.first, p.second}, std::pair{p.second, p.first}}) {
@@ -49,6 +47,7 @@ MaterialTable::MaterialTable(std::vector<Material> materials,
     columns_.damping_factor.push_back(c.damping_factor);
     columns_.friction.push_back(c.friction);
     columns_.rolling_friction.push_back(c.rolling_friction);
+    columns_.normal_stiffness.push_back(c.normal_stiffness);
   }
 }
 

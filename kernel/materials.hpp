@@ -1,8 +1,9 @@
 #pragma once
-// Materials and the per-pair constants of MODEL.md §1–2, computed once at set-up so the contact
-// loop reads one small record per material pair.
+// Materials and the per-pair constants of docs/model.md §1–2, computed once at set-up so the
+// contact loop reads one small record per material pair.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace mcdem {
@@ -27,26 +28,34 @@ struct PairConstants {
   double damping_factor = 0.0;          // −2√(5/6)β, so γ = damping_factor·√(S m*)
   double friction = 0.0;                // μ
   double rolling_friction = 0.0;        // μ_r
+  double normal_stiffness = 0.0;        // k of a linear normal law [N/m]
 };
 
 double effective_modulus(const Material& a, const Material& b);
 double effective_shear_modulus(const Material& a, const Material& b);
-// β = ln e / √(ln² e + π²) of MODEL.md §2, turned into the positive factor of γ_n and γ_t.
-double damping_factor(double restitution);
+
+// What the run's normal law adds to the pair constants: the damping factor that gives each pair's
+// restitution depends on the law's stiffness, and a linear law has a stiffness of its own.
+struct NormalLawConstants {
+  std::string_view law = "hertz"; // the name of the normal slot's policy (kernel/model/)
+  double (*damping_factor)(double restitution) = nullptr; // nullptr: Hertz's
+  double stiffness = 0.0;                                 // [N/m], a linear law's
+};
 
 // The same constants by column, for the vectorised contact loop: GCC gathers a column of doubles,
 // but a field of the 40-byte PairConstants only when the loop reads every field, so the
 // damping-only loop did not vectorise from the rows.
 struct PairColumns {
   std::vector<double> effective_modulus, effective_shear_modulus, damping_factor, friction,
-      rolling_friction;
+      rolling_friction, normal_stiffness;
 };
 
 class MaterialTable {
 public:
   MaterialTable() = default;
   // Pairs not listed get restitution 1 and no friction; a listed pair sets both orders.
-  MaterialTable(std::vector<Material> materials, const std::vector<PairInteraction>& pairs);
+  MaterialTable(std::vector<Material> materials, const std::vector<PairInteraction>& pairs,
+                NormalLawConstants normal_law = {});
 
   const PairConstants& pair(std::uint32_t a, std::uint32_t b) const {
     return constants_[pair_index(a, b)];
@@ -57,8 +66,11 @@ public:
   const PairColumns& columns() const { return columns_; } // indexed by pair_index()
   const Material& material(std::uint32_t index) const { return materials_[index]; }
   std::size_t size() const { return materials_.size(); }
+  // The normal law the damping factors and stiffnesses were made for.
+  std::string_view normal_law() const { return normal_law_; }
 
 private:
+  std::string_view normal_law_;
   std::vector<Material> materials_;
   std::vector<PairConstants> constants_;
   PairColumns columns_;

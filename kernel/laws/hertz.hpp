@@ -1,10 +1,11 @@
 #pragma once
 // Hertz normal contact, MODEL.md §2 (Johnson, Contact Mechanics, eq. 4.23).
 //
-// This header is the pattern for every contact law in kernel/laws/: a stateless struct of static
-// inline functions of scalars, no storage, no loops, no knowledge of particles. A new law is a new
-// header like this one plus a policy in kernel/effects.hpp that says when the loop calls it.
+// Every contact law in kernel/laws/ is a stateless struct of static inline functions of scalars:
+// no storage, no loops, no knowledge of particles. The slot policies of kernel/model/ say when
+// the contact loop calls them (docs/architecture.md, "Adding a contact law").
 #include <cmath>
+#include <numbers>
 
 namespace mcdem::laws {
 
@@ -24,6 +25,15 @@ struct Hertz {
   // U = (8/15) E* √R* δ^{5/2}, the work stored in the contact.
   static double elastic_energy(double effective_modulus, double effective_radius, double overlap) {
     return 8.0 / 15.0 * effective_modulus * std::sqrt(effective_radius) * std::pow(overlap, 2.5);
+  }
+
+  // The factor f of the damping γ = f √(S_n m*) that gives restitution e with the Hertz tangent
+  // stiffness S_n (Tsuji et al. 1992, as LIGGGHTS' hertz model): f = −2 √(5/6) β with
+  // β = ln e / √(ln² e + π²).
+  static double damping_factor(double restitution) {
+    const double log_e = std::log(restitution);
+    const double beta = log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+    return -2.0 * std::sqrt(5.0 / 6.0) * beta;
   }
 
   // Contact radius a = √(R*δ): the size of the patch, inside which a point-force picture fails.

@@ -43,7 +43,7 @@ void expect_same_state(const Simulation& a, const Simulation& b) {
   }
 }
 
-class Restart : public ::testing::TestWithParam<EffectFlags> {};
+class Restart : public ::testing::TestWithParam<ModelChoice> {};
 
 } // namespace
 
@@ -80,7 +80,7 @@ TEST(Checkpoint, OfAnotherSceneIsRefused) {
   other_dt.dt *= 0.5;
   EXPECT_THROW(read_checkpoint(file, other_dt), InputError);
   SimulationSetup other_effects = setup;
-  other_effects.effects.friction = false;
+  other_effects.model.tangential = "none";
   EXPECT_THROW(read_checkpoint(file, other_effects), InputError);
   SimulationSetup other_walls = setup;
   other_walls.walls.pop_back();

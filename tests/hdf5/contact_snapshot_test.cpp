@@ -1,8 +1,10 @@
-// The contact network recomputed for output against the engine: per grain, the contact forces it
-// reports plus gravity add up to the force the engine integrated; the stress tensor of a grain on
-// a plane against its closed form; a squeezed packing has compressive (negative) mean stress.
-#include "kernel/contact_snapshot.hpp"
+// The contact network the force loop recorded for output, against the engine: per grain, the
+// recorded contact forces plus gravity add up to the force the engine integrated; the stress
+// tensor of a grain on a plane against its closed form; a squeezed packing has compressive
+// (negative) mean stress.
+#include "kernel/contact_stress.hpp"
 #include "packing.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,14 +15,17 @@ using namespace mcdem;
 
 namespace {
 
-ContactSnapshot snapshot_of(const Simulation& s, bool contacts, bool stress) {
-  return take_contact_snapshot({s.particles(), s.walls(), s.materials(), s.neighbor_list(),
-                                s.contact_state(), s.effects(),
-                                s.step_count() == 0 ? 0.0 : 0.5 * s.dt()},
-                               contacts, stress);
+// The record of the step after `steps` more steps (0: the construction's evaluation).
+const ContactForceRecord& record_after(Simulation& s, std::uint64_t steps) {
+  if (steps == 0) return s.contact_record();
+  s.run(steps - 1);
+  s.record_contacts(true);
+  s.step();
+  s.record_contacts(false);
+  return s.contact_record();
 }
 
-class ForceBalance : public ::testing::TestWithParam<EffectFlags> {};
+class ForceBalance : public ::testing::TestWithParam<ModelChoice> {};
 
 } // namespace
 
@@ -28,8 +33,8 @@ TEST_P(ForceBalance, ContactForcesPlusGravityAreTheEngineForceOfEachGrain) {
   const SimulationSetup setup = hdf5_testing::dense_setup(GetParam());
   Simulation simulation{SimulationSetup(setup)};
   for (int round = 0; round < 3; ++round) {
-    if (round > 0) simulation.run(30);
-    const ContactSnapshot snapshot = snapshot_of(simulation, true, false);
+    const ContactForceRecord& snapshot = record_after(simulation, round > 0 ? 30 : 0);
+    ASSERT_EQ(snapshot.step, simulation.step_count());
     const Particles& p = simulation.particles();
     std::vector<Vec3> total(p.size()), largest(p.size());
     const auto add = [&](std::size_t i, const Vec3& f) {
@@ -48,23 +53,30 @@ TEST_P(ForceBalance, ContactForcesPlusGravityAreTheEngineForceOfEachGrain) {
       const Vec3 expected = p.force(i) - p.mass(i) * setup.gravity;
       const double scale = norm(largest[i]) + p.mass(i) * norm(setup.gravity);
       touching += norm(largest[i]) > 0.0;
-      EXPECT_NEAR(total[i].x, expected.x, 1e-10 * scale) << "grain " << p.tag[i];
-      EXPECT_NEAR(total[i].y, expected.y, 1e-10 * scale) << "grain " << p.tag[i];
-      EXPECT_NEAR(total[i].z, expected.z, 1e-10 * scale) << "grain " << p.tag[i];
+      // A record splits each contact's total into −N n and the rest (one rounding each), and the
+      // totals are summed in another order than the loop's: a dozen roundings of the largest
+      // term, far below 1e-12 of it.
+      EXPECT_NEAR(total[i].x, expected.x, 1e-12 * scale) << "grain " << p.tag[i];
+      EXPECT_NEAR(total[i].y, expected.y, 1e-12 * scale) << "grain " << p.tag[i];
+      EXPECT_NEAR(total[i].z, expected.z, 1e-12 * scale) << "grain " << p.tag[i];
     }
     EXPECT_GT(touching, p.size() / 2);
   }
 }
 
+// Every combination of the slots, sliding damped frictional contacts (classical, with_rolling,
+// multi_contact) included.
 INSTANTIATE_TEST_SUITE_P(Effects, ForceBalance,
                          ::testing::Values(hdf5_testing::undamped(), hdf5_testing::frictionless(),
-                                           hdf5_testing::undamped_multi_contact()));
+                                           hdf5_testing::classical(), hdf5_testing::with_rolling(),
+                                           hdf5_testing::undamped_multi_contact(),
+                                           hdf5_testing::multi_contact()));
 
 TEST(Stress, GrainOnAPlaneHasTheClosedFormTensor) {
   const double radius = 5e-3, overlap = 1e-5, modulus = 1e7, poisson = 0.3;
   SimulationSetup setup;
   setup.materials = MaterialTable({{"grain", modulus, poisson, 2500.0}}, {{0, 0, 0.5, 0.5, 0.0}});
-  setup.effects = {false, false, false, false};
+  setup.model = support::model_with(false, false, false, false);
   setup.dt = 1e-6;
   setup.skin = 0.1 * radius;
   ParticleInit grain;
@@ -77,9 +89,9 @@ TEST(Stress, GrainOnAPlaneHasTheClosedFormTensor) {
   floor.name = "floor";
   floor.normal = {0.0, 0.0, 1.0};
   setup.walls.push_back(floor);
-  const Simulation simulation(std::move(setup));
+  Simulation simulation(std::move(setup));
 
-  const ContactSnapshot snapshot = snapshot_of(simulation, true, true);
+  const ContactForceRecord& snapshot = record_after(simulation, 0);
   ASSERT_EQ(snapshot.wall_contacts.size(), 1u);
   const double e_star = modulus / (2.0 * (1.0 - poisson * poisson)); // grain and wall alike
   const double hertz = 4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(overlap, 1.5);
@@ -88,7 +100,7 @@ TEST(Stress, GrainOnAPlaneHasTheClosedFormTensor) {
   // σ_zz = s_z F_z / V with s_z = −(r − δ/2) and F_z = +F: compression is negative.
   const double volume = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   const double sigma_zz = -(radius - 0.5 * overlap) * hertz / volume;
-  const StressTensor& sigma = snapshot.stress[0];
+  const StressTensor sigma = grain_stress(snapshot, simulation.particles())[0];
   EXPECT_NEAR(sigma[8], sigma_zz, 1e-12 * std::abs(sigma_zz));
   for (int k = 0; k < 8; ++k)
     EXPECT_EQ(sigma[k], 0.0) << "component " << k;
@@ -96,14 +108,13 @@ TEST(Stress, GrainOnAPlaneHasTheClosedFormTensor) {
 
 TEST(Stress, SqueezedPackingHasNegativeMeanStress) {
   Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::classical()));
-  simulation.run(20);
-  const ContactSnapshot snapshot = snapshot_of(simulation, false, true);
-  EXPECT_TRUE(snapshot.grain_contacts.empty()); // not asked for
+  const std::vector<StressTensor> stress =
+      grain_stress(record_after(simulation, 20), simulation.particles());
   const Particles& p = simulation.particles();
-  ASSERT_EQ(snapshot.stress.size(), p.size());
+  ASSERT_EQ(stress.size(), p.size());
   std::size_t squeezed = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const StressTensor& s = snapshot.stress[i];
+    const StressTensor& s = stress[i];
     const double trace = s[0] + s[4] + s[8];
     if (simulation.contact_state().grain_contacts[i] < 2) continue;
     ++squeezed;
@@ -113,20 +124,18 @@ TEST(Stress, SqueezedPackingHasNegativeMeanStress) {
   // The packing as a whole, Σ V_i σ_i, is in compression too.
   double trace = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const StressTensor& s = snapshot.stress[i];
+    const StressTensor& s = stress[i];
     trace += (s[0] + s[4] + s[8]) * 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
   }
   EXPECT_LT(trace, 0.0);
 }
 
-// With damping and friction a sliding contact's force cannot be recovered exactly from the
-// capped spring (README.md, "Contact forces"); what must still hold is the Coulomb bound, at the
-// full μ.
-TEST(ContactSnapshot, DampedFrictionalForcesRespectTheCoulombBound) {
+// The recorded tangential force of a damped sliding contact is the capped force the loop applied:
+// at most μ|F_n|, and at the bound for some contacts.
+TEST(ContactRecord, DampedFrictionalForcesRespectTheCoulombBound) {
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
   Simulation simulation{SimulationSetup(setup)};
-  simulation.run(30);
-  const ContactSnapshot snapshot = snapshot_of(simulation, true, false);
+  const ContactForceRecord& snapshot = record_after(simulation, 30);
   const double mu = simulation.materials().pair(0, 0).friction;
   std::size_t at_the_bound = 0;
   for (const GrainContactRecord& c : snapshot.grain_contacts) {

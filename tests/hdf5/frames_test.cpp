@@ -1,9 +1,9 @@
 // frames.h5 read back with the HDF5 C API against the engine's state at each frame: grains in
 // tag order although the engine reorders them, walls, the contact network against a fresh
-// snapshot, and a resumed file that drops the frames after the restart step.
+// contact record, and a resumed file that drops the frames after the restart step.
 #include "io/hdf5_frames.hpp"
 #include "io/scratch_folder.hpp"
-#include "kernel/contact_snapshot.hpp"
+#include "kernel/contact_force_record.hpp"
 #include "packing.hpp"
 
 #include <gtest/gtest.h>
@@ -46,6 +46,7 @@ FrameFields every_field() {
 TEST(Frames, ReadBackEqualsTheEngineStateInTagOrder) {
   io::testing::ScratchFolder folder;
   Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::classical()));
+  simulation.record_contacts(true); // every step's, for the frames written between runs
   std::vector<Expected> expected;
   bool saw_reordered = false;
   {
@@ -102,19 +103,18 @@ TEST(Frames, ReadBackEqualsTheEngineStateInTagOrder) {
   }
 }
 
-TEST(Frames, ContactRowsAreTheSnapshotOfTheLastFrameKeyedByTags) {
+TEST(Frames, ContactRowsAreTheRecordOfTheLastFrameKeyedByTags) {
   io::testing::ScratchFolder folder;
   Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::multi_contact()));
-  simulation.run(60);
+  simulation.run(59);
+  simulation.record_contacts(true);
+  simulation.step();
   {
     FrameWriter writer(folder.path(), every_field(), simulation);
     writer.write(simulation);
   }
   const Particles& p = simulation.particles();
-  const ContactSnapshot snapshot = take_contact_snapshot(
-      {p, simulation.walls(), simulation.materials(), simulation.neighbor_list(),
-       simulation.contact_state(), simulation.effects(), 0.5 * simulation.dt()},
-      true, false);
+  const ContactForceRecord& snapshot = simulation.contact_record();
   ASSERT_GT(snapshot.grain_contacts.size(), p.size()); // a dense packing: many contacts
   ASSERT_GT(snapshot.wall_contacts.size(), 0u);
   EXPECT_EQ(snapshot.grain_contacts.size() + snapshot.wall_contacts.size(),
@@ -165,6 +165,7 @@ TEST(Frames, ResumeKeepsTheFramesUpToTheRestartStepAndAppendsAfterThem) {
   io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
   Simulation simulation{SimulationSetup(setup)};
+  simulation.record_contacts(true);
   SimulationState at_20;
   {
     FrameWriter writer(folder.path(), every_field(), simulation);
@@ -178,6 +179,7 @@ TEST(Frames, ResumeKeepsTheFramesUpToTheRestartStepAndAppendsAfterThem) {
   FrameWriter resumed = FrameWriter::resume(folder.path(), every_field(), restarted);
   EXPECT_EQ(resumed.frame_count(), 3u);
   EXPECT_EQ(resumed.last_step(), std::optional<std::uint64_t>(20));
+  restarted.record_contacts(true);
   restarted.run(10);
   resumed.write(restarted);
   const h5::Handle file = h5::open_file(folder.path() / frames_file_name, false);

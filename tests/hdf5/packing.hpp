@@ -2,36 +2,37 @@
 // The small dense packing these tests run: grains that start slightly overlapping in a box, so
 // the first steps have grain and wall contacts, move the grains far enough to rebuild the list
 // and reorder them, and exercise every effect a scene can turn on.
+#include "support/model_choices.hpp"
 #include "support/random_packing.hpp"
 
 namespace mcdem::hdf5_testing {
 
-inline SimulationSetup dense_setup(EffectFlags effects, std::size_t grains = 125) {
+inline SimulationSetup dense_setup(ModelChoice effects, std::size_t grains = 125) {
   support::PackingScene scene;
-  scene.effects = effects;
+  scene.model = effects;
   scene.skin_in_radii = 0.02; // a thin skin rebuilds often
   SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(grains), scene);
-  if (effects.multi_contact) setup.multi_contact.gap = 0.05e-3;
+  if (effects.induced_overlap()) setup.multi_contact.gap = 0.05e-3;
   return setup;
 }
 
-inline EffectFlags classical() {
-  return {true, true, false, false};
+inline ModelChoice classical() {
+  return support::model_with(true, true, false, false);
 }
-inline EffectFlags undamped() {
-  return {false, true, false, false};
+inline ModelChoice undamped() {
+  return support::model_with(false, true, false, false);
 }
-inline EffectFlags frictionless() {
-  return {true, false, false, false};
+inline ModelChoice frictionless() {
+  return support::model_with(true, false, false, false);
 }
-inline EffectFlags undamped_multi_contact() {
-  return {false, true, true, true};
+inline ModelChoice undamped_multi_contact() {
+  return support::model_with(false, true, true, true);
 }
-inline EffectFlags with_rolling() {
-  return {true, true, true, false};
+inline ModelChoice with_rolling() {
+  return support::model_with(true, true, true, false);
 }
-inline EffectFlags multi_contact() {
-  return {true, true, false, true};
+inline ModelChoice multi_contact() {
+  return support::model_with(true, true, false, true);
 }
 
 } // namespace mcdem::hdf5_testing

@@ -1,5 +1,6 @@
 // The hydrogel compression case (MODEL.md §5) as the scene files in cases/ describe it.
 #include "io/scene.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -40,7 +41,7 @@ TEST(HydrogelCase, ClassicalSceneResolvesToTheReferenceSetUp) {
   EXPECT_EQ(s.walls.size(), 6u);
   EXPECT_EQ(s.dt, 1e-5);
   EXPECT_EQ(scene.steps, 120000u);
-  EXPECT_EQ(s.effects, (EffectFlags{true, true, false, false}));
+  EXPECT_EQ(s.model, (support::model_with(true, true, false, false)));
   EXPECT_EQ(s.gravity, (Vec3{0.0, 0.0, -9.81}));
   const Material& grain = s.materials.material(s.particles.material[0]);
   EXPECT_EQ(grain.youngs_modulus, 23.3e3);
@@ -67,7 +68,7 @@ TEST(HydrogelCase, ClassicalSceneResolvesToTheReferenceSetUp) {
 TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
   const Scene classical = read_scene(case_dir / "classical.toml");
   const Scene multi = read_scene(case_dir / "multicontact.toml");
-  EXPECT_TRUE(multi.setup.effects.multi_contact);
+  EXPECT_TRUE(multi.setup.model.induced_overlap());
   EXPECT_EQ(multi.setup.multi_contact.geometric_factor, 1.125);
   EXPECT_EQ(multi.setup.multi_contact.coupling, Coupling::lagged);
   EXPECT_TRUE(multi.output.probes.multi_contact);

@@ -135,8 +135,8 @@ TEST(CommandLine, CheckPrintsTheResolvedSetUpOfBothCases) {
     const auto scene = source_dir / "cases/hydrogel-compression" / name;
     const Outcome check = run_mcdem(folder, fmt::format("check '{}'", scene.string()));
     ASSERT_EQ(check.status, 0) << check.err;
-    for (const char* part : {"particles      514", "radius", "safe bound", "effects", "memory",
-                             "steps          120000"})
+    for (const char* part : {"particles      514", "radius", "safe bound", "contact model",
+                             "memory", "steps          120000"})
       EXPECT_NE(check.out.find(part), std::string::npos) << part << "\n" << check.out;
   }
 }

@@ -1,6 +1,7 @@
 // Newton's third law and mirror symmetry in the contact loop (kernel/contact_forces.hpp): both
 // sides of a pair evaluate the same canonical arithmetic, so their forces are exact negatives.
 #include "kernel/laws/hertz.hpp"
+#include "support/model_choices.hpp"
 #include "support/random_packing.hpp"
 
 #include <gtest/gtest.h>
@@ -22,7 +23,7 @@ TEST(ActionReaction, APairComputedFromBothSidesGetsExactlyOppositeForces) {
       MaterialTable({grain_material, {"soft", 3e6, 0.45, 1200.0}}, {{0, 1, 0.6, 0.4, 0.05}});
   s.particles.add({{0, 0, 0}, {0.3, 0.1, -0.05}, {20, -10, 5}, 5e-3, 2500, 0, 1});
   s.particles.add({{8.7e-3, 1.1e-3, 0.6e-3}, {-0.3, 0.05, 0.02}, {-5, 30, 0}, 4e-3, 1200, 1, 2});
-  s.effects = {true, true, true, false};
+  s.model = support::model_with(true, true, true, false);
   s.dt = 1e-6;
   s.skin = 0.5e-3;
   Simulation sim(std::move(s));
@@ -38,7 +39,7 @@ TEST(ActionReaction, APairComputedFromBothSidesGetsExactlyOppositeForces) {
 
 TEST(ActionReaction, ContactForcesOfADensePackingSumToZero) {
   support::PackingScene scene;
-  scene.effects = {true, true, false, false};
+  scene.model = support::model_with(true, true, false, false);
   SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(2000, 3), scene);
   const Vec3 gravity = setup.gravity;
   const MaterialTable materials = setup.materials;
@@ -90,7 +91,7 @@ TEST(Symmetry, MirrorSymmetricPileStaysExactlyMirrorSymmetric) {
   floor.normal = {0, 0, 1};
   s.walls = {floor};
   s.gravity = {0, 0, -9.81};
-  s.effects = {true, true, false, false};
+  s.model = support::model_with(true, true, false, false);
   s.dt = 2e-6;
   s.skin = 0.05 * r;
   Simulation sim(std::move(s));

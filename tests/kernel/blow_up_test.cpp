@@ -2,6 +2,7 @@
 // stops the run with an exception that names the grain by its tag.
 #include "integrator/blow_up.hpp"
 #include "integrator/simulation.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +22,7 @@ Simulation three_grains(Vec3 velocity_of_42) {
   s.particles.add({{0, 0, 0}, {}, {}, r, 2500, 0, 7});
   s.particles.add({{3 * r, 0, 0}, velocity_of_42, {}, r, 2500, 0, 42});
   s.particles.add({{6 * r, 0, 0}, {}, {}, r, 2500, 0, 9});
-  s.effects = {true, false, false, false};
+  s.model = support::model_with(true, false, false, false);
   s.dt = 1e-5;
   s.skin = 0.1 * r;
   return Simulation(std::move(s));

@@ -3,9 +3,10 @@
 // with every term of the law active, each grain's contact force and torque must be the sum of
 // its pairs evaluated one by one with contact_force, and the spring at the lower grain's entry
 // must be what that one evaluation leaves.
-#include "kernel/contact_law.hpp"
 #include "kernel/contact_lever.hpp"
+#include "kernel/model/contact_model.hpp"
 #include "kernel/pair_geometry.hpp"
+#include "support/model_choices.hpp"
 #include "support/pair_sum_oracle.hpp"
 #include "support/random_packing.hpp"
 
@@ -14,14 +15,15 @@
 using namespace mcdem;
 
 namespace {
-using AllEffects = EffectSet<effects::ViscousDamping, effects::MindlinFriction,
-                             effects::ConstantTorqueRolling, effects::NoMultiContact>;
+using AllEffects =
+    ContactModel<model::HertzNormal, model::RestitutionDamping, model::MindlinCoulomb,
+                 model::ConstantTorqueRolling, model::GeometricOverlap>;
 } // namespace
 
 TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   // 6000 grains: three blocks of 2048, and far more than the parallel threshold's block edges.
   support::PackingScene scene;
-  scene.effects = {true, true, true, false};
+  scene.model = support::model_with(true, true, true, false);
   scene.gravity = {};
   SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(6000, 11), scene);
   setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.3, 0.05}});
@@ -48,7 +50,7 @@ TEST(ContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
       const ContactGeometry g{pg.normal, pg.overlap, contact_lever(ra, pg.overlap),
                               contact_lever(rb, pg.overlap)};
       Vec3 spring{};
-      const ContactForce cf = contact_force<AllEffects>(
+      const ContactForce cf = AllEffects::evaluate(
           g, {p.velocity(a), p.spin(a)}, {p.velocity(b), p.spin(b)}, ra * rb / (ra + rb),
           1.0 / (p.inv_mass[a] + p.inv_mass[b]), sim.materials().pair(0, 0), spring, sim.dt());
       EXPECT_EQ(state.grain_springs[state.grain_spring_slot(list, a, s)], spring)
@@ -70,7 +72,7 @@ TEST(ContactBlocks, ItemsAreTheEvaluatedEntriesInSlotOrder) {
   // slot the springs use; with entries, each item names its row entry. Checked against a plain
   // walk over the rows of a packing of three blocks.
   support::PackingScene scene;
-  scene.effects = {true, true, false, true};
+  scene.model = support::model_with(true, true, false, true);
   const Simulation sim(support::packing_setup(support::PackingOptions::dense(5000, 3), scene));
   const NeighborList& list = sim.neighbor_list();
   const ContactItems& items = sim.contact_state().items;
@@ -98,7 +100,7 @@ TEST(ContactBlocks, ItemsAreTheEvaluatedEntriesInSlotOrder) {
 
 TEST(ContactBlocks, ClassicalItemsCarryNoEntries) {
   support::PackingScene scene;
-  scene.effects = {true, true, false, false};
+  scene.model = support::model_with(true, true, false, false);
   const Simulation sim(support::packing_setup(support::PackingOptions::dense(500, 4), scene));
   EXPECT_TRUE(sim.contact_state().items.entry.empty());
   EXPECT_FALSE(sim.contact_state().items.grain.empty());

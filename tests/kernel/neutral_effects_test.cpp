@@ -3,6 +3,7 @@
 // it does nothing. Where the arithmetic is the same the state must agree bit for bit; where the
 // switched-on effect adds terms that vanish only mathematically (spin terms of the relative
 // velocity that are perpendicular to the normal), to rounding.
+#include "support/model_choices.hpp"
 #include "support/random_packing.hpp"
 
 #include <gtest/gtest.h>
@@ -20,10 +21,10 @@ struct Parameters {
 
 // With unused_material the table holds a second material that no grain or wall has, so the run
 // takes the contact loop's general path instead of its one-material one.
-Simulation run(EffectFlags effects, Parameters parameters, std::uint64_t steps = 150,
+Simulation run(ModelChoice effects, Parameters parameters, std::uint64_t steps = 150,
                bool unused_material = false) {
   support::PackingScene scene;
-  scene.effects = effects;
+  scene.model = effects;
   SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(500, 11), scene);
   std::vector<Material> materials{scene.material};
   std::vector<PairInteraction> pairs{
@@ -72,44 +73,45 @@ void expect_close(const Simulation& a, const Simulation& b, double tolerance) {
 TEST(NeutralEffects, DampingOffIsRestitutionOne) {
   // e = 1 makes β = 0, so γ = 0 and every damping term adds a zero.
   for (bool friction : {false, true})
-    expect_same_bits(run({false, friction, false, false}, {0.5, 0.5, 0.0}),
-                     run({true, friction, false, false}, {1.0, 0.5, 0.0}));
+    expect_same_bits(run(support::model_with(false, friction, false, false), {0.5, 0.5, 0.0}),
+                     run(support::model_with(true, friction, false, false), {1.0, 0.5, 0.0}));
 }
 
 TEST(NeutralEffects, FrictionOffIsZeroFrictionCoefficient) {
   // Without damping the normal force does not read the relative velocity, so the spin terms that
   // friction adds to it change nothing, and a zero Coulomb limit caps the tangential force at 0.
-  expect_same_bits(run({false, false, false, false}, {}),
-                   run({false, true, false, false}, {0.5, 0.0, 0.0}));
+  expect_same_bits(run(support::model_with(false, false, false, false), {}),
+                   run(support::model_with(false, true, false, false), {0.5, 0.0, 0.0}));
   // With damping the approach speed gains ω × s terms that are perpendicular to n only up to
   // rounding (1e-16 relative per step); 150 steps of a dense packing amplify that to well below
   // 1e-9 of a radius.
-  expect_close(run({true, false, false, false}, {}), run({true, true, false, false}, {0.5, 0, 0}),
-               1e-9);
+  expect_close(run(support::model_with(true, false, false, false), {}),
+               run(support::model_with(true, true, false, false), {0.5, 0, 0}), 1e-9);
 }
 
 TEST(NeutralEffects, RollingOffIsZeroRollingFriction) {
   // μ_r = 0 gives a torque of exactly zero size.
-  expect_same_bits(run({true, true, false, false}, {0.5, 0.5, 0.0}),
-                   run({true, true, true, false}, {0.5, 0.5, 0.0}));
+  expect_same_bits(run(support::model_with(true, true, false, false), {0.5, 0.5, 0.0}),
+                   run(support::model_with(true, true, true, false), {0.5, 0.5, 0.0}));
 }
 
 TEST(NeutralEffects, OneMaterialLoopIsTheGeneralOne) {
   // The one-material specialisation reads the same constants the general loop gathers (the
   // multiple-contact model too, lagged, on the default gap of 0).
-  for (EffectFlags effects :
-       {EffectFlags{false, false, false, false}, EffectFlags{true, true, false, false},
-        EffectFlags{true, true, true, false}, EffectFlags{true, true, false, true}})
+  for (ModelChoice effects :
+       {support::model_with(false, false, false, false),
+        support::model_with(true, true, false, false), support::model_with(true, true, true, false),
+        support::model_with(true, true, false, true)})
     expect_same_bits(run(effects, {0.5, 0.5, 0.01}), run(effects, {0.5, 0.5, 0.01}, 150, true));
 }
 
 TEST(NeutralEffects, SwitchedOffEffectsAllocateNothing) {
-  const Simulation plain = run({false, false, false, false}, {}, 1);
+  const Simulation plain = run(support::model_with(false, false, false, false), {}, 1);
   EXPECT_TRUE(plain.contact_state().grain_springs.empty());
   EXPECT_TRUE(plain.contact_state().wall_springs.empty());
   EXPECT_TRUE(plain.contact_state().multi.induced_sum.empty());
   EXPECT_TRUE(plain.contact_state().multi.mirror.empty());
-  const Simulation frictional = run({false, true, false, false}, {}, 1);
+  const Simulation frictional = run(support::model_with(false, true, false, false), {}, 1);
   // One spring per pair: these grains are one block of the classical loop, whose pairs are
   // evaluated once (kernel/contact_blocks.hpp).
   EXPECT_EQ(2 * frictional.contact_state().grain_springs.size(),

@@ -95,13 +95,13 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   support::Packing packing = scrambled_packing(600);
   Particles& p = packing.particles;
   const double margin = 0.1e-3;
-  const EffectFlags flags{true, true, false, false};
+  const ContactHistory springs{true, false};
   CellGrid grid;
   const NeighborList old_list = build_neighbor_list(p, packing.walls, margin, grid);
   std::vector<std::uint32_t> identity(p.size());
   std::iota(identity.begin(), identity.end(), 0u);
   ContactState state;
-  state.rebuild(NeighborList{}, old_list, identity, flags);
+  state.rebuild(NeighborList{}, old_list, identity, springs);
   ASSERT_EQ(state.grain_springs.size(), state.items.offsets.back());
   ASSERT_LT(state.grain_springs.size(), old_list.partners.size()) << "pairs in a block keep one";
   ASSERT_EQ(state.wall_springs.size(), old_list.walls.size());
@@ -134,7 +134,7 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   const std::vector<std::uint32_t> order = space_filling_order(p);
   p.permute(order);
   const NeighborList new_list = build_neighbor_list(p, packing.walls, margin, grid);
-  state.rebuild(old_list, new_list, order, flags);
+  state.rebuild(old_list, new_list, order, springs);
   ASSERT_EQ(state.grain_springs.size(), state.items.offsets.back());
   ASSERT_EQ(state.wall_springs.size(), new_list.walls.size());
 

@@ -2,6 +2,7 @@
 // thread that writes only what it owns (kernel/parallel.hpp). A dense polydisperse packing in a
 // box of walls, with gravity, damping and friction, run through neighbour rebuilds and
 // reorders, must give the same bits at 1, 2 and 4 threads.
+#include "support/model_choices.hpp"
 #include "support/random_packing.hpp"
 #include "support/thread_count.hpp"
 
@@ -35,18 +36,18 @@ struct Outcome {
   std::uint64_t rebuilds = 0, contacts = 0;
 };
 
-Outcome run_dense_packing(int threads, EffectFlags effects, double rolling_friction,
+Outcome run_dense_packing(int threads, ModelChoice effects, double rolling_friction,
                           const MultiContactSettings& multi_contact) {
   test_threads::ScopedThreadCount scoped(threads);
   support::PackingScene scene;
-  scene.effects = effects;
+  scene.model = effects;
   scene.skin_in_radii = 0.2; // the dense packing expands: still a rebuild every few steps
   SimulationSetup setup =
       support::packing_setup(support::PackingOptions::dense(grain_count, 7), scene);
   setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.5, rolling_friction}});
   setup.multi_contact = multi_contact;
   Simulation sim(std::move(setup));
-  sim.run(effects.multi_contact ? multi_contact_steps : steps);
+  sim.run(effects.induced_overlap() ? multi_contact_steps : steps);
   return {sim.particles(), sim.walls(), sim.rebuild_count(), sim.contact_count()};
 }
 
@@ -67,7 +68,7 @@ void expect_same_bits(const Outcome& reference, const Outcome& other) {
   EXPECT_EQ(reference.contacts, other.contacts);
 }
 
-void check_invariance(EffectFlags effects, double rolling_friction,
+void check_invariance(ModelChoice effects, double rolling_friction,
                       const MultiContactSettings& multi_contact = {}) {
   const Outcome one = run_dense_packing(1, effects, rolling_friction, multi_contact);
   // The run must exercise what the test claims: many contacts, several rebuilds with reorders.
@@ -81,11 +82,11 @@ void check_invariance(EffectFlags effects, double rolling_friction,
 } // namespace
 
 TEST(ThreadInvariance, DensePackingWithFrictionIsBitIdenticalAt124Threads) {
-  check_invariance({true, true, false, false}, 0.0);
+  check_invariance(support::model_with(true, true, false, false), 0.0);
 }
 
 TEST(ThreadInvariance, DensePackingWithRollingResistanceIsBitIdenticalAt124Threads) {
-  check_invariance({true, true, true, false}, 0.05);
+  check_invariance(support::model_with(true, true, true, false), 0.05);
 }
 
 // The multiple-contact model's items write δ_eff and the force to both entries of a pair inside a
@@ -100,6 +101,6 @@ TEST(ThreadInvariance, DensePackingWithTheMultipleContactModelIsBitIdenticalAt12
     // the cap bounds the cost of the initial fixed point on this packing's 0.1 r̄ overlaps.
     mc.tolerance = 1e-6;
     mc.max_sweeps = 4;
-    check_invariance({true, true, false, true}, 0.0, mc);
+    check_invariance(support::model_with(true, true, false, true), 0.0, mc);
   }
 }

@@ -2,6 +2,7 @@
 // piecewise-linear program, and a Simulation moving its walls by it.
 #include "integrator/simulation.hpp"
 #include "kernel/walls.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -79,7 +80,7 @@ TEST(WallMotion, SimulationMovesItsWallsByTheProgram) {
   plate.normal = {0, 0, -1};
   plate.motion = plate_program();
   s.walls = {plate};
-  s.effects = {true, false, false, false};
+  s.model = support::model_with(true, false, false, false);
   s.dt = 1e-3;
   s.skin = 1e-3;
   Simulation sim(std::move(s));

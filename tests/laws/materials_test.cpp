@@ -1,4 +1,5 @@
 // The pair constants of MODEL.md §1 (kernel/materials.hpp).
+#include "kernel/laws/hertz.hpp"
 #include "kernel/materials.hpp"
 
 #include <gtest/gtest.h>
@@ -37,7 +38,7 @@ TEST(Materials, TableFillsBothOrdersOfAListedPairAndDefaultsTheRest) {
     const PairConstants& c = table.pair(a, b);
     EXPECT_DOUBLE_EQ(c.effective_modulus, effective_modulus(glass, rubber));
     EXPECT_DOUBLE_EQ(c.effective_shear_modulus, effective_shear_modulus(glass, rubber));
-    EXPECT_DOUBLE_EQ(c.damping_factor, damping_factor(0.5));
+    EXPECT_DOUBLE_EQ(c.damping_factor, laws::Hertz::damping_factor(0.5));
     EXPECT_EQ(c.friction, 0.4);
     EXPECT_EQ(c.rolling_friction, 0.02);
   }

@@ -7,6 +7,7 @@
 // elastic force that one evaluation gives, and set δ_eff = δ_L + S_a + S_b from the sums.
 #include "kernel/contact_forces.hpp"
 #include "kernel/contact_lever.hpp"
+#include "support/model_choices.hpp"
 #include "support/pair_sum_oracle.hpp"
 #include "support/random_packing.hpp"
 
@@ -15,13 +16,14 @@
 using namespace mcdem;
 
 namespace {
-using AllEffects = EffectSet<effects::ViscousDamping, effects::MindlinFriction,
-                             effects::ConstantTorqueRolling, effects::MultiContact>;
+using AllEffects =
+    ContactModel<model::HertzNormal, model::RestitutionDamping, model::MindlinCoulomb,
+                 model::ConstantTorqueRolling, model::InducedOverlap<Coupling::lagged>>;
 } // namespace
 
 TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   support::PackingScene scene;
-  scene.effects = {true, true, true, true};
+  scene.model = support::model_with(true, true, true, true);
   scene.gravity = {};
   const support::PackingOptions options = support::PackingOptions::dense(6000, 11);
   SimulationSetup setup = support::packing_setup(options, scene);
@@ -42,7 +44,8 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   ForceSettings settings;
   settings.dt = sim.dt();
   settings.multi_contact = sim.multi_contact();
-  ContactForces<AllEffects>::evaluate(p, walls, sim.materials(), list, state, settings);
+  ContactForces<AllEffects, true>::evaluate(p, walls, sim.materials(), list, state, settings,
+                                            nullptr);
   const MultiContactRows& rows = state.multi;
   const double gap = settings.multi_contact.gap;
 
@@ -68,7 +71,7 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
       const ContactGeometry g{rows.normal[s], target, contact_lever(ra, geometric),
                               contact_lever(rb, geometric)};
       Vec3 spring = before.grain_springs[slot];
-      const ContactForce cf = contact_force<AllEffects>(
+      const ContactForce cf = AllEffects::evaluate(
           g, {p.velocity(a), p.spin(a)}, {p.velocity(b), p.spin(b)}, ra * rb / (ra + rb),
           1.0 / (p.inv_mass[a] + p.inv_mass[b]), sim.materials().pair(0, 0), spring, sim.dt());
       EXPECT_EQ(state.grain_springs[slot], spring) << "pair " << a << "–" << b;

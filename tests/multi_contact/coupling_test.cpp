@@ -3,6 +3,7 @@
 // its fixed point, lagged and iterated agree as dt → 0, and threads change nothing.
 #include "boussinesq_field.hpp"
 #include "scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/laws/hertz.hpp"
 #include "kernel/parallel.hpp"
@@ -35,10 +36,10 @@ void expect_identical_state(const Simulation& a, const Simulation& b) {
     EXPECT_TRUE(a.walls()[w].force == b.walls()[w].force) << a.walls()[w].name;
 }
 
-SimulationSetup compressed_lattice(int per_side, EffectFlags effects,
+SimulationSetup compressed_lattice(int per_side, ModelChoice effects,
                                    const MultiContactSettings& mc) {
   SimulationSetup s = dense_lattice(per_side, 0.01, 0.08, 7);
-  s.effects = effects;
+  s.model = effects;
   s.multi_contact = mc;
   // The top plate comes down at 5 mm/s, compressing the packing as in the hydrogel case.
   s.walls[5].motion = WallMotion::constant_velocity({0, 0, -5e-3});
@@ -48,7 +49,8 @@ SimulationSetup compressed_lattice(int per_side, EffectFlags effects,
 } // namespace
 
 TEST(Coupling, ZeroGeometricFactorIsTheClassicalModelBitForBit) {
-  EffectFlags classical{true, true, false, false}, multi{true, true, false, true};
+  ModelChoice classical = support::model_with(true, true, false, false),
+              multi = support::model_with(true, true, false, true);
   Simulation reference(compressed_lattice(6, classical, {}));
   Simulation zero(compressed_lattice(6, multi, lagged(0.0, 0.05 * 0.01)));
   reference.run(300);
@@ -68,7 +70,7 @@ TEST(Coupling, APairAtASmallGapBecomesAContactThroughAThirdContact) {
   s.particles.add({{0, 0, za}, {}, {}, r, hydrogel_density, 0, 1});
   s.particles.add({{0, 0, zb}, {}, {}, r, hydrogel_density, 0, 2});
   s.walls = {plane("floor", {0, 0, 0}, {0, 0, 1})};
-  s.effects = {false, false, false, true};
+  s.model = support::model_with(false, false, false, true);
   s.multi_contact = iterated(1.125, 0.05 * r, 1e-14);
   s.dt = 1e-6;
   s.skin = 0.1 * r;
@@ -112,8 +114,8 @@ TEST(Coupling, APairAtASmallGapBecomesAContactThroughAThirdContact) {
 
 TEST(Coupling, IteratedForcesSatisfyTheFixedPointOnADensePacking) {
   const double tolerance = 1e-9;
-  SimulationSetup s =
-      compressed_lattice(5, {true, true, false, true}, iterated(1.125, 0.05 * 0.01, tolerance));
+  SimulationSetup s = compressed_lattice(5, support::model_with(true, true, false, true),
+                                         iterated(1.125, 0.05 * 0.01, tolerance));
   Simulation sim(std::move(s));
   sim.run(20);
   const auto& report = sim.last_report().multi;
@@ -201,7 +203,7 @@ TEST(Coupling, LaggedAndIteratedAgreeAsTheStepShrinks) {
     double plate_force[2];
     for (int mode = 0; mode < 2; ++mode) {
       SimulationSetup s =
-          compressed_lattice(4, {true, false, false, true},
+          compressed_lattice(4, support::model_with(true, false, false, true),
                              mode == 0 ? lagged(1.125, 5e-4) : iterated(1.125, 5e-4, 1e-12));
       s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.3, 0.0);
       s.dt = dt;
@@ -229,7 +231,7 @@ TEST(Coupling, OneAndTwoThreadsGiveTheSameBits) {
     std::vector<Simulation> runs;
     for (int threads : test_threads::thread_counts) {
       const test_threads::ScopedThreadCount scoped(threads);
-      runs.emplace_back(compressed_lattice(6, {true, true, false, true}, mc));
+      runs.emplace_back(compressed_lattice(6, support::model_with(true, true, false, true), mc));
       runs.back().run(150);
     }
     expect_identical_state(runs[0], runs[1]);
@@ -253,7 +255,7 @@ TEST(Coupling, SymmetricSqueezeGivesSymmetricOverlaps) {
                      static_cast<std::uint32_t>(k + 1)});
   s.walls = {plane("bottom", {0, 0, 0}, {0, 0, 1}),
              plane("top", {0, 0, 2 * (r - squeeze) + 2 * step}, {0, 0, -1})};
-  s.effects = {false, false, false, true};
+  s.model = support::model_with(false, false, false, true);
   s.multi_contact = iterated(1.125, 0.05 * r, 1e-14);
   s.dt = 1e-6;
   s.skin = 0.1 * r;
@@ -275,7 +277,7 @@ TEST(Coupling, TheGapGrowsWithTheInducedOverlapsOrReportsThem) {
     s.particles.add({{0, 0, r - 8e-4}, {}, {}, r, hydrogel_density, 0, 1});
     s.particles.add({{0, 0, 3 * r - 8e-4 + 5e-10}, {}, {}, r, hydrogel_density, 0, 2});
     s.walls = {plane("floor", {0, 0, 0}, {0, 0, 1})};
-    s.effects = {false, false, false, true};
+    s.model = support::model_with(false, false, false, true);
     s.multi_contact = lagged(1.125, 1e-9);
     s.multi_contact.grow_gap = grow;
     s.dt = 1e-6;
@@ -308,7 +310,7 @@ TEST(Coupling, LaggedStartsFromTheFixedPointOfTheInitialState) {
     s.particles.add({{0, 0, r - overlap}, {}, {}, r, hydrogel_density, 0, 1});
     s.walls = {plane("bottom", {0, 0, 0}, {0, 0, 1}),
                plane("top", {0, 0, 2 * (r - overlap)}, {0, 0, -1})};
-    s.effects = {false, false, false, true};
+    s.model = support::model_with(false, false, false, true);
     s.multi_contact = iterated(1.125, 0.05 * r, 1e-12);
     s.multi_contact.coupling = coupling;
     s.dt = 1e-6;
@@ -326,7 +328,7 @@ TEST(Coupling, BothEntriesOfEveryPairHoldTheSameBitsAcrossBlocks) {
   // written to both grains' entries, a pair across blocks by each side. Either way both entries
   // must hold the same δ_L, δ_eff and force, and opposite normals.
   support::PackingScene scene;
-  scene.effects = {true, true, false, true};
+  scene.model = support::model_with(true, true, false, true);
   const support::PackingOptions options = support::PackingOptions::dense(4500, 5);
   SimulationSetup setup = support::packing_setup(options, scene);
   setup.multi_contact.gap = 0.05 * options.mean_radius;

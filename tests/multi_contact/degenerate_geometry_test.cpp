@@ -1,6 +1,7 @@
 // Geometry where the point-force picture is singular (MODEL.md §4): the engine must stay finite,
 // regularise, and count what it regularised.
 #include "scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +28,7 @@ void expect_finite(const Simulation& sim) {
 SimulationSetup base(double r) {
   SimulationSetup s;
   s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.9, 0.3);
-  s.effects = {true, true, false, true};
+  s.model = support::model_with(true, true, false, true);
   s.multi_contact = iterated(1.125, 0.05 * r, 1e-10);
   s.dt = 1e-6;
   s.skin = 0.1 * r;

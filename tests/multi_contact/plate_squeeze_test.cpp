@@ -3,6 +3,7 @@
 // solves F = F_Hertz(δ_L + c F). The fixed point is solved here by bisection, independently of
 // the engine, and compared with the wall force the engine reports.
 #include "scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/laws/hertz.hpp"
 
@@ -26,7 +27,7 @@ SimulationSetup squeezed_grain(const Squeeze& q, const MultiContactSettings& mc,
   s.particles.add({{0, 0, q.radius - q.overlap}, {}, {}, q.radius, hydrogel_density, 0, 1});
   const double top = 2.0 * (q.radius - q.overlap);
   s.walls = {plane("bottom", {0, 0, 0}, {0, 0, 1}), plane("top", {0, 0, top}, {0, 0, -1})};
-  s.effects = {false, false, false, multi};
+  s.model = support::model_with(false, false, false, multi);
   s.multi_contact = mc;
   s.dt = 1e-6;
   s.skin = 0.1 * q.radius;

@@ -1,6 +1,7 @@
 #pragma once
 // Small scenes for the multiple-contact tests, built in code so each test states its geometry.
 #include "integrator/simulation.hpp"
+#include "support/model_choices.hpp"
 
 #include <cstdint>
 
@@ -73,7 +74,7 @@ inline SimulationSetup dense_lattice(int per_side, double radius, double squeeze
              plane("ylo", {0, 0, 0}, {0, 1, 0}), plane("yhi", {0, side, 0}, {0, -1, 0}),
              plane("zlo", {0, 0, 0}, {0, 0, 1}), plane("zhi", {0, 0, side}, {0, 0, -1})};
   s.gravity = {0, 0, -9.81};
-  s.effects = {true, true, false, false};
+  s.model = support::model_with(true, true, false, false);
   s.dt = 1e-5;
   s.skin = 0.1 * radius;
   return s;

@@ -2,6 +2,7 @@
 // energy conservation of the elastic contact.
 #include "kernel/laws/hertz.hpp"
 #include "scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,7 +25,7 @@ struct Impact {
 };
 
 Impact collide(double restitution) {
-  SimulationSetup s = scene(restitution, 0.0, {true, false, false, false}, dt);
+  SimulationSetup s = scene(restitution, 0.0, support::model_with(true, false, false, false), dt);
   const double gap = 0.01 * radius; // touches after ~50 steps
   s.particles.add({{-radius - gap, 0, 0}, {0.5 * impact_speed, 0, 0}, {}, radius, density, 0, 1});
   s.particles.add({{radius + gap, 0, 0}, {-0.5 * impact_speed, 0, 0}, {}, radius, density, 0, 2});

@@ -1,6 +1,7 @@
 // Oblique impact of a sphere on a plane (Maw, Barber & Fawcett 1976; the rigid-body impulse
 // picture of Walton 1993 for gross sliding), MODEL.md §2.
 #include "scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,8 @@ struct Rebound {
 };
 
 Rebound bounce(double restitution, double friction, Vec3 velocity) {
-  SimulationSetup s = scene(restitution, friction, {true, friction > 0.0, false, false}, dt);
+  SimulationSetup s =
+      scene(restitution, friction, support::model_with(true, friction > 0.0, false, false), dt);
   s.particles.add({{0, 0, 1.0002 * radius}, velocity, {}, radius, density, 0, 1});
   s.walls = {plane({0, 0, 0}, {0, 0, 1})};
   Simulation sim(std::move(s));

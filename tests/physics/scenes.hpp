@@ -38,10 +38,10 @@ inline Wall plane(Vec3 point, Vec3 normal) {
   return w;
 }
 
-inline SimulationSetup scene(double restitution, double friction, EffectFlags effects, double dt) {
+inline SimulationSetup scene(double restitution, double friction, ModelChoice effects, double dt) {
   SimulationSetup s;
   s.materials = MaterialTable({grain_material}, {{0, 0, restitution, friction, 0.0}});
-  s.effects = effects;
+  s.model = effects;
   s.dt = dt;
   s.skin = 0.1 * radius;
   return s;

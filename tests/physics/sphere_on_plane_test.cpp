@@ -2,6 +2,7 @@
 // tangential force, and rolling without slipping (MODEL.md §2). Rigid-body results from any
 // mechanics text (e.g. Goldstein; the 5/7 rules follow from I = (2/5) m r²).
 #include "scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +15,7 @@ using namespace mcdem::scenes;
 namespace {
 // The contact period at the static overlap is ~5 ms; dt = 10 µs resolves it with ~500 steps.
 constexpr double dt = 1e-5;
-const EffectFlags frictional{true, true, false, false};
+const ModelChoice frictional = support::model_with(true, true, false, false);
 
 // A sphere resting on a horizontal plane z = 0 at its static overlap, with the given velocity
 // and spin.
@@ -32,7 +33,7 @@ TEST(SphereOnPlane, SettlesAtTheStaticHertzOverlap) {
   // Dropped from touching, with e = 0.3: each half oscillation keeps 0.3 of the amplitude, so
   // after 0.1 s (~20 periods) the remainder is ~1e-20 of the overlap. Verlet's fixed point is
   // the exact force balance whatever dt, so only rounding is left: 1e-9 relative.
-  SimulationSetup s = scene(0.3, 0.0, {true, false, false, false}, dt);
+  SimulationSetup s = scene(0.3, 0.0, support::model_with(true, false, false, false), dt);
   s.particles.add({{0, 0, radius}, {}, {}, radius, density, 0, 1});
   s.walls = {plane({0, 0, 0}, {0, 0, 1})};
   s.gravity = {0, 0, -gravity};

@@ -3,6 +3,7 @@
 // admissible Poisson ratios, and a packing near jamming.
 #include "stability_audit.hpp"
 #include "stress_scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include "integrator/blow_up.hpp"
 
@@ -23,7 +24,7 @@ SimulationSetup dense_box(std::size_t grains, double spacing, double poisson, co
   options.spacing = spacing;
   support::PackingScene scene;
   scene.material = {"soft", 1e7, poisson, 1000.0};
-  scene.effects = {true, true, false, false};
+  scene.model = support::model_with(true, true, false, false);
   SimulationSetup s = support::packing_setup(options, scene);
   s.walls[5].motion = WallMotion::constant_velocity({0, 0, -5e-3});
   apply(model, s, mean_radius, geometric_factor);

@@ -3,6 +3,7 @@
 // edge of the grid's domain.
 #include "stability_audit.hpp"
 #include "stress_scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include "integrator/blow_up.hpp"
 
@@ -25,7 +26,7 @@ TEST_P(DegenerateGeometry, AlmostCoincidentCentresAndContactPoints) {
   const double height = large + small - 0.05 * small;
   s.particles.add({{0, 0, height}, {}, {}, small, 1000.0, 0, 2});
   s.particles.add({{1e-13, 0, height}, {}, {}, small, 1000.0, 0, 3});
-  s.effects = {true, true, false, false};
+  s.model = support::model_with(true, true, false, false);
   apply(GetParam(), s, small);
   s.dt = safe_dt(s);
   s.skin = 0.1 * small;
@@ -55,7 +56,7 @@ TEST_P(DegenerateGeometry, AlmostCoincidentCentresAndContactPoints) {
   }
   // Both small grains press on the large one at almost the same point, so each source lies
   // inside the other's contact patch: the distance floor must have been used.
-  if (sim.effects().multi_contact) {
+  if (sim.model().induced_overlap()) {
     EXPECT_GT(distance_floors, 0u);
   }
 }
@@ -72,7 +73,7 @@ TEST_P(DegenerateGeometry, GrainsOnCellBoundariesAndOnTheEdgeOfTheDomain) {
   s.materials = single_material({"rubber", 1e7, 0.3, 1000.0}, 0.5, 0.3);
   for (int k = 0; k < grains; ++k)
     s.particles.add({{k * spacing, 0, 0}, {}, {}, r, 1000.0, 0, static_cast<std::uint32_t>(k + 1)});
-  s.effects = {true, true, false, false};
+  s.model = support::model_with(true, true, false, false);
   apply(GetParam(), s, r);
   s.multi_contact.gap = 0.0625 * r;
   s.skin = cell - 2 * r - (GetParam().multi_contact ? s.multi_contact.gap : 0.0);
@@ -91,7 +92,7 @@ TEST_P(DegenerateGeometry, GrainsOnCellBoundariesAndOnTheEdgeOfTheDomain) {
         touching += norm(p.position(j) - p.position(i)) < p.radius[i] + p.radius[j];
     // The list must hold every touching pair; the multiple-contact model may add pairs that
     // touch only through induced overlaps.
-    if (sim.effects().multi_contact)
+    if (sim.model().induced_overlap())
       ASSERT_GE(sim.contact_count(), touching) << "step " << step;
     else
       ASSERT_EQ(sim.contact_count(), touching) << "step " << step;

@@ -2,6 +2,7 @@
 // a floor and a top plate that comes down fast, at the safe time step.
 #include "stability_audit.hpp"
 #include "stress_scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -38,7 +39,7 @@ SimulationSetup glass_cylinder(const Model& model, int layers) {
   s.walls.push_back(plane("plate", {0, 0, layers * spacing}, {0, 0, -1},
                           WallMotion::constant_velocity({0, 0, -plate_speed})));
   s.gravity = {0, 0, -9.81};
-  s.effects = {true, true, false, false};
+  s.model = support::model_with(true, true, false, false);
   apply(model, s, mean_radius);
   s.dt = safe_dt(s);
   s.skin = 0.1 * mean_radius;
@@ -77,7 +78,7 @@ TEST_P(GlassCylinder, CompressedByAFastPlateStaysStableAndPhysical) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = i + 1; j < p.size(); ++j)
       EXPECT_LT(p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i)), 0.1 * mean_radius);
-  if (sim.effects().multi_contact && sim.multi_contact().coupling == Coupling::iterated) {
+  if (sim.model().induced_overlap() && sim.multi_contact().coupling == Coupling::iterated) {
     const auto& report = sim.last_report().multi;
     EXPECT_TRUE(report.residual <= sim.multi_contact().tolerance ||
                 report.sweeps == sim.multi_contact().max_sweeps);

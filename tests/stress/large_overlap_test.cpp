@@ -2,6 +2,7 @@
 // pushed into the floor by a fast plate until both of its contacts reach δ/r = 0.3.
 #include "stability_audit.hpp"
 #include "stress_scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include "kernel/laws/hertz.hpp"
 
@@ -25,7 +26,7 @@ TEST_P(LargeOverlap, OctahedralClusterAtThreeTenthsOfARadiusFliesApart) {
   // Neighbours 1.7 r from the centre are 2.4 r from each other: only the six central contacts.
   for (const Vec3& axis : axes)
     s.particles.add({1.7 * radius * axis, {}, {}, radius, glass.density, 0, tag++});
-  s.effects = {false, false, false, false};
+  s.model = support::model_with(false, false, false, false);
   apply(GetParam(), s, radius);
   s.dt = safe_dt(s);
   s.skin = 0.1 * radius;
@@ -47,7 +48,7 @@ TEST_P(LargeOverlap, OctahedralClusterAtThreeTenthsOfARadiusFliesApart) {
   // potential, so only the gain is bounded.
   const double kinetic = audit.measure(sim).kinetic;
   EXPECT_LE(kinetic, stored + audit.slack());
-  if (!sim.effects().multi_contact) {
+  if (!sim.model().induced_overlap()) {
     EXPECT_GE(kinetic, stored - audit.slack());
   }
   EXPECT_GT(kinetic, 0.5 * stored);
@@ -64,7 +65,7 @@ TEST_P(LargeOverlap, FastPlatePushesAGrainIntoTheFloor) {
              plane("plate", {0, 0, 2 * radius}, {0, 0, -1},
                    WallMotion::program({0.0, stop}, {{}, {0, 0, -travel}}))};
   s.gravity = {0, 0, -9.81};
-  s.effects = {true, true, false, false};
+  s.model = support::model_with(true, true, false, false);
   apply(GetParam(), s, radius);
   s.dt = safe_dt(s);
   s.skin = 0.1 * radius;
@@ -87,7 +88,7 @@ TEST_P(LargeOverlap, FastPlatePushesAGrainIntoTheFloor) {
   const double hertz =
       laws::Hertz::elastic_force(sim.materials().pair(0, 0).effective_modulus,
                                  laws::Hertz::contact_radius(radius, plate_overlap), plate_overlap);
-  if (sim.effects().multi_contact)
+  if (sim.model().induced_overlap())
     // Two contacts at opposite poles raise each other's overlap (MODEL.md §4): stiffer.
     EXPECT_GT(plate_load, 1.01 * hertz);
   else

@@ -2,6 +2,7 @@
 // it, released from slight overlaps.
 #include "stability_audit.hpp"
 #include "stress_scenes.hpp"
+#include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,7 +29,7 @@ SimulationSetup crowded_grain(const Model& model) {
     s.particles.add(
         {distance * direction, {}, {}, small_radius, 1000.0, 0, static_cast<std::uint32_t>(k + 2)});
   }
-  s.effects = {true, true, false, false};
+  s.model = support::model_with(true, true, false, false);
   apply(model, s, small_radius);
   s.dt = safe_dt(s);
   s.skin = 0.1 * small_radius;

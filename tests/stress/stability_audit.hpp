@@ -36,7 +36,7 @@ inline Energies energies(const Simulation& sim) {
   const NeighborList& list = sim.neighbor_list();
   const ContactState& state = sim.contact_state();
   const auto& rows = state.multi;
-  const bool multi = sim.effects().multi_contact, friction = sim.effects().friction;
+  const bool multi = sim.model().induced_overlap(), friction = sim.model().has_tangential();
   const double dt = sim.dt();
   Energies e;
   const auto add_contact = [&](double law_overlap, double geometric_overlap, double r_star,

@@ -58,7 +58,7 @@ inline Wall plane(std::string name, Vec3 point, Vec3 normal, WallMotion motion =
 // overlaps of interest.
 inline void apply(const Model& model, SimulationSetup& s, double mean_radius,
                   double geometric_factor = 1.125) {
-  s.effects.multi_contact = model.multi_contact;
+  s.model.overlap = model.multi_contact ? "induced" : "geometric";
   s.multi_contact.geometric_factor = geometric_factor;
   s.multi_contact.coupling = model.coupling;
   s.multi_contact.gap = 0.05 * mean_radius;

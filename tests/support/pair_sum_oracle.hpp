@@ -3,8 +3,8 @@
 // tests/multi_contact/block_forces_test.cpp): every pair evaluated once with contact_force, its
 // force and torques collected per grain, and each grain's total compared with what the loop
 // wrote.
-#include "kernel/contact_law.hpp"
 #include "kernel/contact_state.hpp"
+#include "kernel/model/contact_model.hpp"
 #include "kernel/neighbor_list.hpp"
 #include "kernel/particles.hpp"
 #include "support/random_packing.hpp"

@@ -99,7 +99,7 @@ SimulationSetup packing_setup(const PackingOptions& options, const PackingScene&
   setup.particles = std::move(packing.particles);
   setup.walls = std::move(packing.walls);
   setup.gravity = scene.gravity;
-  setup.effects = scene.effects;
+  setup.model = scene.model;
   setup.skin = scene.skin_in_radii * o.mean_radius;
   return setup;
 }

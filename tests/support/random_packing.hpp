@@ -50,7 +50,7 @@ struct PackingScene {
   double restitution = 0.5;
   double friction = 0.5;
   Vec3 gravity{0.0, 0.0, -9.81};
-  EffectFlags effects{};
+  ModelChoice model{};
   double dt_fraction_of_safe = 0.5;
   double skin_in_radii = 0.1;
 };

@@ -1,0 +1,20 @@
+#pragma once
+// Per-grain tensors of the contact network, from the forces the contact loop recorded
+// (kernel/contact_force_record.hpp).
+#include "contact_force_record.hpp"
+#include "particles.hpp"
+
+#include <array>
+#include <vector>
+
+namespace mcdem {
+
+// Row-major σ_kl = (1/V) Σ_c s_c,k F_c,l: the lever s_c points from the centre to the contact
+// and F_c is the force on the grain, so a grain squeezed by its contacts has a negative trace
+// (tension positive, the sign of continuum mechanics).
+using StressTensor = std::array<double, 9>;
+
+// Per grain in memory order.
+std::vector<StressTensor> grain_stress(const ContactForceRecord& record, const Particles& p);
+
+} // namespace mcdem

@@ -1,0 +1,115 @@
+#pragma once
+// A contact model is one policy per slot (normal, damping, tangential, rolling, overlap source,
+// each in its own header here). evaluate() is the one evaluation of a contact: grain–grain and
+// grain–wall contacts (a wall is a partner of infinite radius and mass, lever 0), the classical
+// and the multiple-contact model all come through it. The caller supplies the overlap the law
+// sees (δ_L or δ_eff) and the geometry in canonical order (a is the lower index, or the grain
+// when b is a wall), so the two sides of a pair run this very code on the very same inputs and
+// get forces that are exact negatives of each other.
+#include "damping.hpp"
+#include "kernel/materials.hpp"
+#include "kernel/vec3.hpp"
+#include "needs.hpp"
+#include "normal.hpp"
+#include "overlap_source.hpp"
+#include "rolling.hpp"
+#include "tangential.hpp"
+
+#include <cmath>
+
+namespace mcdem {
+
+struct ContactGeometry {
+  Vec3 normal;    // unit, from a towards b
+  double overlap; // δ the force law sees, > 0
+  double lever_a; // from a's centre to the contact point, along +normal
+  double lever_b; // from b's centre to the contact point, along −normal (0 for a wall)
+};
+
+struct BodyMotion {
+  Vec3 velocity;
+  Vec3 spin;
+};
+
+struct ContactForce {
+  Vec3 force_on_a;          // normal plus tangential
+  Vec3 tangential_on_a;     // for the torques: a gets lever_a n × F_t, b gets lever_b n × F_t
+  Vec3 rolling_torque_on_a; // b gets the opposite
+  double elastic_normal_force;
+  double normal_force; // the signed magnitude N of the normal force −N n on a, damping included
+};
+
+template <class NormalLaw, class DampingLaw, class TangentialLaw, class RollingLaw,
+          class OverlapSource>
+struct ContactModel {
+  using Normal = NormalLaw;
+  using Damping = DampingLaw;
+  using Tangential = TangentialLaw;
+  using Rolling = RollingLaw;
+  using Overlap = OverlapSource;
+
+  static constexpr model::Needs needs =
+      Normal::needs | Damping::needs | Tangential::needs | Rolling::needs;
+  static constexpr bool has_damping = Damping::enabled;
+  static constexpr bool has_tangential = Tangential::enabled;
+  static constexpr bool has_rolling = Rolling::enabled;
+  static constexpr bool induced_overlap = Overlap::induced;
+  static constexpr int history_doubles = Tangential::history_doubles;
+
+  // The combinations a run may choose; the registry compiles only these, and refuses the others
+  // naming both slots (kernel/model/registry.cpp).
+  static constexpr bool rolling_without_tangential = Rolling::enabled && !Tangential::enabled;
+  static constexpr bool induced_without_support =
+      Overlap::induced && !Normal::supports_induced_overlap;
+  static constexpr bool valid = !rolling_without_tangential && !induced_without_support;
+
+  static ContactForce evaluate(const ContactGeometry& g, const BodyMotion& a, const BodyMotion& b,
+                               double effective_radius, double effective_mass,
+                               const PairConstants& pair, Vec3& spring, double dt) {
+    const model::NormalResponse normal = Normal::respond(pair, effective_radius, g.overlap);
+    ContactForce out{};
+    out.elastic_normal_force = normal.elastic_force;
+
+    // Velocity of a's material at the contact point relative to b's.
+    Vec3 relative_velocity{};
+    if constexpr (needs.velocity) {
+      relative_velocity = a.velocity - b.velocity;
+      if constexpr (has_tangential) {
+        relative_velocity += cross(a.spin, g.lever_a * g.normal);
+        relative_velocity += cross(b.spin, g.lever_b * g.normal);
+      }
+    }
+    const double approach_speed = dot(relative_velocity, g.normal); // −v_n, > 0 closing
+
+    // docs/model.md §2: F_n = −(k_n δ − γ_n v_n) n on a.
+    double normal_magnitude = normal.elastic_force;
+    if constexpr (has_damping)
+      normal_magnitude +=
+          Damping::coefficient(pair.damping_factor, normal.stiffness, effective_mass) *
+          approach_speed;
+    out.normal_force = normal_magnitude;
+    out.force_on_a = -normal_magnitude * g.normal;
+
+    if constexpr (has_tangential) {
+      const Vec3 tangential_velocity = relative_velocity - approach_speed * g.normal;
+      const Vec3 tangential = Tangential::template force<Damping>(
+          spring, g.normal, tangential_velocity, normal.contact_radius, pair, effective_mass,
+          std::abs(normal_magnitude), dt);
+      // Component by component: a whole-struct copy here stops GCC vectorising contact batches.
+      out.tangential_on_a.x = tangential.x;
+      out.tangential_on_a.y = tangential.y;
+      out.tangential_on_a.z = tangential.z;
+      out.force_on_a += tangential;
+    } else {
+      (void)spring;
+      (void)dt;
+    }
+
+    if constexpr (has_rolling)
+      out.rolling_torque_on_a = Rolling::torque(a.spin - b.spin, g.normal, pair, effective_radius,
+                                                std::abs(normal_magnitude));
+    return out;
+  }
+};
+
+} // namespace mcdem

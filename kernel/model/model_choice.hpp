@@ -1,0 +1,25 @@
+#pragma once
+// What a scene asks of the contact model: one policy name per slot (kernel/model/registry.hpp
+// lists them), plus the parameters that belong to a slot rather than to a pair of materials.
+#include <string>
+
+namespace mcdem {
+
+struct ModelChoice {
+  std::string normal = "hertz";
+  std::string damping = "restitution";
+  std::string tangential = "mindlin";
+  std::string rolling = "none";
+  std::string overlap = "geometric";
+  double normal_stiffness = 0.0; // [N/m], the linear normal law's k
+
+  bool has_damping() const;
+  bool has_tangential() const;
+  bool has_rolling() const;
+  bool induced_overlap() const;
+  // E.g. "Hertz normal, restitution damping, Mindlin tangential".
+  std::string describe() const;
+  bool operator==(const ModelChoice&) const = default;
+};
+
+} // namespace mcdem

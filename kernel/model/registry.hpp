@@ -1,0 +1,59 @@
+#pragma once
+// The only place that lists the compiled contact models. Each slot's policies are a type list;
+// the models are their product, less the combinations a model rejects (ContactModel::valid),
+// and a run's choice is matched against each policy's `name`. Adding a law to a slot is one
+// header and one entry in its list here (docs/architecture.md, "Adding a contact law").
+#include "contact_model.hpp"
+#include "kernel/contact_loop.hpp"
+#include "model_choice.hpp"
+#include "type_list.hpp"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mcdem::model {
+
+using Normals = TypeList<HertzNormal, HookeNormal>;
+using Dampings = TypeList<NoDamping, RestitutionDamping>;
+using Tangentials = TypeList<NoTangential, MindlinCoulomb>;
+using Rollings = TypeList<NoRolling, ConstantTorqueRolling>;
+using Overlaps = TypeList<GeometricOverlap, InducedOverlap<Coupling::lagged>,
+                          InducedOverlap<Coupling::iterated>>;
+
+using Models = ValidProduct<ContactModel, TypeList<>, Normals, Dampings, Tangentials, Rollings,
+                            Overlaps>::type;
+
+// The names each slot accepts, for scenes and `mcdem check`.
+struct SlotNames {
+  std::string_view slot;
+  std::vector<std::string_view> names;
+};
+std::vector<SlotNames> slot_names();
+
+// What a run takes from its normal law at set-up.
+struct NormalLaw {
+  std::string_view name;
+  double (*damping_factor)(double restitution);
+  double (*elastic_energy)(const PairConstants&, double effective_radius, double overlap);
+  TimeStepBasis time_step_basis;
+};
+
+} // namespace mcdem::model
+
+namespace mcdem {
+
+// Everything decided once per run, in one dispatch: the slots, the coupling of an induced
+// overlap and whether every pair shares one material pick a compiled contact loop.
+struct SelectedModel {
+  ContactLoop evaluate = nullptr;
+  model::NormalLaw normal;
+  ContactHistory history;
+};
+
+// Throws std::invalid_argument naming the slot and its choices for a name no policy has, or
+// both slots for a combination that is not compiled.
+SelectedModel select_model(const ModelChoice& choice, Coupling coupling, bool one_material);
+model::NormalLaw normal_law(std::string_view name);
+
+} // namespace mcdem

@@ -1,0 +1,19 @@
+#pragma once
+// Contact models by the switches of a scene's [model] table, for tests and benchmarks.
+#include "kernel/model/contact_model.hpp"
+#include "kernel/model/model_choice.hpp"
+#include "support/model_choices.hpp"
+
+namespace mcdem::support {
+
+inline ModelChoice model_with(bool damping, bool tangential, bool rolling, bool induced) {
+  ModelChoice m;
+  m.damping = damping ? model::RestitutionDamping::name : model::NoDamping::name;
+  m.tangential = tangential ? model::MindlinCoulomb::name : model::NoTangential::name;
+  m.rolling = rolling ? model::ConstantTorqueRolling::name : model::NoRolling::name;
+  m.overlap =
+      induced ? model::InducedOverlap<Coupling::lagged>::name : model::GeometricOverlap::name;
+  return m;
+}
+
+} // namespace mcdem::support
