@@ -37,6 +37,7 @@ endif()
 
 add_subdirectory(kernel)
 add_subdirectory(integrator)
+add_subdirectory(packing)
 add_subdirectory(io)
 
 # The seeded packing generator serves the tests and the benchmarks alike.

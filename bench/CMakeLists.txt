@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 
 add_library(mcdem_bench_support settled_packing.cpp)
-target_link_libraries(mcdem_bench_support PUBLIC mcdem_integrator mcdem_packing)
+target_link_libraries(mcdem_bench_support PUBLIC mcdem::packing mcdem_packing)
 
 # One Google Benchmark file per stage of the step, in one program.
 add_executable(mcdem_stages cell_grid.cpp neighbor_list.cpp contact_forces.cpp multi_contact.cpp

@@ -1,7 +1,7 @@
 #include "settled_packing.hpp"
 
-#include "integrator/packing_generator.hpp"
 #include "integrator/time_step.hpp"
+#include "packing/packing_generator.hpp"
 
 #include <map>
 #include <mutex>

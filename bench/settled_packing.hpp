@@ -1,6 +1,6 @@
 #pragma once
 // The packing every benchmark measures on: a dense, settled polydisperse packing from the
-// generator of `mcdem pack` (integrator/packing_generator), the state a quasi-static compression
+// generator of `mcdem pack` (packing/packing_generator), the state a quasi-static compression
 // leaves behind. Made once per grain count and kept for the run.
 #include "integrator/simulation.hpp"
 

@@ -1,10 +1,5 @@
 add_library(mcdem_integrator
   blow_up.cpp
-  overlap_relaxation.cpp
-  packing_generator.cpp
-  packing_measures.cpp
-  radius_distribution.cpp
-  random_placement.cpp
   simulation.cpp
   time_step.cpp
   velocity_verlet.cpp)

@@ -24,7 +24,7 @@ add_library(mcdem_io
   toml_table.cpp
   xdmf.cpp)
 add_library(mcdem::io ALIAS mcdem_io)
-target_link_libraries(mcdem_io PUBLIC mcdem::integrator tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(mcdem_io PUBLIC mcdem::integrator mcdem::packing tomlplusplus::tomlplusplus fmt::fmt)
 target_include_directories(mcdem_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(mcdem_io PUBLIC ${HDF5_C_LIBRARIES})
 

@@ -1,9 +1,9 @@
 #include "pack_command.hpp"
 
 #include "input_error.hpp"
-#include "integrator/packing_measures.hpp"
 #include "kernel/parallel.hpp"
 #include "lammps_data_writer.hpp"
+#include "packing/packing_measures.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>

@@ -1,10 +1,10 @@
 #pragma once
 // What `mcdem pack` does once its arguments are parsed: turn them into a packing recipe
-// (refusing options that do not fit together), make the packing (integrator/packing_generator),
+// (refusing options that do not fit together), make the packing (packing/packing_generator),
 // write it as a LAMMPS data file and print what it is: solid fraction, coordination, overlaps,
 // how settled. Returns the process exit status and never throws for bad input.
 #include "exit_status.hpp"
-#include "integrator/packing_generator.hpp"
+#include "packing/packing_generator.hpp"
 
 #include <cstdint>
 #include <filesystem>

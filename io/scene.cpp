@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace mcdem::io {
 
@@ -153,6 +154,11 @@ ModelSettings read_model(TomlTable& top) {
     settings.skin = *skin;
   }
   read_multi_contact(*model, settings);
+  try {
+    select_model(settings.model, settings.multi_contact.coupling, true);
+  } catch (const std::invalid_argument& error) {
+    model->fail(m.induced_overlap() ? "multi_contact" : "normal", error.what());
+  }
   model->reject_unknown_keys();
   return settings;
 }

@@ -1,5 +1,7 @@
 #include "contact_batch.hpp"
 
+#include "tuning.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,10 +9,7 @@ namespace mcdem {
 
 namespace {
 
-// The partners' values are where a step at 10⁵ grains waits (README "Where the time goes"):
-// each scalar pass asks for those of the item this far ahead, so that they have arrived when it
-// gets there. 32 items measured faster than 8 and 16, and no slower than 64.
-constexpr std::size_t prefetch_distance = 32;
+constexpr std::size_t prefetch_distance = tuning::partner_prefetch_distance;
 
 std::uint32_t partner_ahead(std::size_t k, std::size_t items, const std::uint32_t* partner) {
   return k + prefetch_distance < items ? partner[k + prefetch_distance] : partner[k];
@@ -183,8 +182,8 @@ void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& row
       size, row_grain, partner, entry, within.data(), effective.data(), near_grain.data(),
       near_partner.data(), near_slot.data(), near_entry.data(), near_effective.data());
   // The whole batch at once, not a distance ahead: the law is a vector loop, whose gathers
-  // then find them in cache (the lagged step of bench/multi_contact_cost at 10⁵ grains about
-  // 5 % faster, the same at 10⁴). For the classical scalar passes this shape measured slower.
+  // then find them in cache (the lagged step of multi_contact_cost at 10⁵ grains about 5 %
+  // faster, the same at 10⁴). For the classical scalar passes this shape measured slower.
   for (std::size_t k = 0; k < kept; ++k) {
     const std::uint32_t j = near_partner[k];
     prefetch(j, p.radius.data());

@@ -42,10 +42,10 @@ struct ItemRun {
 
 // What the classical law needs of each kept item's two grains, in canonical order (a the lower
 // index of the row grain and its partner) and in item order, so that the vector loop reads it in
-// order instead of gathering it. Scalar passes fill it (kernel/contact_batch.cpp): this
-// machine's AMD cores take longer over a vector gather than over the same scalar loads, and the
-// within-reach pass loads the centres and radii anyway. The multiple-contact items gather
-// instead: for them the same copies measured slower (README "Performance").
+// order instead of gathering it. Scalar passes fill it (kernel/contact_batch.cpp): AMD's Zen 4
+// cores take longer over a vector gather than over the same scalar loads, and the within-reach
+// pass loads the centres and radii anyway. The multiple-contact items gather instead: for them
+// the same copies measured slower (multi_contact_cost, lagged).
 struct KeptPairs {
   AlignedVector<double> sx, sy, sz; // separation b − a
   AlignedVector<double> ra, rb;
@@ -110,7 +110,7 @@ struct ContactBatch {
   // loop and the sums skip the skin's entries, a quarter of a settled packing's, and fills
   // kept_pairs, with the velocities or the spins only where the law reads them. The inverse masses
   // go with the velocities, though only damping reads them: friction without damping copying
-  // none measured no faster (README "What each effect costs").
+  // none measured no faster (mcdem_stages, contact_forces/hertz_mindlin at 10⁵ grains).
   void keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity, bool with_spin);
   // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated

@@ -8,15 +8,15 @@
 #include "aligned_vector.hpp"
 #include "neighbor_list.hpp"
 
+#include "tuning.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 
 namespace mcdem {
 
-// Large enough that most pairs are inside a block (Morton-ordered grains make a compact lump),
-// small enough that a few dozen blocks share the cores of a 10⁵-grain run.
-inline constexpr std::size_t contact_block_grains = 2048;
+inline constexpr std::size_t contact_block_grains = tuning::contact_block_grains;
 
 inline std::size_t block_start(std::size_t grain) {
   return grain - grain % contact_block_grains;

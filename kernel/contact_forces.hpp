@@ -15,6 +15,7 @@
 #include "pair_geometry.hpp"
 #include "parallel.hpp"
 #include "particles.hpp"
+#include "tuning.hpp"
 #include "walls.hpp"
 
 #include <algorithm>
@@ -75,8 +76,7 @@ public:
 private:
   enum TallySlot { coincident = 0 };
   enum MaxSlot { residual = 0, induced = 1 }; // lagged multiple-contact only
-  // Grains per batch: a few thousand items, whose arrays stay in cache.
-  static constexpr std::size_t batch_grains = 256;
+  static constexpr std::size_t batch_grains = tuning::contact_batch_grains;
 
   struct GrainSums {
     Vec3 force, torque;

@@ -6,6 +6,7 @@
 #include "laws/hertz.hpp"
 #include "pair_geometry.hpp"
 #include "parallel.hpp"
+#include "tuning.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,14 +30,9 @@ double effective_radius(double a, double b) {
 
 namespace {
 
-// Targets are taken this many at a time: a fixed trip count that the compiler turns into whole
-// vector instructions, with no remainder loop for the short rows of a dense packing. A last chunk
-// of at most half_lanes targets is taken at half width: two in five grains of a settled packing
-// have 9 to 12 row entries, and a half-width instruction costs half as much on cores that split
-// the wide ones (AMD's): a seventh less vector work by the row lengths, 3 % of the sums stage
-// measured (README "Performance").
-constexpr std::size_t target_lanes = 8;
-constexpr std::size_t half_lanes = target_lanes / 2;
+// Targets are taken target_lanes at a time, a last chunk of at most half_lanes at half width.
+constexpr std::size_t target_lanes = tuning::multi_contact_target_lanes;
+constexpr std::size_t half_lanes = tuning::multi_contact_half_lanes;
 
 // One grain's candidate contacts as structure of arrays, seen from the grain, in the order of its
 // row (grains by index, then walls): where each is (relative to the centre), its inward normal m,

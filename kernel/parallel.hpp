@@ -2,6 +2,8 @@
 // The one place that knows about OpenMP. Every parallel loop in the engine gives each index to
 // exactly one thread and lets it write only what that index owns, so results never depend on the
 // thread count or the schedule.
+#include "tuning.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -22,11 +24,10 @@ inline void set_thread_count(int threads) {
 #endif
 }
 
-// Loops over fewer indices than this run on the calling thread: for a few thousand grains a
-// parallel region costs about what it saves, and on a busy machine its spinning workers take
-// cores from other processes. Results are the same either way.
+// Loops over fewer indices than this run on the calling thread (kernel/tuning.hpp). Results are
+// the same either way.
 inline std::size_t& minimum_parallel_count() {
-  static std::size_t count = 4096;
+  static std::size_t count = tuning::minimum_parallel_count;
   return count;
 }
 inline void set_minimum_parallel_count(std::size_t count) {

@@ -4,9 +4,9 @@
 // the recipe and its seed, for any thread count.
 //
 // How (each step's reasons are in the .cpp): radii from the distribution; random centres
-// (each the least overlapping of 8 candidates, integrator/random_placement) in a box that the
+// (each the least overlapping of 8 candidates, packing/random_placement) in a box that the
 // grains would fill to 0.70, far above random close packing; a frictionless Hertz energy
-// minimisation (integrator/overlap_relaxation) pushes them apart into a jammed, disordered
+// minimisation (packing/overlap_relaxation) pushes them apart into a jammed, disordered
 // network; the box then expands or shrinks affinely, relaxing after each change, until the
 // mean overlap of the touching pairs is the recipe's; last, the engine itself runs the packing
 // with the recipe's material, friction and strong damping for about a contact period, so what

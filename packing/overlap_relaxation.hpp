@@ -38,7 +38,7 @@ struct RelaxationReport {
   double residual = 0.0; // last rms net force over the mean contact force (0 when loose)
   bool converged = false;
   bool loose = false; // converged with no overlap left
-  // Of the last evaluation, as integrator/packing_measures defines them, so that a caller
+  // Of the last evaluation, as packing/packing_measures defines them, so that a caller
   // need not build another neighbour list to know them.
   double coordination = 0.0; // grain contacts per grain
   double mean_overlap = 0.0; // δ / r̄ over touching pairs

@@ -1,10 +1,10 @@
 #include "packing_generator.hpp"
 
+#include "integrator/simulation.hpp"
+#include "integrator/time_step.hpp"
 #include "overlap_relaxation.hpp"
 #include "packing_measures.hpp"
 #include "random_placement.hpp"
-#include "simulation.hpp"
-#include "time_step.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -66,7 +66,7 @@ constexpr double accepted_error = 0.15; // relative, on the mean overlap
 // ones rearrange grains by up to ten times the overlap the box step removed, so the skin
 // follows the overlap down to 0.2.
 constexpr double first_skin = 1.0, skin = 0.2, skin_per_overlap = 10.0;
-// Candidate positions per grain in the random start (integrator/random_placement): 8 take a
+// Candidate positions per grain in the random start (packing/random_placement): 8 take a
 // fifth off the first minimisation's time, more gain nothing measurable.
 constexpr int placement_candidates = 8;
 constexpr int max_stages = 60;

@@ -1,0 +1,48 @@
+#pragma once
+// Every size the engine's speed was tuned by, in one place: what each controls, the value, and
+// the benchmark that chose it (build/bench/…; docs/performance.md has the current numbers). The
+// values were measured on a 2-core AMD EPYC with AVX-512 (the -march=native build of
+// tools/setup); on another machine rerun the named benchmark before changing one. None of them
+// changes a result: every one only regroups independent work.
+#include <cstddef>
+
+namespace mcdem::tuning {
+
+// Grains per contact block: a pair with both grains in one block is evaluated once, for both
+// (kernel/contact_blocks.hpp), and blocks are the unit handed to threads. Large enough that most
+// pairs fall inside a block (grains are in Morton order, so a block is a compact lump), small
+// enough that a few dozen blocks share the cores of a 10⁵-grain run.
+// Benchmark: mcdem_stages --benchmark_filter='step/hertz_mindlin/grains:100000'
+inline constexpr std::size_t contact_block_grains = 2048;
+
+// Grains per batch of the force loop (kernel/contact_forces.hpp): their few thousand contact
+// items and the batch's arrays stay in the L2 cache between the passes over them.
+// Benchmark: mcdem_stages --benchmark_filter='contact_forces/hertz_mindlin/grains:100000'
+inline constexpr std::size_t contact_batch_grains = 256;
+
+// How many items ahead the scalar passes of the classical loop ask for a partner's centre,
+// radius and motion (kernel/contact_batch.cpp), so that they have arrived from memory when the
+// pass gets there: at 10⁵ grains the step waits on those loads. 32 measured faster than 8 and 16,
+// and no slower than 64.
+// Benchmark: bench/peers/run_peers.py (200 steps of a 10⁵-grain packing), mcdem's time
+inline constexpr std::size_t partner_prefetch_distance = 32;
+
+// Targets of one grain's multiple-contact sums taken at a time (kernel/multi_contact.cpp): a
+// fixed trip count that the compiler turns into whole vector instructions (8 doubles: one
+// AVX-512 register), with no remainder loop for the short rows of a dense packing.
+// Benchmark: mcdem_stages --benchmark_filter='multi_contact_stage/lagged'
+inline constexpr std::size_t multi_contact_target_lanes = 8;
+
+// A grain's last chunk of at most this many targets is taken at half width: two in five grains of
+// a settled packing have 9 to 12 row entries, and a half-width instruction costs half as much on
+// cores that split the wide ones (AMD's Zen 4): 3 % of the sums stage.
+// Benchmark: mcdem_stages --benchmark_filter='multi_contact_stage/lagged'
+inline constexpr std::size_t multi_contact_half_lanes = multi_contact_target_lanes / 2;
+
+// Loops over fewer indices than this run on the calling thread: for a few thousand grains a
+// parallel region costs about what it saves, and on a busy machine its spinning workers take
+// cores from other processes (kernel/parallel.hpp; tests lower it to exercise the threads).
+// Benchmark: mcdem_stages --benchmark_filter='step/hertz_mindlin/grains:10000/threads:2'
+inline constexpr std::size_t minimum_parallel_count = 4096;
+
+} // namespace mcdem::tuning
