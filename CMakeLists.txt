@@ -18,6 +18,8 @@ option(MCDEM_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt 9 REQUIRED)
+# The principal values of the outputs' 3×3 tensors (kernel/contact_tensors.cpp).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(mcdem_warnings INTERFACE)
 target_compile_options(mcdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)

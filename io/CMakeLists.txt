@@ -6,6 +6,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(mcdem_io
   checkpoint.cpp
   csv_particles.cpp
+  frame_fields.cpp
   frame_output_settings.cpp
   hdf5_file.cpp
   hdf5_frames.cpp

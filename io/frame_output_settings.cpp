@@ -11,12 +11,6 @@ namespace mcdem::io {
 
 namespace {
 
-bool* field_flag(FrameFields& f, std::size_t k) {
-  bool* flags[] = {&f.position, &f.velocity, &f.angular_velocity, &f.force, &f.stress,
-                   &f.contacts, &f.walls};
-  return flags[k];
-}
-
 // Reads `every` or `interval`; nullopt when the table gives neither.
 std::optional<std::uint64_t> read_period(TomlTable& table, double dt) {
   if (table.contains("every") && table.contains("interval"))
@@ -36,27 +30,21 @@ std::optional<std::uint64_t> read_period(TomlTable& table, double dt) {
 
 } // namespace
 
-const std::vector<std::string>& frame_field_names() {
-  static const std::vector<std::string> names{
-      "position", "velocity", "angular_velocity", "force", "stress", "contacts", "walls"};
-  return names;
-}
-
 FrameOutputSettings read_frame_output_settings(TomlTable& table, double dt, std::uint64_t steps) {
   FrameOutputSettings settings;
   settings.enabled = true;
   settings.every = read_period(table, dt).value_or(std::max<std::uint64_t>(1, steps / 100));
   if (table.contains("fields")) {
     const std::vector<std::string>& names = frame_field_names();
-    for (std::size_t k = 0; k < names.size(); ++k)
-      *field_flag(settings.fields, k) = false;
-    for (const std::string& name : table.strings("fields")) {
-      const auto found = std::find(names.begin(), names.end(), name);
-      if (found == names.end())
+    const std::vector<std::string> asked = table.strings("fields");
+    for (const std::string& name : asked)
+      if (std::find(names.begin(), names.end(), name) == names.end())
         table.fail("fields", fmt::format("'{}' is not a frame field; the fields are {}", name,
                                          fmt::join(names, ", ")));
-      *field_flag(settings.fields, static_cast<std::size_t>(found - names.begin())) = true;
-    }
+    settings.fields.chosen.clear();
+    for (const std::string& name : names)
+      if (std::find(asked.begin(), asked.end(), name) != asked.end())
+        settings.fields.chosen.push_back(name);
   }
   table.reject_unknown_keys();
   return settings;

@@ -3,6 +3,7 @@
 // and the walls into DIR/frames.h5 (table [output.frames]), and periodic checkpoints into
 // DIR/checkpoint.h5 (table [output.checkpoint]). Without the tables nothing is written and
 // nothing is computed for it.
+#include "frame_fields.hpp"
 #include "toml_table.hpp"
 
 #include <cstdint>
@@ -10,21 +11,6 @@
 #include <vector>
 
 namespace mcdem::io {
-
-struct FrameFields {
-  bool position = true;
-  bool velocity = true;
-  bool angular_velocity = true;
-  bool force = true;
-  bool stress = false;   // per-grain stress tensor, needs the contact forces
-  bool contacts = false; // the contact network (grain pairs and grain–wall contacts)
-  bool walls = true;     // each wall's point, force and torque
-
-  bool operator==(const FrameFields&) const = default;
-};
-
-// The names a scene's `fields` list may use, in the order of FrameFields.
-const std::vector<std::string>& frame_field_names();
 
 struct FrameOutputSettings {
   bool enabled = false;

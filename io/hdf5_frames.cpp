@@ -1,7 +1,5 @@
 #include "hdf5_frames.hpp"
 
-#include "kernel/contact_stress.hpp"
-
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
@@ -13,12 +11,9 @@ namespace {
 using hdf5::Handle;
 
 std::string field_list(const FrameFields& fields) {
-  const bool on[] = {fields.position, fields.velocity, fields.angular_velocity,
-                     fields.force,    fields.stress,   fields.contacts,
-                     fields.walls};
   std::string list;
-  for (std::size_t k = 0; k < frame_field_names().size(); ++k)
-    if (on[k]) list += (list.empty() ? "" : ",") + frame_field_names()[k];
+  for (const std::string& name : fields.chosen)
+    list += (list.empty() ? "" : ",") + name;
   return list;
 }
 
@@ -29,13 +24,6 @@ std::vector<double> gather(const std::vector<std::uint32_t>& order, int width, G
   for (std::size_t j = 0; j < order.size(); ++j)
     get(order[j], &out[j * static_cast<std::size_t>(width)]);
   return out;
-}
-
-std::vector<double> interleave(const AlignedVector<double>& x, const AlignedVector<double>& y,
-                               const AlignedVector<double>& z,
-                               const std::vector<std::uint32_t>& order) {
-  return gather(order, 3,
-                [&](std::uint32_t i, double* out) { out[0] = x[i], out[1] = y[i], out[2] = z[i]; });
 }
 
 std::vector<double> flatten(const std::vector<Vec3>& values) {
@@ -132,16 +120,14 @@ void FrameWriter::create_layout(const Simulation& simulation) {
   hdf5::write_fixed(pg, "tag", H5T_NATIVE_UINT32, {n}, tags.data());
   hdf5::write_fixed(pg, "radius", H5T_NATIVE_DOUBLE, {n}, radii.data());
   hdf5::write_fixed(pg, "material", H5T_NATIVE_UINT32, {n}, materials.data());
-  const auto per_grain = [&](bool on, const char* name, hsize_t width) {
-    return on ? hdf5::create_growing(pg, name, H5T_NATIVE_DOUBLE, {n, width}, 1) : Handle{};
-  };
-  d_.position = per_grain(fields_.position, "position", 3);
-  d_.velocity = per_grain(fields_.velocity, "velocity", 3);
-  d_.angular_velocity = per_grain(fields_.angular_velocity, "angular_velocity", 3);
-  d_.force = per_grain(fields_.force, "force", 3);
-  d_.stress = per_grain(fields_.stress, "stress", 9);
+  d_.grain.clear();
+  for (const GrainField& field : grain_fields())
+    d_.grain.push_back(fields_.has(field.name)
+                           ? hdf5::create_growing(pg, std::string(field.name).c_str(),
+                                                  H5T_NATIVE_DOUBLE, {n, field.width}, 1)
+                           : Handle{});
 
-  if (fields_.walls) {
+  if (fields_.has(walls_field)) {
     const Handle group = hdf5::create_group(root, "walls");
     std::vector<std::string> names;
     std::vector<Vec3> normals;
@@ -154,7 +140,7 @@ void FrameWriter::create_layout(const Simulation& simulation) {
     d_.wall_torque = hdf5::create_growing(group.get(), "torque", H5T_NATIVE_DOUBLE, {w, 3}, 64);
   }
 
-  if (fields_.contacts) {
+  if (fields_.has(contacts_field)) {
     for (const char* name : {"contacts", "wall_contacts"}) {
       const Handle group = hdf5::create_group(root, name);
       const hid_t g = group.get();
@@ -197,15 +183,14 @@ void FrameWriter::open_layout() {
   };
   d_.step = open(true, "step");
   d_.time = open(true, "time");
-  d_.position = open(fields_.position, "particles/position");
-  d_.velocity = open(fields_.velocity, "particles/velocity");
-  d_.angular_velocity = open(fields_.angular_velocity, "particles/angular_velocity");
-  d_.force = open(fields_.force, "particles/force");
-  d_.stress = open(fields_.stress, "particles/stress");
-  d_.wall_point = open(fields_.walls, "walls/point");
-  d_.wall_force = open(fields_.walls, "walls/force");
-  d_.wall_torque = open(fields_.walls, "walls/torque");
-  const bool c = fields_.contacts, mc = c && multi_contact_;
+  d_.grain.clear();
+  for (const GrainField& field : grain_fields())
+    d_.grain.push_back(open(fields_.has(field.name), "particles/" + std::string(field.name)));
+  const bool w = fields_.has(walls_field);
+  d_.wall_point = open(w, "walls/point");
+  d_.wall_force = open(w, "walls/force");
+  d_.wall_torque = open(w, "walls/torque");
+  const bool c = fields_.has(contacts_field), mc = c && multi_contact_;
   d_.contact_start = open(c, "contacts/frame_start");
   d_.contact_count = open(c, "contacts/frame_count");
   d_.pair = open(c, "contacts/pair");
@@ -236,11 +221,12 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
     ++kept;
   steps_.assign(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(kept));
   for (const Handle* frame_rows :
-       {&d_.step, &d_.time, &d_.position, &d_.velocity, &d_.angular_velocity, &d_.force, &d_.stress,
-        &d_.wall_point, &d_.wall_force, &d_.wall_torque, &d_.contact_start, &d_.contact_count,
-        &d_.wall_contact_start, &d_.wall_contact_count})
+       {&d_.step, &d_.time, &d_.wall_point, &d_.wall_force, &d_.wall_torque, &d_.contact_start,
+        &d_.contact_count, &d_.wall_contact_start, &d_.wall_contact_count})
     if (frame_rows->valid()) hdf5::truncate(frame_rows->get(), kept);
-  if (fields_.contacts) {
+  for (const Handle& frame_rows : d_.grain)
+    if (frame_rows.valid()) hdf5::truncate(frame_rows.get(), kept);
+  if (fields_.has(contacts_field)) {
     const auto starts = hdf5::read_all<std::uint64_t>(root, "contacts/frame_start");
     const auto counts = hdf5::read_all<std::uint64_t>(root, "contacts/frame_count");
     const auto wall_starts = hdf5::read_all<std::uint64_t>(root, "wall_contacts/frame_start");
@@ -275,7 +261,7 @@ FrameWriter::~FrameWriter() {
 // Rewriting the XDMF costs time in proportion to the frames so far, and more on file systems
 // that flush a file renamed over another; a wall-clock period bounds its share of the run.
 void FrameWriter::refresh_xdmf(bool now) {
-  if (!fields_.position) return;
+  if (!fields_.has("position")) return;
   const auto time = std::chrono::steady_clock::now();
   if (!now && xdmf_.frame_count() > 10 && time - xdmf_written_ < xdmf_period) return;
   xdmf_.write(directory_ / xdmf_file_name);
@@ -295,23 +281,23 @@ void FrameWriter::write(const Simulation& simulation) {
   const auto frame_of = [&](const Handle& dataset, const std::vector<double>& values) {
     hdf5::append(dataset.get(), H5T_NATIVE_DOUBLE, values.data(), one);
   };
-  if (fields_.position) frame_of(d_.position, interleave(p.x, p.y, p.z, order));
-  if (fields_.velocity) frame_of(d_.velocity, interleave(p.vx, p.vy, p.vz, order));
-  if (fields_.angular_velocity) frame_of(d_.angular_velocity, interleave(p.wx, p.wy, p.wz, order));
-  if (fields_.force) frame_of(d_.force, interleave(p.fx, p.fy, p.fz, order));
+  if (fields_.needs_contact_record() && simulation.contact_record().step != simulation.step_count())
+    throw std::logic_error("a frame of contact forces needs the step's contact record");
+  for (std::size_t k = 0; k < grain_fields().size(); ++k) {
+    if (!d_.grain[k].valid()) continue;
+    const GrainField& field = grain_fields()[k];
+    const std::vector<double> values = field.values(simulation);
+    frame_of(d_.grain[k],
+             gather(order, static_cast<int>(field.width), [&](std::uint32_t i, double* out) {
+               std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(i * field.width),
+                           field.width, out);
+             }));
+  }
 
   XdmfFrame frame{simulation.time(), 0, 0, 0, 0};
-  if (fields_.stress || fields_.contacts) {
+  {
     const ContactForceRecord& snapshot = simulation.contact_record();
-    if (snapshot.step != simulation.step_count())
-      throw std::logic_error("a frame of contacts needs the step's contact record");
-    if (fields_.stress) {
-      const std::vector<StressTensor> stress = grain_stress(snapshot, p);
-      frame_of(d_.stress, gather(order, 9, [&](std::uint32_t i, double* out) {
-                 std::copy(stress[i].begin(), stress[i].end(), out);
-               }));
-    }
-    if (fields_.contacts) {
+    if (fields_.has(contacts_field)) {
       // Pairs by (lower tag, higher tag), forces on the lower tag's grain, so a frame does not
       // depend on the memory order of the moment.
       struct Row {
@@ -385,7 +371,7 @@ void FrameWriter::write(const Simulation& simulation) {
     }
   }
 
-  if (fields_.walls) {
+  if (fields_.has(walls_field)) {
     std::vector<Vec3> points, forces, torques;
     for (const Wall& wall : simulation.walls())
       points.push_back(wall.point), forces.push_back(wall.force), torques.push_back(wall.torque);

@@ -1,8 +1,8 @@
 #pragma once
-// Frames of a run in DIR/frames.h5 with DIR/frames.xdmf beside it (layout: README.md, "Frames").
-// Every dataset that changes during a run grows by one frame at a time and the file is flushed
-// after each frame, so a run that stops keeps every frame written before it stopped. Grains are
-// written in tag order, so row j of every frame is the same grain although the engine reorders
+// Frames of a run in DIR/frames.h5 with DIR/frames.xdmf beside it (layout: docs/user-guide.md,
+// "Frames"). Every dataset that changes during a run grows by one frame at a time and the file is
+// flushed after each frame, so a run that stops keeps every frame written before it stopped. Grains
+// are written in tag order, so row j of every frame is the same grain although the engine reorders
 // them in memory.
 #include "frame_output_settings.hpp"
 #include "hdf5_file.hpp"
@@ -38,14 +38,15 @@ public:
 
   // Contact and stress fields read the simulation's contact record of this step.
   void write(const Simulation& simulation);
-  bool needs_contact_record() const { return fields_.contacts || fields_.stress; }
+  bool needs_contact_record() const { return fields_.needs_contact_record(); }
   std::uint64_t frame_count() const { return steps_.size(); }
   // The step of the last frame, or none before the first.
   std::optional<std::uint64_t> last_step() const;
 
 private:
   struct Datasets {
-    hdf5::Handle step, time, position, velocity, angular_velocity, force, stress;
+    hdf5::Handle step, time;
+    std::vector<hdf5::Handle> grain; // particles/<name>, aligned with grain_fields()
     hdf5::Handle wall_point, wall_force, wall_torque;
     hdf5::Handle contact_start, contact_count, pair, point, normal_force, tangential_force, overlap,
         effective_overlap;

@@ -83,17 +83,17 @@ void XdmfWriter::add_frame(const XdmfFrame& frame) {
   };
   std::string attributes = attribute("radius", "Scalar", fixed("/particles/radius", float64)) +
                            attribute("tag", "Scalar", fixed("/particles/tag", uint32));
-  const auto per_grain = [&](bool on, const std::string& name, const char* kind, int width) {
-    if (on) attributes += attribute(name, kind, frame_slab(h5 + "/particles/" + name, k, n, width));
-  };
-  per_grain(fields_.velocity, "velocity", "Vector", 3);
-  per_grain(fields_.angular_velocity, "angular_velocity", "Vector", 3);
-  per_grain(fields_.force, "force", "Vector", 3);
-  per_grain(fields_.stress, "stress", "Tensor", 9);
+  for (const GrainField& field : grain_fields())
+    if (field.name != "position" && fields_.has(field.name)) {
+      const std::string name(field.name);
+      attributes +=
+          attribute(name, std::string(field.xdmf_type),
+                    frame_slab(h5 + "/particles/" + name, k, n, static_cast<int>(field.width)));
+    }
   grains_.push_back(points_grid(fmt::format("frame {}", k), frame.time, n,
                                 frame_slab(h5 + "/particles/position", k, n, 3), attributes));
 
-  if (fields_.contacts) {
+  if (fields_.has(contacts_field)) {
     const auto contact_grid = [&](const std::string& name, const std::string& group,
                                   std::uint64_t first, std::uint64_t rows,
                                   const std::string& total) -> std::string {
@@ -124,7 +124,7 @@ std::string XdmfWriter::text() const {
   std::string marked = "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
                        "<Xdmf Version=\"2.0\">\n <Domain>\n";
   marked += collection("grains", grains_);
-  if (fields_.contacts && !frames_.empty()) {
+  if (fields_.has(contacts_field) && !frames_.empty()) {
     marked += collection("contacts", contacts_);
     marked += collection("wall_contacts", wall_contacts_);
   }

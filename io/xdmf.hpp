@@ -2,8 +2,8 @@
 // The XDMF 2 description that lets ParaView (and VisIt) open frames.h5 without a plugin: a
 // temporal collection of polyvertex grids, one per frame, whose geometry and attributes are
 // hyperslabs of the growing datasets, and, when contacts are written, two more collections of
-// contact points (grain pairs, grain–wall) carrying the contact forces. Layout: README.md,
-// "Frames".
+// contact points (grain pairs, grain–wall) carrying the contact forces. Layout:
+// docs/user-guide.md, "Frames".
 #include "frame_output_settings.hpp"
 
 #include <cstdint>

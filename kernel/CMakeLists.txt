@@ -3,7 +3,7 @@ add_library(mcdem_kernel
   contact_batch.cpp
   contact_blocks.cpp
   contact_state.cpp
-  contact_stress.cpp
+  contact_tensors.cpp
   materials.cpp
   model/model_choice.cpp
   model/registry.cpp
@@ -14,4 +14,5 @@ add_library(mcdem_kernel
   walls.cpp)
 add_library(mcdem::kernel ALIAS mcdem_kernel)
 target_include_directories(mcdem_kernel PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mcdem_kernel PUBLIC OpenMP::OpenMP_CXX fmt::fmt mcdem_warnings)
+target_link_libraries(mcdem_kernel PUBLIC OpenMP::OpenMP_CXX fmt::fmt mcdem_warnings
+                                   PRIVATE Eigen3::Eigen)

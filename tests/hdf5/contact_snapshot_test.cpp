@@ -2,7 +2,7 @@
 // recorded contact forces plus gravity add up to the force the engine integrated; the stress
 // tensor of a grain on a plane against its closed form; a squeezed packing has compressive
 // (negative) mean stress.
-#include "kernel/contact_stress.hpp"
+#include "kernel/contact_tensors.hpp"
 #include "packing.hpp"
 #include "support/model_choices.hpp"
 
@@ -104,6 +104,52 @@ TEST(Stress, GrainOnAPlaneHasTheClosedFormTensor) {
   EXPECT_NEAR(sigma[8], sigma_zz, 1e-12 * std::abs(sigma_zz));
   for (int k = 0; k < 8; ++k)
     EXPECT_EQ(sigma[k], 0.0) << "component " << k;
+}
+
+TEST(Fabric, GrainOnAPlaneHasItsOneContactNormalAsPrincipalDirection) {
+  const double radius = 5e-3, overlap = 1e-5;
+  SimulationSetup setup;
+  setup.materials = MaterialTable({{"grain", 1e7, 0.3, 2500.0}}, {{0, 0, 0.5, 0.5, 0.0}});
+  setup.model = support::model_with(false, false, false, false);
+  setup.dt = 1e-6;
+  setup.skin = 0.1 * radius;
+  ParticleInit grain;
+  grain.position = {0.0, 0.0, radius - overlap};
+  grain.radius = radius;
+  grain.density = 2500.0;
+  grain.tag = 1;
+  setup.particles.add(grain);
+  Wall floor;
+  floor.name = "floor";
+  floor.normal = {0.0, 0.0, 1.0};
+  setup.walls.push_back(floor);
+  Simulation simulation(std::move(setup));
+  const ContactForceRecord& record = record_after(simulation, 0);
+  const FabricTensor phi = grain_fabric(record, simulation.particles())[0];
+  // One contact straight below: n = −z, φ = n ⊗ n has φ_zz = 1 and nothing else.
+  for (int k = 0; k < 9; ++k)
+    EXPECT_EQ(phi[k], k == 8 ? 1.0 : 0.0) << "component " << k;
+  const auto fabric_values = principal_values({phi})[0];
+  EXPECT_NEAR(fabric_values[0], 0.0, 1e-15);
+  EXPECT_NEAR(fabric_values[1], 0.0, 1e-15);
+  EXPECT_NEAR(fabric_values[2], 1.0, 1e-15);
+  // The stress has one non-zero component, σ_zz < 0: it is the smallest principal value.
+  const StressTensor sigma = grain_stress(record, simulation.particles())[0];
+  const auto stress_values = principal_values({sigma})[0];
+  EXPECT_NEAR(stress_values[0], sigma[8], 1e-12 * std::abs(sigma[8]));
+  EXPECT_NEAR(stress_values[2], 0.0, 1e-12 * std::abs(sigma[8]));
+}
+
+TEST(Fabric, PrincipalValuesOfAKnownSymmetricTensor) {
+  // diag(1, 2, 3) turned by 30° about z, with an antisymmetric part that must be ignored.
+  const double c = std::cos(std::numbers::pi / 6), s = std::sin(std::numbers::pi / 6);
+  const double xx = c * c * 1 + s * s * 2, yy = s * s * 1 + c * c * 2, xy = c * s * (2 - 1);
+  const std::array<double, 9> t{xx, xy + 0.5, 0.0, xy - 0.5, yy, 0.0, 0.0, 0.0, 3.0};
+  const auto values = principal_values({t})[0];
+  // Eigen's iterative solver is accurate to a few ulps of the largest value.
+  EXPECT_NEAR(values[0], 1.0, 1e-14);
+  EXPECT_NEAR(values[1], 2.0, 1e-14);
+  EXPECT_NEAR(values[2], 3.0, 1e-14);
 }
 
 TEST(Stress, SqueezedPackingHasNegativeMeanStress) {

@@ -36,9 +36,7 @@ Expected record(const Simulation& s) {
 }
 
 FrameFields every_field() {
-  FrameFields f;
-  f.stress = f.contacts = true;
-  return f;
+  return {frame_field_names()};
 }
 
 } // namespace
@@ -149,7 +147,7 @@ TEST(Frames, ContactRowsAreTheRecordOfTheLastFrameKeyedByTags) {
 TEST(Frames, FieldsNotAskedForAreNotInTheFile) {
   io::testing::ScratchFolder folder;
   Simulation simulation(hdf5_testing::dense_setup(hdf5_testing::classical()));
-  FrameFields only_positions{true, false, false, false, false, false, false};
+  const FrameFields only_positions{{"position"}};
   {
     FrameWriter writer(folder.path(), only_positions, simulation);
     writer.write(simulation);

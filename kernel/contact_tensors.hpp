@@ -17,4 +17,13 @@ using StressTensor = std::array<double, 9>;
 // Per grain in memory order.
 std::vector<StressTensor> grain_stress(const ContactForceRecord& record, const Particles& p);
 
+// Row-major φ_kl = (1/Z) Σ_c n_c,k n_c,l over a grain's Z contacts, n_c the unit vector from its
+// centre to the contact point (Satake's fabric tensor): trace 1, isotropic at 1/3 on the
+// diagonal; zero for a grain without contacts.
+using FabricTensor = std::array<double, 9>;
+std::vector<FabricTensor> grain_fabric(const ContactForceRecord& record, const Particles& p);
+
+// The eigenvalues of each symmetric part (A + Aᵀ)/2, ascending.
+std::vector<std::array<double, 3>> principal_values(const std::vector<std::array<double, 9>>& t);
+
 } // namespace mcdem
