@@ -159,15 +159,14 @@ void move_kept_springs(std::size_t items, std::size_t kept, const std::uint32_t*
 // has no spring, and evaluate_batch puts the evaluated ones back.
 void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity,
                                      bool with_spin) {
-  KeptPairs& pairs = kept_pairs;
-  const std::size_t kept = compact_within_reach(
-      size, row_grain, partner, p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
-      near_grain.data(), near_partner.data(), near_slot.data(), pairs.sx.data(), pairs.sy.data(),
+  KeptPairs& pairs = kept.pairs;
+  kept.size = compact_within_reach(
+      taken.size, taken.grain, taken.partner, p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
+      kept.grain.data(), kept.partner.data(), kept.slot.data(), pairs.sx.data(), pairs.sy.data(),
       pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
-  move_kept_springs(size, kept, near_slot.data(), springs, near_spring.data());
-  size = kept;
-  row_grain = near_grain.data(), partner = near_partner.data();
-  copy_kept_motion(kept, row_grain, partner, p, with_velocity, with_spin, pairs);
+  move_kept_springs(taken.size, kept.size, kept.slot.data(), springs, kept.spring.data());
+  copy_kept_motion(kept.size, kept.grain.data(), kept.partner.data(), p, with_velocity, with_spin,
+                   pairs);
 }
 
 void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,
@@ -175,34 +174,34 @@ void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& row
   // Under iterated coupling the sweeps have set δ_eff already: the items read it as it is.
   const auto set_effective =
       lagged ? item_effective_overlaps<true> : item_effective_overlaps<false>;
-  set_effective(size, row_grain, partner, entry, p.radius.data(), rows.overlap.data(),
-                rows.induced_sum.data(), rows.mirror.data(), rows.effective_overlap.data(), gap,
-                effective.data(), induced.data(), overlap_change.data(), within.data());
-  const std::size_t kept = compact_touching(
-      size, row_grain, partner, entry, within.data(), effective.data(), near_grain.data(),
-      near_partner.data(), near_slot.data(), near_entry.data(), near_effective.data());
+  set_effective(taken.size, taken.grain, taken.partner, taken.entry, p.radius.data(),
+                rows.overlap.data(), rows.induced_sum.data(), rows.mirror.data(),
+                rows.effective_overlap.data(), gap, overlaps.effective.data(),
+                overlaps.induced.data(), overlaps.overlap_change.data(), overlaps.touches.data());
+  kept.size =
+      compact_touching(taken.size, taken.grain, taken.partner, taken.entry, overlaps.touches.data(),
+                       overlaps.effective.data(), kept.grain.data(), kept.partner.data(),
+                       kept.slot.data(), kept.entry.data(), kept.effective.data());
   // The whole batch at once, not a distance ahead: the law is a vector loop, whose gathers
   // then find them in cache (the lagged step of multi_contact_cost at 10⁵ grains about 5 %
   // faster, the same at 10⁴). For the classical scalar passes this shape measured slower.
-  for (std::size_t k = 0; k < kept; ++k) {
-    const std::uint32_t j = near_partner[k];
+  for (std::size_t k = 0; k < kept.size; ++k) {
+    const std::uint32_t j = kept.partner[k];
     prefetch(j, p.radius.data());
     if (with_velocity) prefetch(j, p.vx.data(), p.vy.data(), p.vz.data(), p.inv_mass.data());
     if (with_spin) prefetch(j, p.wx.data(), p.wy.data(), p.wz.data());
   }
-  move_kept_springs(size, kept, near_slot.data(), springs, near_spring.data());
-  size = kept;
-  row_grain = near_grain.data(), partner = near_partner.data(), entry = near_entry.data();
+  move_kept_springs(taken.size, kept.size, kept.slot.data(), springs, kept.spring.data());
 }
 
 void ContactBatch::restore_kept(Vec3* springs, bool with_elastic) {
   if (springs)
-    for (std::size_t k = 0; k < size; ++k)
-      springs[near_slot[k]] = near_spring[k];
+    for (std::size_t k = 0; k < kept.size; ++k)
+      springs[kept.slot[k]] = kept.spring[k];
   if (!with_elastic) return;
-  std::fill_n(elastic.data(), taken.size, 0.0);
-  for (std::size_t k = 0; k < size; ++k)
-    elastic[near_slot[k]] = near_elastic[k];
+  std::fill_n(overlaps.elastic.data(), taken.size, 0.0);
+  for (std::size_t k = 0; k < kept.size; ++k)
+    overlaps.elastic[kept.slot[k]] = kept.elastic[k];
 }
 
 } // namespace mcdem

@@ -60,55 +60,72 @@ struct KeptPairs {
   }
 };
 
-// The items of a run of grains and what each contact gives the row's grain (force, torque of the
-// tangential force, rolling torque kept apart because a grain adds it separately) and, for a
-// partner in the block, the partner's torque of the tangential force. The law runs on the
-// evaluated items only (size, row_grain, partner, entry: those that can touch), and their springs
-// are the slots of the taken run. Under lagged multiple-contact coupling also, for every taken
-// item, the new δ_eff and its elastic force (for the rows, written by the caller), the change of
-// δ_eff relative to the smaller radius and the induced overlap (for the probes).
-struct ContactBatch {
-  ItemRun taken;
-  std::size_t size = 0;
-  const std::uint32_t *row_grain = nullptr, *partner = nullptr, *entry = nullptr;
-  AlignedVector<std::uint32_t> touching, coincident;
+// The stages of a batch, each a type of its own. The batch's run of items as the neighbour list
+// gives them is `taken` (an ItemRun). Compaction keeps the items that can touch (KeptItems), the
+// law's vector loop gives each kept item its forces (ItemForces), and under lagged
+// multiple-contact coupling every taken item also gets its new δ_eff, elastic force and the
+// probes' values (TakenOverlaps), which the caller writes to the rows.
+
+// Per taken item, multiple-contact model only: δ_eff as the law will see it, whether it touches
+// (δ_eff > 0), its elastic force (0 for one that does not touch), the change of δ_eff relative to
+// the smaller radius and the induced overlap.
+struct TakenOverlaps {
+  AlignedVector<std::uint32_t> touches;
   AlignedVector<double> effective, elastic, overlap_change, induced;
+};
+
+// The items kept for the law this step (classical: centres closer than the radius sum;
+// multiple-contact: δ_eff > 0), in item order: grain, partner, slot from the batch's first,
+// spring and, for the multiple-contact model, row entry, δ_eff and elastic force; for the
+// classical model the pairs' values in canonical order.
+struct KeptItems {
+  std::size_t size = 0;
+  AlignedVector<std::uint32_t> grain, partner, slot, entry;
+  AlignedVector<Vec3> spring;
+  AlignedVector<double> effective, elastic;
+  KeptPairs pairs;
+};
+
+// What each kept item's contact gives the row's grain (force, torque of the tangential force,
+// rolling torque kept apart because a grain adds it separately) and, for a partner in the block,
+// the partner's torque of the tangential force; whether it touches, and the normal force's N for
+// the force record.
+struct ItemForces {
+  AlignedVector<std::uint32_t> touching, coincident;
   AlignedVector<double> fx, fy, fz;
   AlignedVector<double> tx, ty, tz;
   AlignedVector<double> px, py, pz;
   AlignedVector<double> rx, ry, rz;
-  AlignedVector<double> normal_force; // N of the normal force −N n on a, for the force record
+  AlignedVector<double> normal_force; // N of the normal force −N n on a
+};
 
-  // The items kept for the law this step (classical: centres closer than the radius sum;
-  // multiple-contact: δ_eff > 0): whether each taken item is, and the kept ones' grain, partner,
-  // slot from the batch's first, spring and, for the multiple-contact model, entry, δ_eff and
-  // elastic force, in item order.
-  AlignedVector<std::uint32_t> within, near_grain, near_partner, near_slot, near_entry;
-  AlignedVector<Vec3> near_spring;
-  AlignedVector<double> near_effective, near_elastic;
-  KeptPairs kept_pairs; // classical only
+struct ContactBatch {
+  ItemRun taken;
+  TakenOverlaps overlaps;
+  KeptItems kept;
+  ItemForces forces;
 
-  // Points at items [first, last) and makes room for their results.
+  // Points at items [first, last) and makes room for the later stages.
   void take(const ContactItems& items, std::size_t first, std::size_t last) {
-    size = last - first;
-    row_grain = items.grain.data() + first, partner = items.partner.data() + first;
-    entry = items.entry.empty() ? nullptr : items.entry.data() + first;
-    taken = {size, row_grain, partner, entry};
-    if (touching.size() >= size) return;
-    for (auto* v :
-         {&touching, &coincident, &within, &near_grain, &near_partner, &near_slot, &near_entry})
+    const std::size_t size = last - first;
+    taken = {size, items.grain.data() + first, items.partner.data() + first,
+             items.entry.empty() ? nullptr : items.entry.data() + first};
+    if (forces.touching.size() >= size) return;
+    for (auto* v : {&forces.touching, &forces.coincident, &overlaps.touches, &kept.grain,
+                    &kept.partner, &kept.slot, &kept.entry})
       v->resize(size);
-    near_spring.resize(size);
-    for (auto* v :
-         {&fx, &fy, &fz, &tx, &ty, &tz, &px, &py, &pz, &rx, &ry, &rz, &normal_force,
-          &overlap_change, &induced, &effective, &elastic, &near_effective, &near_elastic})
+    kept.spring.resize(size);
+    for (auto* v : {&forces.fx, &forces.fy, &forces.fz, &forces.tx, &forces.ty, &forces.tz,
+                    &forces.px, &forces.py, &forces.pz, &forces.rx, &forces.ry, &forces.rz,
+                    &forces.normal_force, &overlaps.overlap_change, &overlaps.induced,
+                    &overlaps.effective, &overlaps.elastic, &kept.effective, &kept.elastic})
       v->resize(size);
-    kept_pairs.resize(size);
+    kept.pairs.resize(size);
   }
 
   // After take(): keeps only the items within reach (kernel/contact_batch.cpp), so that the vector
   // loop and the sums skip the skin's entries, a quarter of a settled packing's, and fills
-  // kept_pairs, with the velocities or the spins only where the law reads them. The inverse masses
+  // kept.pairs, with the velocities or the spins only where the law reads them. The inverse masses
   // go with the velocities, though only damping reads them: friction without damping copying
   // none measured no faster (mcdem_stages, contact_forces/hertz_mindlin at 10⁵ grains).
   void keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity, bool with_spin);
@@ -131,10 +148,10 @@ template <class Model, bool one_material>
 [[gnu::noinline]] void evaluate_items(const Particles& p, const MaterialTable& materials, double dt,
                                       Vec3* first_spring, const MultiContactPass& mc,
                                       ContactBatch& batch) {
-  const std::size_t items = batch.size;
-  const std::uint32_t* __restrict row_grain = batch.row_grain;
-  const std::uint32_t* __restrict partner = batch.partner;
-  const KeptPairs& kept = batch.kept_pairs;
+  const std::size_t items = batch.kept.size;
+  const std::uint32_t* __restrict row_grain = batch.kept.grain.data();
+  const std::uint32_t* __restrict partner = batch.kept.partner.data();
+  const KeptPairs& kept = batch.kept.pairs;
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict vz = p.vz.data();
@@ -146,24 +163,25 @@ template <class Model, bool one_material>
   const std::uint32_t* __restrict material = p.material.data();
   // The springs are in slot order, which is item order: read and written in place.
   Vec3* __restrict springs = first_spring;
-  std::uint32_t* __restrict touching = batch.touching.data();
-  std::uint32_t* __restrict coincident = batch.coincident.data();
-  double* __restrict fx = batch.fx.data();
-  double* __restrict fy = batch.fy.data();
-  double* __restrict fz = batch.fz.data();
-  double* __restrict tx = batch.tx.data();
-  double* __restrict ty = batch.ty.data();
-  double* __restrict tz = batch.tz.data();
-  double* __restrict px = batch.px.data();
-  double* __restrict py = batch.py.data();
-  double* __restrict pz = batch.pz.data();
-  double* __restrict rx = batch.rx.data();
-  double* __restrict ry = batch.ry.data();
-  double* __restrict rz = batch.rz.data();
-  double* __restrict normal_force = batch.normal_force.data();
-  [[maybe_unused]] const std::uint32_t* __restrict entry = batch.entry;
-  [[maybe_unused]] const double* __restrict kept_effective = batch.near_effective.data();
-  [[maybe_unused]] double* __restrict kept_elastic = batch.near_elastic.data();
+  ItemForces& out = batch.forces;
+  std::uint32_t* __restrict touching = out.touching.data();
+  std::uint32_t* __restrict coincident = out.coincident.data();
+  double* __restrict fx = out.fx.data();
+  double* __restrict fy = out.fy.data();
+  double* __restrict fz = out.fz.data();
+  double* __restrict tx = out.tx.data();
+  double* __restrict ty = out.ty.data();
+  double* __restrict tz = out.tz.data();
+  double* __restrict px = out.px.data();
+  double* __restrict py = out.py.data();
+  double* __restrict pz = out.pz.data();
+  double* __restrict rx = out.rx.data();
+  double* __restrict ry = out.ry.data();
+  double* __restrict rz = out.rz.data();
+  double* __restrict normal_force = out.normal_force.data();
+  [[maybe_unused]] const std::uint32_t* __restrict entry = batch.kept.entry.data();
+  [[maybe_unused]] const double* __restrict kept_effective = batch.kept.effective.data();
+  [[maybe_unused]] double* __restrict kept_elastic = batch.kept.elastic.data();
   [[maybe_unused]] const Vec3* __restrict stage_normal = nullptr;
   [[maybe_unused]] const double* __restrict stage_overlap = nullptr;
   if constexpr (Model::induced_overlap)
@@ -305,7 +323,7 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
                         Model::needs.velocity, Model::needs.spin);
   else
     batch.keep_within_reach(p, first_spring, Model::needs.velocity, Model::needs.spin);
-  evaluate_items<Model, one_material>(p, materials, dt, batch.near_spring.data(), mc, batch);
+  evaluate_items<Model, one_material>(p, materials, dt, batch.kept.spring.data(), mc, batch);
   batch.restore_kept(first_spring, Model::Overlap::lagged);
 }
 

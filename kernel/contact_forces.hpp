@@ -92,24 +92,25 @@ private:
     if constexpr (Model::Overlap::lagged)
       note_lagged_entries(batch, block_first, block_last, *mc.rows, t);
     std::uint64_t coincident_centres = 0;
-    for (std::size_t k = 0; k < batch.size; ++k) {
-      if (!batch.touching[k]) continue;
-      const Vec3 force{batch.fx[k], batch.fy[k], batch.fz[k]};
-      GrainSums& row = block[batch.row_grain[k] - block_first];
+    for (std::size_t k = 0; k < batch.kept.size; ++k) {
+      if (!batch.forces.touching[k]) continue;
+      const Vec3 force{batch.forces.fx[k], batch.forces.fy[k], batch.forces.fz[k]};
+      GrainSums& row = block[batch.kept.grain[k] - block_first];
       row.force += force;
-      row.torque += Vec3{batch.tx[k], batch.ty[k], batch.tz[k]};
-      if constexpr (Model::has_rolling) row.torque += Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
+      row.torque += Vec3{batch.forces.tx[k], batch.forces.ty[k], batch.forces.tz[k]};
+      if constexpr (Model::has_rolling)
+        row.torque += Vec3{batch.forces.rx[k], batch.forces.ry[k], batch.forces.rz[k]};
       ++row.touching_grains;
-      coincident_centres += batch.coincident[k];
-      const std::size_t j = batch.partner[k];
+      coincident_centres += batch.forces.coincident[k];
+      const std::size_t j = batch.kept.partner[k];
       if (j < block_first || j >= block_last) continue;
       GrainSums& partner = block[j - block_first];
       partner.force -= force;
-      partner.torque += Vec3{batch.px[k], batch.py[k], batch.pz[k]};
+      partner.torque += Vec3{batch.forces.px[k], batch.forces.py[k], batch.forces.pz[k]};
       if constexpr (Model::has_rolling)
-        partner.torque -= Vec3{batch.rx[k], batch.ry[k], batch.rz[k]};
+        partner.torque -= Vec3{batch.forces.rx[k], batch.forces.ry[k], batch.forces.rz[k]};
       ++partner.touching_grains;
-      coincident_centres += batch.coincident[k];
+      coincident_centres += batch.forces.coincident[k];
     }
     t.counts[coincident] += coincident_centres;
   }
@@ -119,25 +120,25 @@ private:
   // total, so that the two add up to it to rounding.
   static void record_batch(const ContactBatch& batch, const Particles& p,
                            const MultiContactPass& mc, ContactForceRecord& out) {
-    for (std::size_t k = 0; k < batch.size; ++k) {
-      const std::uint32_t i = batch.row_grain[k], j = batch.partner[k];
-      if (!batch.touching[k] || j < i) continue; // the partner's row records it
+    for (std::size_t k = 0; k < batch.kept.size; ++k) {
+      const std::uint32_t i = batch.kept.grain[k], j = batch.kept.partner[k];
+      if (!batch.forces.touching[k] || j < i) continue; // the partner's row records it
       Vec3 normal;
       double geometric, law_overlap;
       if constexpr (Model::induced_overlap) {
-        const std::uint32_t s = batch.entry[k];
+        const std::uint32_t s = batch.kept.entry[k];
         normal = mc.rows->normal[s];
         geometric = mc.rows->overlap[s];
-        law_overlap = batch.near_effective[k];
+        law_overlap = batch.kept.effective[k];
       } else {
-        const KeptPairs& kept = batch.kept_pairs;
+        const KeptPairs& pairs = batch.kept.pairs;
         const PairGeometry pg =
-            pair_geometry({kept.sx[k], kept.sy[k], kept.sz[k]}, kept.ra[k] + kept.rb[k]);
+            pair_geometry({pairs.sx[k], pairs.sy[k], pairs.sz[k]}, pairs.ra[k] + pairs.rb[k]);
         normal = pg.normal;
         geometric = law_overlap = pg.overlap;
       }
-      const Vec3 force{batch.fx[k], batch.fy[k], batch.fz[k]};
-      const Vec3 normal_force = -batch.normal_force[k] * normal;
+      const Vec3 force{batch.forces.fx[k], batch.forces.fy[k], batch.forces.fz[k]};
+      const Vec3 normal_force = -batch.forces.normal_force[k] * normal;
       out.grain_contacts.push_back({i, j,
                                     p.position(i) + contact_lever(p.radius[i], geometric) * normal,
                                     normal_force, force - normal_force, geometric, law_overlap});
@@ -152,14 +153,14 @@ private:
     const ItemRun& items = batch.taken;
     for (std::size_t k = 0; k < items.size; ++k) {
       const std::uint32_t s = items.entry[k];
-      t.note_maximum(residual, batch.overlap_change[k]);
-      t.note_maximum(induced, batch.induced[k]);
-      rows.effective_overlap[s] = batch.effective[k];
-      rows.elastic_force[s] = batch.elastic[k];
+      t.note_maximum(residual, batch.overlaps.overlap_change[k]);
+      t.note_maximum(induced, batch.overlaps.induced[k]);
+      rows.effective_overlap[s] = batch.overlaps.effective[k];
+      rows.elastic_force[s] = batch.overlaps.elastic[k];
       const std::size_t j = items.partner[k];
       if (j >= block_first && j < block_last) {
-        rows.effective_overlap[rows.mirror[s]] = batch.effective[k];
-        rows.elastic_force[rows.mirror[s]] = batch.elastic[k];
+        rows.effective_overlap[rows.mirror[s]] = batch.overlaps.effective[k];
+        rows.elastic_force[rows.mirror[s]] = batch.overlaps.elastic[k];
       }
     }
   }
