@@ -66,9 +66,12 @@ public:
   std::uint64_t contact_count() const;
 
   // While on, each force evaluation records every contact's forces
-  // (kernel/contact_force_record.hpp) for the outputs; the record of the construction's evaluation
-  // is always kept.
-  void record_contacts(bool on) { recording_ = on; }
+  // (kernel/contact_force_record.hpp) for the outputs. The construction's evaluation is always
+  // recorded; turning recording off frees the record, about a hundred bytes per contact.
+  void record_contacts(bool on) {
+    recording_ = on;
+    if (!on) record_ = ContactForceRecord{};
+  }
   const ContactForceRecord& contact_record() const { return record_; }
 
 private:

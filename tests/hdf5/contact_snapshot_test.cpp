@@ -18,10 +18,10 @@ namespace {
 // The record of the step after `steps` more steps (0: the construction's evaluation).
 const ContactForceRecord& record_after(Simulation& s, std::uint64_t steps) {
   if (steps == 0) return s.contact_record();
+  s.record_contacts(false);
   s.run(steps - 1);
   s.record_contacts(true);
   s.step();
-  s.record_contacts(false);
   return s.contact_record();
 }
 
