@@ -1,6 +1,6 @@
 #pragma once
 // Distance from a grain's centre to its contact point: the middle of the overlap along the centre
-// line, or the grain's own surface for a candidate that does not touch yet (MODEL.md §4).
+// line, or the grain's own surface for a candidate that does not touch yet (docs/model.md §4).
 #include <algorithm>
 
 namespace mcdem {

@@ -1,5 +1,5 @@
 #pragma once
-// Stage two, first half, of the multiple-contact model (MODEL.md §4): per grain, the induced
+// Stage two, first half, of the multiple-contact model (docs/model.md §4): per grain, the induced
 // overlap sums Σ_{k≠c} δ_{k→c} over its own candidate contacts, then the effective overlap of
 // each contact from both grains' sums and its Hertz force. Each grain writes only its own rows;
 // the twin of a pair reads the partner's sum through the mirror index only after the sums stage

@@ -1,6 +1,6 @@
 #pragma once
-// The geometry of a grain pair, MODEL.md §1, computed in canonical order (a the lower index) so
-// that both grains of the pair obtain bit-identical values.
+// The geometry of a grain pair, docs/model.md §1, computed in canonical order (a the lower index)
+// so that both grains of the pair obtain bit-identical values.
 #include "vec3.hpp"
 
 #include <cmath>

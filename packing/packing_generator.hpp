@@ -27,7 +27,7 @@ namespace mcdem {
 
 // Soda-lime glass beads: E = 63 GPa, ν = 0.22, ρ = 2500 kg/m³.
 Material glass_beads();
-// The hydrogel of the reference case (MODEL.md §5): E = 23.3 kPa, ν = 0.5, and the density
+// The hydrogel of the reference case (docs/model.md §5): E = 23.3 kPa, ν = 0.5, and the density
 // of its data file, 11.5 kg/m³.
 Material hydrogel();
 

@@ -1,5 +1,5 @@
 #pragma once
-// Induced overlap of the multiple-contact model, MODEL.md §4 (Brodu, Dijksman & Behringer,
+// Induced overlap of the multiple-contact model, docs/model.md §4 (Brodu, Dijksman & Behringer,
 // Phys. Rev. E 91, 032201, 2015, eq. 5; Boussinesq's point force on an elastic half-space,
 // Johnson, Contact Mechanics, eq. 3.9, with inward normals).
 //

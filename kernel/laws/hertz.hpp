@@ -1,5 +1,5 @@
 #pragma once
-// Hertz normal contact, MODEL.md §2 (Johnson, Contact Mechanics, eq. 4.23).
+// Hertz normal contact, docs/model.md §2 (Johnson, Contact Mechanics, eq. 4.23).
 //
 // Every contact law in kernel/laws/ is a stateless struct of static inline functions of scalars:
 // no storage, no loops, no knowledge of particles. The slot policies of kernel/model/ say when

@@ -1,5 +1,5 @@
 #pragma once
-// Mindlin tangential spring with Coulomb limit, MODEL.md §2 (LIGGGHTS "tangential history").
+// Mindlin tangential spring with Coulomb limit, docs/model.md §2 (LIGGGHTS "tangential history").
 // The spring ξ is the tangential displacement of grain a's contact point relative to b's,
 // accumulated while the contact lasts; the force on a is −S_t ξ − γ_t v_t, capped at μ|F_n|.
 #include "../vec3.hpp"
@@ -35,7 +35,7 @@ struct Mindlin {
 
   // Advances the spring by v_t dt and returns the tangential force on a. When the trial force
   // exceeds μ|F_n| the force is scaled onto the Coulomb circle and the spring shortened so that
-  // |S_t ξ| = μ|F_n|, as MODEL.md prescribes.
+  // |S_t ξ| = μ|F_n|, as docs/model.md prescribes.
   static Result force(Vec3& spring, const Vec3& tangential_velocity, double stiffness,
                       double damping, double friction, double normal_force_magnitude, double dt) {
     spring += dt * tangential_velocity;

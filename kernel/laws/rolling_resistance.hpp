@@ -1,6 +1,6 @@
 #pragma once
 // Constant directional rolling resistance (Zhou et al. 1999, model A of Ai et al. 2011),
-// MODEL.md §2: a torque μ_r R* |F_n| against the relative rolling angular velocity.
+// docs/model.md §2: a torque μ_r R* |F_n| against the relative rolling angular velocity.
 #include "../vec3.hpp"
 
 #include <cmath>

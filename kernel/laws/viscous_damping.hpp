@@ -1,5 +1,5 @@
 #pragma once
-// Viscoelastic damping of Tsuji et al. (1992) as used by LIGGGHTS' hertz model, MODEL.md §2:
+// Viscoelastic damping of Tsuji et al. (1992) as used by LIGGGHTS' hertz model, docs/model.md §2:
 // γ = −2√(5/6) β √(S m*) with β = ln e / √(ln² e + π²). The damping_factor of PairConstants is
 // the −2√(5/6)β part. With the Hertz S_n ∝ √δ the restitution is e for any impact speed.
 #include <cmath>
