@@ -188,11 +188,10 @@ void Simulation::check_stability() const {
     const bool finite =
         std::isfinite(p.x[i] + p.y[i] + p.z[i] + travel + p.wx[i] + p.wy[i] + p.wz[i]);
     if (finite && travel <= 0.5) continue;
-    std::vector<std::uint32_t> neighbours;
-    for (std::uint32_t s = list_.offsets[i]; s < list_.offsets[i + 1]; ++s)
-      neighbours.push_back(p.tag[list_.partners[s]]);
-    throw BlowUp(step_, time_, p.tag[i], std::move(neighbours),
-                 finite ? "moved " + std::to_string(travel) + " radii in one step"
+    throw BlowUp(step_, time_, p.tag[i], neighbours_by_overlap(p, list_, i),
+                 finite ? "moved " + short_number(travel) +
+                              " radii in one step, more than the 0.5 "
+                              "that is stable"
                         : "has a non-finite position, velocity or spin");
   }
 }

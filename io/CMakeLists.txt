@@ -6,6 +6,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(mcdem_io
   checkpoint.cpp
+  checkpoint_checks.cpp
   csv_particles.cpp
   frame_output_settings.cpp
   hdf5_file.cpp
@@ -15,12 +16,16 @@ add_library(mcdem_io
   lammps_data.cpp
   lammps_data_writer.cpp
   lattice_particles.cpp
+  memory_limit.cpp
+  output_folder.cpp
   pack_command.cpp
   probes.cpp
   progress.cpp
   run_driver.cpp
   scene.cpp
   scene_checks.cpp
+  scene_fingerprint.cpp
+  start_warnings.cpp
   text_lines.cpp
   toml_table.cpp
   xdmf.cpp)

@@ -1,5 +1,6 @@
 #include "checkpoint.hpp"
 
+#include "checkpoint_checks.hpp"
 #include "hdf5_file.hpp"
 #include "input_error.hpp"
 
@@ -8,7 +9,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <system_error>
+#include <type_traits>
 
 namespace mcdem::io {
 
@@ -28,25 +31,6 @@ void put(hid_t group, const std::string& name, const AlignedVector<Vec3>& values
 
 void put(hid_t group, const std::string& name, const std::vector<Vec3>& values) {
   hdf5::write_fixed(group, name, H5T_NATIVE_DOUBLE, {values.size(), 3}, values.data());
-}
-
-template <class T> void get(hid_t group, const std::string& name, AlignedVector<T>& values) {
-  const std::vector<T> stored = hdf5::read_all<T>(group, name);
-  values.assign(stored.begin(), stored.end());
-}
-
-template <class Vector> void get_vectors(hid_t group, const std::string& name, Vector& values) {
-  const std::vector<double> stored = hdf5::read_all<double>(group, name);
-  values.resize(stored.size() / 3);
-  for (std::size_t k = 0; k < values.size(); ++k)
-    values[k] = {stored[3 * k], stored[3 * k + 1], stored[3 * k + 2]};
-}
-
-void get(hid_t group, const std::string& name, AlignedVector<Vec3>& values) {
-  get_vectors(group, name, values);
-}
-void get(hid_t group, const std::string& name, std::vector<Vec3>& values) {
-  get_vectors(group, name, values);
 }
 
 // Every array of the state with its name in the file, visited the same way for writing and
@@ -99,6 +83,67 @@ std::string wall_names(const std::vector<Wall>& walls) {
   throw InputError(fmt::format("{}: {}", file.string(), why));
 }
 
+// Reads the arrays of a checkpoint as untrusted input: each dataset must have the shape its
+// array is written with, claim no more values than the file can hold (so a forged extent cannot
+// exhaust memory), and hold finite numbers only. Lengths and indices are checked against each
+// other and the scene afterwards (checkpoint_checks.hpp).
+class ArrayReader {
+public:
+  ArrayReader(const std::filesystem::path& file, hid_t root)
+      : file_(file), root_(root), file_bytes_(std::filesystem::file_size(file)) {}
+
+  template <class T>
+  void operator()(const char* group, const char* name, AlignedVector<T>& values) const {
+    const std::vector<T> stored = read<T>(group, name, 1);
+    values.assign(stored.begin(), stored.end());
+  }
+  void operator()(const char* group, const char* name, AlignedVector<Vec3>& values) const {
+    vectors(group, name, values);
+  }
+  void operator()(const char* group, const char* name, std::vector<Vec3>& values) const {
+    vectors(group, name, values);
+  }
+
+private:
+  template <class Vector> void vectors(const char* group, const char* name, Vector& values) const {
+    const std::vector<double> stored = read<double>(group, name, 3);
+    values.resize(stored.size() / 3);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      values[k] = {stored[3 * k], stored[3 * k + 1], stored[3 * k + 2]};
+  }
+
+  template <class T>
+  std::vector<T> read(const char* group, const char* name, std::size_t columns) const {
+    const std::string dataset = fmt::format("{}/{}", group, name);
+    const auto refuse_dataset = [&](const std::string& why) {
+      refuse(file_, fmt::format("{}: {}", dataset, why));
+    };
+    const std::vector<hsize_t> extent = hdf5::dims(hdf5::open_dataset(root_, dataset).get());
+    const bool shaped =
+        columns == 1 ? extent.size() == 1 : extent.size() == 2 && extent[1] == columns;
+    if (!shaped)
+      refuse_dataset(columns == 1 ? "must be a one-dimensional array"
+                                  : fmt::format("must be an array of n × {} values", columns));
+    double count = 1.0;
+    for (hsize_t d : extent)
+      count *= static_cast<double>(d);
+    if (count * static_cast<double>(sizeof(T)) > static_cast<double>(file_bytes_))
+      refuse_dataset(fmt::format("claims {:.0f} values, more than the file's {} bytes can hold",
+                                 count, file_bytes_));
+    std::vector<T> values = hdf5::read_all<T>(root_, dataset);
+    if constexpr (std::is_floating_point_v<T>)
+      for (std::size_t k = 0; k < values.size(); ++k)
+        if (!std::isfinite(values[k]))
+          refuse_dataset(fmt::format("entry {} is {}; every value must be a finite number",
+                                     k / columns, values[k]));
+    return values;
+  }
+
+  const std::filesystem::path& file_;
+  hid_t root_;
+  std::uintmax_t file_bytes_;
+};
+
 void sync_file(const std::filesystem::path& file) {
   const int descriptor = ::open(file.c_str(), O_RDONLY);
   if (descriptor < 0) throw hdf5::Hdf5Error("cannot open " + file.string() + " to sync it");
@@ -109,7 +154,8 @@ void sync_file(const std::filesystem::path& file) {
 
 } // namespace
 
-void write_checkpoint(const std::filesystem::path& file, const Simulation& simulation) {
+void write_checkpoint(const std::filesystem::path& file, const Simulation& simulation,
+                      const SceneFingerprint& scene) {
   const std::filesystem::path temporary = file.string() + ".tmp";
   {
     const SimulationState state = simulation.state();
@@ -125,6 +171,8 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     hdf5::write_attribute<double>(root, "dt", simulation.dt());
     hdf5::write_string_attribute(root, "effects", simulation.effects().describe());
     hdf5::write_string_attribute(root, "wall_names", wall_names(simulation.walls()));
+    for (const FingerprintEntry& entry : scene)
+      hdf5::write_attribute<std::uint64_t>(root, "scene." + entry.field, entry.hash);
     const ContactReport& r = state.report;
     hdf5::write_attribute<std::uint64_t>(root, "report.coincident_centres", r.coincident_centres);
     hdf5::write_attribute<std::int32_t>(root, "report.multi.sweeps", r.multi.sweeps);
@@ -159,17 +207,27 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
   try {
     const Handle in = hdf5::open_file(file, false);
     const hid_t root = in.get();
-    if (hdf5::read_string_attribute(root, "format") != "mcdem checkpoint" ||
-        hdf5::read_attribute<std::uint32_t>(root, "version") != checkpoint_format_version)
-      refuse(file, "not an mcdem checkpoint of this version");
-    if (hdf5::read_attribute<double>(root, "dt") != setup.dt)
-      refuse(file, "written with another time step than the scene's");
+    if (hdf5::read_string_attribute(root, "format") != "mcdem checkpoint")
+      refuse(file, "not an mcdem checkpoint");
+    if (const auto version = hdf5::read_attribute<std::uint32_t>(root, "version");
+        version != checkpoint_format_version)
+      refuse(file, fmt::format("a checkpoint of format version {}; this mcdem reads version {}",
+                               version, checkpoint_format_version));
+    if (const auto dt = hdf5::read_attribute<double>(root, "dt"); dt != setup.dt)
+      refuse(file, fmt::format("time.dt: written with a time step of {} s, the scene's is {} s", dt,
+                               setup.dt));
     if (hdf5::read_string_attribute(root, "effects") != setup.effects.describe())
       refuse(file,
-             fmt::format("written with effects '{}', the scene has '{}'",
+             fmt::format("model: written with effects '{}', the scene has '{}'",
                          hdf5::read_string_attribute(root, "effects"), setup.effects.describe()));
     if (hdf5::read_string_attribute(root, "wall_names") != wall_names(setup.walls))
-      refuse(file, "written for other walls than the scene's");
+      refuse(file, "walls: written for other walls than the scene's (names or order differ)");
+    for (const FingerprintEntry& entry : scene_fingerprint(setup))
+      if (hdf5::read_attribute<std::uint64_t>(root, "scene." + entry.field) != entry.hash)
+        refuse(file, fmt::format("{}: differs from the scene the checkpoint was written for; a "
+                                 "restart may change only the duration, the output settings, "
+                                 "gravity and the [[interactions]] coefficients",
+                                 entry.field));
     SimulationState state;
     state.time = hdf5::read_attribute<double>(root, "time");
     state.step = hdf5::read_attribute<std::uint64_t>(root, "step");
@@ -187,18 +245,23 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
         hdf5::read_attribute<std::uint64_t>(root, "report.multi.denominator_floors");
     r.multi.coincident_centres =
         hdf5::read_attribute<std::uint64_t>(root, "report.multi.coincident_centres");
-    for_each_array(state, [&](const char* group, const char* name, auto& values) {
-      get(hdf5::open_group(root, group).get(), name, values);
-    });
+    const ArrayReader read(file, root);
+    for_each_array(state, read);
     std::vector<Vec3> points, velocities, forces, torques;
-    const Handle walls = hdf5::open_group(root, "walls");
-    get(walls.get(), "point", points), get(walls.get(), "velocity", velocities);
-    get(walls.get(), "force", forces), get(walls.get(), "torque", torques);
+    read("walls", "point", points), read("walls", "velocity", velocities);
+    read("walls", "force", forces), read("walls", "torque", torques);
+    for (const auto* wall_array : {&velocities, &forces, &torques})
+      if (wall_array->size() != points.size())
+        refuse(file, fmt::format("walls: the arrays of the walls' state have {} and {} rows",
+                                 points.size(), wall_array->size()));
     for (std::size_t w = 0; w < points.size(); ++w)
       state.walls.push_back({points[w], velocities[w], forces[w], torques[w]});
+    check_checkpoint_state(file, state, setup);
     return state;
   } catch (const hdf5::Hdf5Error& error) {
     refuse(file, fmt::format("cannot be read as a checkpoint ({})", error.what()));
+  } catch (const std::filesystem::filesystem_error& error) {
+    refuse(file, fmt::format("cannot be read ({})", error.code().message()));
   }
 }
 

@@ -3,11 +3,45 @@
 #include "io/pack_command.hpp"
 #include "io/run_driver.hpp"
 
-#include <CLI/CLI.hpp>
+#include "io/memory_limit.hpp"
 
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cmath>
 #include <iostream>
 
 namespace {
+
+// CLI11's own range check prints the whole range of an int as doubles; this says what is wrong.
+const CLI::Validator thread_count_check(
+    [](std::string& value) -> std::string {
+      int threads = 0;
+      if (!CLI::detail::lexical_cast(value, threads) || threads < 1)
+        return "is " + value + "; it must be a whole number of threads, at least 1";
+      return {};
+    },
+    "THREADS");
+
+const CLI::Validator positive_number_check(
+    [](std::string& value) -> std::string {
+      double number = 0.0;
+      if (!CLI::detail::lexical_cast(value, number) || !(number > 0.0) || !std::isfinite(number))
+        return "is " + value + "; it must be a positive number";
+      return {};
+    },
+    "POSITIVE");
+
+// More threads than cores only share the cores; it changes no result, so the run goes on with
+// as many threads as there are cores, and says so.
+int clamped_thread_count(int threads) {
+  const int cores = omp_get_num_procs();
+  if (threads <= cores) return threads;
+  fmt::print(stderr, "mcdem: --threads {} is more than the {} cores present; using {}\n", threads,
+             cores, cores);
+  return cores;
+}
 
 CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
   CLI::App* pack = app.add_subcommand(
@@ -30,7 +64,7 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
       ->check(CLI::IsMember(mcdem::io::pack_distributions))
       ->capture_default_str();
   const auto radius = [&](const char* name, std::optional<double>& value, const char* what) {
-    pack->add_option(name, value, what)->check(CLI::PositiveNumber);
+    pack->add_option(name, value, what)->check(positive_number_check);
   };
   radius("--radius-min", a.radius_min, "uniform: smallest radius [m] (default 0.8e-3)");
   radius("--radius-max", a.radius_max, "uniform: largest radius [m] (default 1.2e-3)");
@@ -57,16 +91,16 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
       ->check(CLI::IsMember(mcdem::io::pack_materials))
       ->capture_default_str();
   pack->add_option("--youngs-modulus", a.youngs_modulus, "E [Pa], instead of the material's")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number_check);
   pack->add_option("--poisson-ratio", a.poisson_ratio, "nu in [0, 0.5], instead of the material's")
       ->check(CLI::Range(0.0, 0.5));
   pack->add_option("--density", a.density, "[kg/m^3], instead of the material's")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number_check);
   pack->add_option("--seed", a.seed, "seed of the random radii and centres")->capture_default_str();
   pack->add_option("--aspect", a.aspect, "box proportions along x, y, z (within a factor 100)")
       ->expected(3)
       ->delimiter(',')
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number_check)
       ->capture_default_str();
   pack->add_option("--overlap", a.overlap,
                    "mean overlap of touching pairs over their mean radius, in [1e-5, 0.1]")
@@ -81,7 +115,7 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
                    "engine steps with the material, friction and damping at the end (0: none)")
       ->capture_default_str();
   pack->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(thread_count_check);
   return pack;
 }
 
@@ -103,15 +137,23 @@ int main(int argc, char** argv) {
   run->add_option("--out", output_directory,
                   "output directory (default: the scene's output.directory, else ./out)");
   run->add_option("--threads", options.threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(thread_count_check);
   run->add_option("--restart", restart, "continue the run from a checkpoint (DIR/checkpoint.h5)")
       ->check(CLI::ExistingFile);
+  run->add_flag("--overwrite", options.overwrite,
+                "replace the files of another run in the output directory (a new run refuses "
+                "such a folder without it)");
 
   CLI::App* check = app.add_subcommand(
       "check", "validate a scene and print the resolved set-up without running it");
   check->add_option("scene", scene_file, "scene file (TOML)")->required();
   check->add_option("--threads", options.threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(thread_count_check);
+  check->add_option("--out", output_directory,
+                    "output directory to describe (default: the scene's output.directory, else "
+                    "./out)");
+  check->add_option("--restart", restart, "a checkpoint to check the scene against")
+      ->check(CLI::ExistingFile);
 
   mcdem::io::PackArguments pack_arguments;
   CLI::App* pack = add_pack_command(app, pack_arguments);
@@ -120,12 +162,26 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     // --help and --version are "errors" that exit 0; a bad command line is refused input.
-    const int status = app.exit(error);
-    return status == 0 ? 0 : static_cast<int>(ExitStatus::refused);
+    if (error.get_exit_code() == 0) return app.exit(error);
+    fmt::print(stderr,
+               "mcdem: {}\nmcdem: run `mcdem --help` (or `mcdem COMMAND --help`) for the "
+               "options\n",
+               error.what());
+    return static_cast<int>(ExitStatus::refused);
   }
+  options.threads = clamped_thread_count(options.threads);
+  pack_arguments.threads = clamped_thread_count(pack_arguments.threads);
   if (!output_directory.empty()) options.output_directory = output_directory;
   if (!restart.empty()) options.restart = restart;
-  if (pack->parsed()) return static_cast<int>(mcdem::io::pack_to_file(pack_arguments, std::cout));
+  if (pack->parsed()) {
+    if (const auto refusal = mcdem::io::memory_refusal(
+            static_cast<double>(pack_arguments.count) * mcdem::io::least_pack_bytes_per_grain,
+            fmt::format("a packing of {} grains", pack_arguments.count))) {
+      fmt::print(stderr, "mcdem: --count {}: {}\n", pack_arguments.count, *refusal);
+      return static_cast<int>(ExitStatus::refused);
+    }
+    return static_cast<int>(mcdem::io::pack_to_file(pack_arguments, std::cout));
+  }
   const ExitStatus status = run->parsed()
                                 ? mcdem::io::run_scene_file(scene_file, options)
                                 : mcdem::io::check_scene_file(scene_file, options, std::cout);

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -57,6 +58,10 @@ ParticleRecords read_csv_particles(const std::filesystem::path& file) {
       if (!value)
         fail_at_line(file, line_number,
                      fmt::format("column {} '{}' is not a number", column_names[k], fields[k]));
+      if (!std::isfinite(*value))
+        fail_at_line(
+            file, line_number,
+            fmt::format("column {} is {}; it must be a finite number", column_names[k], fields[k]));
       values[k] = *value;
     }
     ParticleRecord record;

@@ -26,9 +26,11 @@ std::optional<std::uint64_t> read_period(TomlTable& table, double dt) {
     return static_cast<std::uint64_t>(*every);
   }
   if (auto interval = table.optional_number("interval")) {
-    if (!(*interval >= dt))
-      table.fail("interval",
-                 fmt::format("is {} s; it must be at least one time step ({} s)", *interval, dt));
+    // Past 2^53 steps the interval would not round to a whole number of steps.
+    if (!(*interval >= dt && *interval / dt <= 0x1p53))
+      table.fail("interval", fmt::format("is {} s; it must be at least one time step ({} s) and "
+                                         "a count of steps below 2^53",
+                                         *interval, dt));
     return static_cast<std::uint64_t>(std::llround(*interval / dt));
   }
   return std::nullopt;

@@ -7,9 +7,11 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 
 namespace mcdem::io {
@@ -33,6 +35,9 @@ struct Reader {
   template <class Number> Number number(std::string_view token, std::string_view what) const {
     const auto value = parse_number<Number>(token);
     if (!value) fail(fmt::format("{} '{}' is not a number", what, token));
+    if constexpr (std::is_floating_point_v<Number>)
+      if (!std::isfinite(*value))
+        fail(fmt::format("{} is {}; it must be a finite number", what, token));
     return *value;
   }
 };
@@ -45,6 +50,7 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
   Reader reader{file};
   ParticleRecords result{file, {}};
   std::optional<std::size_t> atom_count;
+  std::size_t atom_count_line = 0, atoms_line = 0, velocities_line = 0;
   std::optional<std::uint32_t> type_count;
   std::unordered_map<std::uint32_t, std::size_t> index_of_id;
   std::unordered_map<std::uint32_t, std::size_t> velocity_line_of_id;
@@ -63,11 +69,12 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
       if (line == "Atoms") {
         if (seen_atoms) reader.fail("a second Atoms section");
         if (!atom_count) reader.fail("the Atoms section comes before the 'N atoms' header line");
-        section = Section::atoms, seen_atoms = true;
+        section = Section::atoms, seen_atoms = true, atoms_line = reader.line_number;
       } else if (line == "Velocities") {
         if (seen_velocities) reader.fail("a second Velocities section");
         if (!seen_atoms) reader.fail("the Velocities section must follow the Atoms section");
         section = Section::velocities, seen_velocities = true;
+        velocities_line = reader.line_number;
       } else {
         reader.fail(fmt::format("section '{}' is not supported (atom style sphere reads Atoms "
                                 "and Velocities only)",
@@ -79,6 +86,7 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
     case Section::header: {
       if (fields.size() == 2 && fields[1] == "atoms") {
         atom_count = reader.number<std::size_t>(fields[0], "atom count");
+        atom_count_line = reader.line_number;
       } else if (fields.size() == 3 && fields[1] == "atom" && fields[2] == "types") {
         type_count = reader.number<std::uint32_t>(fields[0], "atom type count");
       } else if (fields.size() == 4 && fields[3].size() == 3 && fields[3].substr(1) == "hi") {
@@ -106,16 +114,16 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
                               reader.number<double>(fields[5], "y"),
                               reader.number<double>(fields[6], "z")};
       if (!(diameter > 0.0))
-        reader.fail(fmt::format("atom {} has diameter {}; it must be positive", id, diameter));
+        reader.fail(fmt::format("grain {} has diameter {}; it must be positive", id, diameter));
       if (!(record.init.density > 0.0))
         reader.fail(
-            fmt::format("atom {} has density {}; it must be positive", id, record.init.density));
+            fmt::format("grain {} has density {}; it must be positive", id, record.init.density));
       if (type_count && (record.type < 1 || record.type > *type_count))
-        reader.fail(fmt::format("atom {} has type {}, outside the header's 1..{}", id, record.type,
+        reader.fail(fmt::format("grain {} has type {}, outside the header's 1..{}", id, record.type,
                                 *type_count));
       record.init.radius = 0.5 * diameter;
       if (!index_of_id.emplace(id, result.records.size()).second)
-        reader.fail(fmt::format("atom id {} appears twice", id));
+        reader.fail(fmt::format("grain id {} appears twice", id));
       result.records.push_back(record);
       break;
     }
@@ -127,9 +135,9 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
       const auto id = reader.number<std::uint32_t>(fields[0], "atom id");
       const auto found = index_of_id.find(id);
       if (found == index_of_id.end())
-        reader.fail(fmt::format("velocity of atom {}, which the Atoms section does not list", id));
+        reader.fail(fmt::format("velocity of grain {}, which the Atoms section does not list", id));
       if (!velocity_line_of_id.emplace(id, reader.line_number).second)
-        reader.fail(fmt::format("a second velocity for atom {}", id));
+        reader.fail(fmt::format("a second velocity for grain {}", id));
       ParticleInit& init = result.records[found->second].init;
       init.velocity = {reader.number<double>(fields[1], "vx"),
                        reader.number<double>(fields[2], "vy"),
@@ -140,14 +148,23 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
     }
     }
   }
-  reader.line_number = 0;
-  if (!seen_atoms) reader.fail("no Atoms section");
-  if (result.records.size() != *atom_count)
-    reader.fail(fmt::format("the header announces {} atoms, the Atoms section lists {}",
-                            *atom_count, result.records.size()));
-  if (seen_velocities && velocity_line_of_id.size() != result.records.size())
-    reader.fail(fmt::format("the Velocities section lists {} of the {} atoms",
+  // Whole-file problems are reported at the line that announced what is missing.
+  if (!seen_atoms) {
+    reader.line_number = atom_count_line;
+    reader.fail(atom_count ? "the header announces atoms, but the file has no Atoms section"
+                           : "no 'N atoms' header line and no Atoms section");
+  }
+  if (result.records.size() != *atom_count) {
+    reader.line_number = atom_count_line;
+    reader.fail(fmt::format("the header announces {} grains (atoms), the Atoms section (line {}) "
+                            "lists {}",
+                            *atom_count, atoms_line, result.records.size()));
+  }
+  if (seen_velocities && velocity_line_of_id.size() != result.records.size()) {
+    reader.line_number = velocities_line;
+    reader.fail(fmt::format("the Velocities section lists {} of the {} grains",
                             velocity_line_of_id.size(), result.records.size()));
+  }
   return result;
 }
 

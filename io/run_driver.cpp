@@ -7,9 +7,13 @@
 #include "interrupt.hpp"
 #include "kernel/laws/hertz.hpp"
 #include "kernel/parallel.hpp"
+#include "memory_limit.hpp"
+#include "output_folder.hpp"
 #include "probes.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
+#include "scene_fingerprint.hpp"
+#include "start_warnings.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -150,11 +154,8 @@ public:
     std::size_t fastest = 0;
     for (std::size_t i = 1; i < p.size(); ++i)
       if (squared_norm(p.velocity(i)) > squared_norm(p.velocity(fastest))) fastest = i;
-    const NeighborList& list = simulation.neighbor_list();
-    std::vector<std::uint32_t> neighbours;
-    for (std::uint32_t s = list.offsets[fastest]; s < list.offsets[fastest + 1]; ++s)
-      neighbours.push_back(p.tag[list.partners[s]]);
-    throw BlowUp(simulation.step_count(), simulation.time(), p.tag[fastest], std::move(neighbours),
+    throw BlowUp(simulation.step_count(), simulation.time(), p.tag[fastest],
+                 neighbours_by_overlap(p, simulation.neighbor_list(), fastest),
                  fmt::format("is the fastest of grains whose kinetic energy {:.6g} J is over {} "
                              "times the {:.6g} J the initial state, gravity and the walls can "
                              "have supplied",
@@ -176,6 +177,57 @@ private:
   std::vector<Vec3> wall_points_;
 };
 
+// The checkpoint to continue from, refused when the scene has no step left after it.
+SimulationState restart_from(const std::filesystem::path& checkpoint, const Scene& scene) {
+  SimulationState state = read_checkpoint(checkpoint, scene.setup);
+  if (state.step >= scene.steps)
+    throw InputError(fmt::format("{}: the checkpoint is at step {} and the scene ends at step {}: "
+                                 "nothing is left to run (a longer time.duration or time.steps "
+                                 "continues it)",
+                                 checkpoint.string(), state.step, scene.steps));
+  return state;
+}
+
+void describe_output(const Scene& scene, const std::filesystem::path& directory,
+                     const std::optional<SimulationState>& restart_state, const RunOptions& options,
+                     std::ostream& out) {
+  const FrameOutputSettings& frames = scene.output.frames;
+  if (frames.enabled)
+    fmt::print(out, "frames         every {} steps, to {}\n", frames.every,
+               (directory / frames_file_name).string());
+  else
+    fmt::print(out, "frames         none\n");
+  if (scene.output.checkpoint.every != 0)
+    fmt::print(out, "checkpoints    every {} steps, to {}\n", scene.output.checkpoint.every,
+               (directory / checkpoint_file_name).string());
+  else
+    fmt::print(out, "checkpoints    on SIGINT or SIGTERM only, to {}\n",
+               (directory / checkpoint_file_name).string());
+  if (restart_state) {
+    fmt::print(out, "restart        from step {} (t = {:.6g} s) of {}, {} steps left\n",
+               restart_state->step, restart_state->time, options.restart->string(),
+               scene.steps - restart_state->step);
+  } else if (!run_files_in(directory).empty()) {
+    fmt::print(out,
+               "output folder  {} holds another run's files: `mcdem run` refuses it unless "
+               "given --overwrite\n",
+               directory.string());
+  }
+  if (const auto limit = memory_limit())
+    fmt::print(out, "memory limit   {} ({})\n", describe_gibibytes(limit->bytes), limit->source);
+}
+
+// `word` as one shell word, quoted only when it needs to be, so a printed command runs as is.
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789_-./+=:@%,") == std::string::npos)
+    return word;
+  std::string quoted = "'";
+  for (char c : word)
+    quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 } // namespace
 
 ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOptions& options,
@@ -183,9 +235,15 @@ ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOp
   set_thread_count(options.threads);
   try {
     Scene scene = read_scene(scene_file);
+    const std::filesystem::path directory = output_directory(scene, options);
+    std::optional<SimulationState> restart_state;
+    if (options.restart) restart_state = restart_from(*options.restart, scene);
     SimulationSetup setup = scene.setup;
     const Simulation simulation(std::move(setup));
     describe(scene, simulation, options, out);
+    describe_output(scene, directory, restart_state, options, out);
+    for (const std::string& warning : start_warnings(simulation))
+      fmt::print(out, "warning        {}\n", warning);
     fmt::print(out, "ok\n");
     return ExitStatus::done;
   } catch (const InputError& error) {
@@ -199,27 +257,16 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   Scene scene;
   std::filesystem::path directory;
   std::optional<SimulationState> restart_state;
+  SceneFingerprint fingerprint;
+  // Everything that can refuse the run comes before the first change to the output folder.
   try {
     scene = read_scene(scene_file);
     directory = output_directory(scene, options);
-    std::error_code error;
-    std::filesystem::create_directories(directory, error);
-    if (error)
-      throw InputError(fmt::format("{}: cannot create the output directory: {}", directory.string(),
-                                   error.message()));
-    if (options.restart) restart_state = read_checkpoint(*options.restart, scene.setup);
-  } catch (const InputError& error) {
-    fmt::print(stderr, "mcdem: {}\n", error.what());
-    return ExitStatus::refused;
-  }
-  const std::filesystem::path probes_file = directory / "probes.csv";
-  // ProbeWriter starts its file afresh; the rows of the run being continued are kept aside.
-  if (restart_state && std::filesystem::exists(probes_file))
-    std::filesystem::rename(
-        probes_file, directory / fmt::format("probes-until-step-{}.csv", restart_state->step));
-  std::optional<ProbeWriter> probes;
-  try {
-    probes.emplace(probes_file, scene.output.probes, scene.setup.walls);
+    fingerprint = scene_fingerprint(scene.setup);
+    if (options.restart)
+      restart_state = restart_from(*options.restart, scene);
+    else if (!options.overwrite)
+      refuse_a_used_folder(directory);
   } catch (const InputError& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
     return ExitStatus::refused;
@@ -229,24 +276,53 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const FrameOutputSettings frame_settings = scene.output.frames;
   const std::uint64_t checkpoint_every = scene.output.checkpoint.every;
   const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
+  const std::filesystem::path probes_file = directory / "probes.csv";
   const Vec3 gravity = scene.setup.gravity;
   std::optional<Simulation> started;
   std::optional<FrameWriter> frames;
+  std::optional<ProbeWriter> probes;
   try {
     if (restart_state)
       started.emplace(std::move(scene.setup), std::move(*restart_state));
     else
       started.emplace(std::move(scene.setup));
+    for (const std::string& warning : start_warnings(*started))
+      fmt::print(stderr, "mcdem: warning: {}\n", warning);
+    std::error_code error;
+    std::filesystem::create_directories(directory, error);
+    if (error)
+      throw InputError(fmt::format("{}: cannot create the output directory: {}", directory.string(),
+                                   error.message()));
+    if (!restart_state && options.overwrite) remove_run_files(directory);
     if (frame_settings.enabled) {
-      frames.emplace(restart_state ? FrameWriter::resume(directory, frame_settings.fields, *started)
-                                   : FrameWriter(directory, frame_settings.fields, *started));
+      // A restart replaces the frames after its step; a copy keeps them unless the frames file
+      // cannot be continued at all, which refuses the restart with the folder as it was.
+      const std::filesystem::path frames_copy =
+          restart_state ? copy_later_frames_aside(directory, started->step_count())
+                        : std::filesystem::path();
+      try {
+        frames.emplace(restart_state
+                           ? FrameWriter::resume(directory, frame_settings.fields, *started)
+                           : FrameWriter(directory, frame_settings.fields, *started));
+      } catch (...) {
+        if (!frames_copy.empty()) std::filesystem::remove(frames_copy);
+        throw;
+      }
       if (!frames->last_step()) frames->write(*started);
     }
+    if (restart_state) rename_probes_aside(directory, started->step_count());
+    probes.emplace(probes_file, scene.output.probes, started->walls());
   } catch (const std::invalid_argument& error) {
     fmt::print(stderr, "mcdem: {}: {}\n", options.restart->string(), error.what());
     return ExitStatus::refused;
+  } catch (const InputError& error) {
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
   } catch (const hdf5::Hdf5Error& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
+  } catch (const std::filesystem::filesystem_error& error) {
+    fmt::print(stderr, "mcdem: {}: {}\n", directory.string(), error.what());
     return ExitStatus::refused;
   }
   Simulation& simulation = *started;
@@ -269,16 +345,16 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       }
       if (frames && (step % frame_settings.every == 0 || step == steps)) frames->write(simulation);
       if (checkpoint_every != 0 && step % checkpoint_every == 0)
-        write_checkpoint(checkpoint_file, simulation);
+        write_checkpoint(checkpoint_file, simulation, fingerprint);
       progress.update(step, simulation.time());
       if (InterruptGuard::requested() && step < steps) {
-        write_checkpoint(checkpoint_file, simulation);
+        write_checkpoint(checkpoint_file, simulation, fingerprint);
         progress.finish();
         fmt::print(stderr,
                    "mcdem: stopped by signal {} after step {}; continue with\nmcdem run {} "
-                   "--restart {}\n",
-                   InterruptGuard::signal_number(), step, scene_file.string(),
-                   checkpoint_file.string());
+                   "--out {} --restart {}\n",
+                   InterruptGuard::signal_number(), step, shell_word(scene_file.string()),
+                   shell_word(directory.string()), shell_word(checkpoint_file.string()));
         return ExitStatus::interrupted;
       }
     }

@@ -14,6 +14,7 @@ struct RunOptions {
   std::optional<std::filesystem::path> output_directory; // overrides the scene's
   int threads = 0;                                       // 0: the OpenMP default
   std::optional<std::filesystem::path> restart;          // a checkpoint to continue from
+  bool overwrite = false; // a new run may replace another run's files in its folder
 };
 
 // The directory probes go to when neither the command line nor the scene names one.

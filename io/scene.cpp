@@ -235,6 +235,7 @@ ParticleRecords read_lattice(TomlTable& lattice) {
   if (auto seed = lattice.optional_integer("seed")) spec.seed = static_cast<std::uint64_t>(*seed);
   spec.velocity = lattice.optional_vector("velocity").value_or(Vec3{});
   lattice.reject_unknown_keys();
+  check_lattice_size(spec, [&](std::string_view message) { lattice.fail("counts", message); });
   return lattice_particles(spec);
 }
 
@@ -291,7 +292,7 @@ ParticleInput read_particles(TomlTable& top, const std::filesystem::path& folder
     const auto found = material_of_type.find(r.type);
     if (found == material_of_type.end())
       fail_at_line(input.grains.source, r.line,
-                   fmt::format("atom {} has type {}, which particles.materials_by_type in {} does "
+                   fmt::format("grain {} has type {}, which particles.materials_by_type in {} does "
                                "not map to a material",
                                r.init.tag, r.type, top.file().string()));
     r.init.material = found->second;
@@ -429,7 +430,9 @@ TimeInput read_time(TomlTable& top) {
     input.duration = duration;
   }
   if (auto steps = t.optional_integer("steps")) {
-    if (*steps < 1) t.fail("steps", fmt::format("is {}; it must be at least 1", *steps));
+    if (*steps < 1 || static_cast<double>(*steps) > most_steps)
+      t.fail("steps",
+             fmt::format("is {}; it must be at least 1 and at most {:.0e}", *steps, most_steps));
     input.steps = static_cast<std::uint64_t>(*steps);
   }
   t.reject_unknown_keys();
@@ -457,9 +460,10 @@ OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, 
     output.every = static_cast<std::uint64_t>(*every);
   }
   if (auto interval = table->optional_number("interval")) {
-    if (!(*interval >= dt))
-      table->fail("interval",
-                  fmt::format("is {} s; it must be at least one time step ({} s)", *interval, dt));
+    if (!(*interval >= dt && *interval / dt <= most_steps))
+      table->fail("interval", fmt::format("is {} s; it must be at least one time step ({} s) and "
+                                          "at most {:.0e} of them",
+                                          *interval, dt, most_steps));
     output.every = static_cast<std::uint64_t>(std::llround(*interval / dt));
   }
   if (table->contains("probes")) {
@@ -513,13 +517,19 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   WallInput walls = read_walls(top, names);
   const Vec3 gravity = top.optional_vector("gravity").value_or(Vec3{});
   TimeInput time = read_time(top);
+  const auto fail_for_generated = [&](std::string_view message) {
+    TomlTable(root, "", file).optional_table("particles")->fail("lattice", message);
+  };
+  check_grain_values(particles.grains, fail_for_generated);
+  check_coincident_centres(particles.grains, fail_for_generated);
+  if (!particles.grains.source.empty())
+    check_memory_for(particles.grains.records.size(),
+                     [&](std::string_view message) { top.fail_here(message); });
 
   check_interactions_cover(top, interactions, particles.materials_used, walls.walls, names,
                            model.effects);
   check_wall_layout(walls.walls, walls.knot_times, walls.fail_at);
-  check_grains_inside_walls(particles.grains, walls.walls, [&](std::string_view message) {
-    TomlTable(root, "", file).optional_table("particles")->fail("lattice", message);
-  });
+  check_grains_inside_walls(particles.grains, walls.walls, fail_for_generated);
 
   SimulationSetup& setup = scene.setup;
   double radius_sum = 0.0;
@@ -545,6 +555,8 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
 
   scene.time_step_bound = time_step_bound(setup.particles, setup.materials);
   scene.automatic_dt = !time.dt.has_value();
+  check_time_step_bound(scene.time_step_bound,
+                        [&](std::string_view message) { time.table->fail("dt", message); });
   setup.dt = time.dt.value_or(scene.time_step_bound.safe_dt);
   if (setup.dt > scene.time_step_bound.safe_dt)
     time.table->fail("dt", fmt::format("{} s is above the safe bound {:.4g} s ({} × the Rayleigh "
@@ -552,6 +564,14 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
                                        setup.dt, scene.time_step_bound.safe_dt,
                                        safe_rayleigh_fraction, scene.time_step_bound.rayleigh_time,
                                        scene.time_step_bound.limiting_tag));
+  if (time.duration && !(*time.duration / setup.dt <= most_steps))
+    time.table->fail("duration",
+                     fmt::format("{} s is {:.3g} time steps of {} s, more than the {:.0e} a run "
+                                 "may have",
+                                 *time.duration, *time.duration / setup.dt, setup.dt, most_steps));
+  check_travel_per_step(
+      particles.grains, gravity, setup.dt,
+      [&](std::string_view message) { top.fail("gravity", message); }, fail_for_generated);
   scene.steps = time.steps.value_or(time.duration ? steps_for(*time.duration, setup.dt) : 0);
   scene.output = read_output(top, folder, setup.dt, scene.steps, model.effects);
   scene.particle_source = particles.grains.source;

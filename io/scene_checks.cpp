@@ -1,14 +1,29 @@
 #include "scene_checks.hpp"
 
 #include "input_error.hpp"
+#include "memory_limit.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace mcdem::io {
 
 namespace {
+
+[[noreturn]] void fail_for(const ParticleRecords& grains, const ParticleRecord& grain,
+                           const FailAtKey& fail_for_generated, const std::string& message) {
+  if (grains.source.empty()) fail_for_generated(message);
+  fail_at_line(grains.source, grain.line, message);
+}
+
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
 // Normals are unit vectors from the scene; two planes are "the same" to rounding of the input.
 constexpr double parallel_tolerance = 1e-9;
 } // namespace
@@ -46,9 +61,131 @@ void check_grains_inside_walls(const ParticleRecords& grains, const std::vector<
           "grain {} at ({}, {}, {}) is outside wall '{}': its centre lies {} m on the wrong side "
           "of the plane (it overlaps the wall by more than its radius {} m)",
           grain.init.tag, x.x, x.y, x.z, wall.name, -height, grain.init.radius);
-      if (grains.source.empty()) fail_for_generated(message);
-      fail_at_line(grains.source, grain.line, message);
+      fail_for(grains, grain, fail_for_generated, message);
     }
+}
+
+void check_grain_values(const ParticleRecords& grains, const FailAtKey& fail_for_generated) {
+  for (const ParticleRecord& grain : grains.records) {
+    const ParticleInit& g = grain.init;
+    const auto refuse = [&](std::string_view what, const Vec3& v) {
+      fail_for(grains, grain, fail_for_generated,
+               fmt::format("grain {} has {} ({}, {}, {}); every component must be a finite number",
+                           g.tag, what, v.x, v.y, v.z));
+    };
+    if (!finite(g.position)) refuse("position", g.position);
+    if (!finite(g.velocity)) refuse("velocity", g.velocity);
+    if (!finite(g.spin)) refuse("angular velocity", g.spin);
+    if (!(g.radius > 0.0 && std::isfinite(g.radius)))
+      fail_for(grains, grain, fail_for_generated,
+               fmt::format("grain {} has radius {} m; it must be a finite positive number", g.tag,
+                           g.radius));
+    if (grain.has_density && !(g.density > 0.0 && std::isfinite(g.density)))
+      fail_for(grains, grain, fail_for_generated,
+               fmt::format("grain {} has density {} kg/m^3; it must be a finite positive number",
+                           g.tag, g.density));
+  }
+}
+
+void check_coincident_centres(const ParticleRecords& grains, const FailAtKey& fail_for_generated) {
+  const auto& records = grains.records;
+  if (records.size() < 2) return;
+  double largest = 0.0;
+  for (const ParticleRecord& r : records)
+    largest = std::max(largest, r.init.radius);
+  // Cells as wide as the largest distance that can count as coincident: a pair that does lies
+  // in the same cell or in adjacent ones.
+  const double cell = coincident_fraction * largest;
+  struct Entry {
+    std::array<double, 3> cell;
+    std::uint32_t index;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(records.size());
+  for (std::uint32_t k = 0; k < records.size(); ++k) {
+    const Vec3& x = records[k].init.position;
+    entries.push_back(
+        {{std::floor(x.x / cell), std::floor(x.y / cell), std::floor(x.z / cell)}, k});
+  }
+  const auto by_cell = [](const Entry& a, const Entry& b) { return a.cell < b.cell; };
+  std::sort(entries.begin(), entries.end(), by_cell);
+  for (const Entry& e : entries) {
+    const ParticleRecord& a = records[e.index];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const Entry target{{e.cell[0] + dx, e.cell[1] + dy, e.cell[2] + dz}, 0};
+          const auto [first, last] =
+              std::equal_range(entries.begin(), entries.end(), target, by_cell);
+          for (auto other = first; other != last; ++other) {
+            if (other->index <= e.index) continue;
+            const ParticleRecord& b = records[other->index];
+            const double smaller = std::min(a.init.radius, b.init.radius);
+            const double distance = norm(b.init.position - a.init.position);
+            if (distance >= coincident_fraction * smaller) continue;
+            fail_for(grains, b, fail_for_generated,
+                     fmt::format("grains {} and {} have centres {:.6g} m apart, less than {} of "
+                                 "the smaller radius {:.6g} m: one lies almost wholly inside the "
+                                 "other{}",
+                                 a.init.tag, b.init.tag, distance, coincident_fraction, smaller,
+                                 grains.source.empty() ? std::string()
+                                                       : fmt::format(" (grain {} is on line {})",
+                                                                     a.init.tag, a.line)));
+          }
+        }
+  }
+}
+
+void check_lattice_size(const LatticeSpec& spec, const FailAtKey& fail_at_counts) {
+  const double grains = static_cast<double>(spec.counts[0]) * spec.counts[1] * spec.counts[2];
+  if (grains > static_cast<double>(std::numeric_limits<std::uint32_t>::max()))
+    fail_at_counts(fmt::format("make {:.4g} grains, more than the {} that 32-bit grain ids can "
+                               "number",
+                               grains, std::numeric_limits<std::uint32_t>::max()));
+  if (const auto refusal = memory_refusal(grains * least_run_bytes_per_grain(),
+                                          fmt::format("a lattice of {:.0f} grains", grains)))
+    fail_at_counts(*refusal);
+  const Vec3 far_corner =
+      spec.origin + spec.spacing * Vec3{static_cast<double>(spec.counts[0] - 1),
+                                        static_cast<double>(spec.counts[1] - 1),
+                                        static_cast<double>(spec.counts[2] - 1)};
+  if (!finite(spec.origin) || !finite(far_corner))
+    fail_at_counts("put the far corner of the lattice at a position that is not a finite number");
+}
+
+void check_memory_for(std::size_t grains, const FailAtKey& fail) {
+  const double count = static_cast<double>(grains);
+  if (const auto refusal = memory_refusal(count * least_run_bytes_per_grain(),
+                                          fmt::format("a run of {} grains", grains)))
+    fail(*refusal);
+}
+
+void check_time_step_bound(const TimeStepBound& bound, const FailAtKey& fail_at_dt) {
+  if (bound.safe_dt > 0.0 && std::isfinite(bound.safe_dt)) return;
+  fail_at_dt(fmt::format("the safe bound on the time step is {} s (the Rayleigh time of grain {} "
+                         "is {} s): its radius, modulus or density is too extreme to simulate",
+                         bound.safe_dt, bound.limiting_tag, bound.rayleigh_time));
+}
+
+void check_travel_per_step(const ParticleRecords& grains, Vec3 gravity, double dt,
+                           const FailAtKey& fail_at_gravity, const FailAtKey& fail_for_generated) {
+  double smallest = HUGE_VAL;
+  for (const ParticleRecord& grain : grains.records) {
+    const ParticleInit& g = grain.init;
+    smallest = std::min(smallest, g.radius);
+    const double travel = norm(g.velocity) * dt;
+    if (travel > most_travel_per_step * g.radius)
+      fail_for(grains, grain, fail_for_generated,
+               fmt::format("grain {} starts at {:.6g} m/s, which takes it {:.3g} radii in one "
+                           "step of {:.6g} s; at most {} is stable",
+                           g.tag, norm(g.velocity), travel / g.radius, dt, most_travel_per_step));
+  }
+  const double fall = norm(gravity) * dt * dt;
+  if (fall > most_travel_per_step * smallest)
+    fail_at_gravity(fmt::format("of {:.6g} m/s^2 moves a grain {:.3g} of the smallest radius "
+                                "{:.6g} m in one step of {:.6g} s; at most {} is stable",
+                                norm(gravity), fall / smallest, smallest, dt,
+                                most_travel_per_step));
 }
 
 } // namespace mcdem::io

@@ -2,7 +2,9 @@
 // The consistency checks of a scene that look at more than one key: walls against each other,
 // grains against the walls, and the material pairs that can meet against the interactions the
 // scene lists.
+#include "integrator/time_step.hpp"
 #include "kernel/walls.hpp"
+#include "lattice_particles.hpp"
 #include "particle_records.hpp"
 
 #include <functional>
@@ -25,5 +27,41 @@ void check_wall_layout(const std::vector<Wall>& walls, const std::vector<double>
 // overlaps the wall by more than its radius. Grains from a file are named by their line.
 void check_grains_inside_walls(const ParticleRecords& grains, const std::vector<Wall>& walls,
                                const FailAtKey& fail_for_generated);
+
+// Refuses a grain whose position, velocity or spin is not finite, or whose radius or density is
+// not a finite positive number, whatever made it (a lattice far from the origin can overflow).
+void check_grain_values(const ParticleRecords& grains, const FailAtKey& fail_for_generated);
+
+// Two centres closer than this fraction of the smaller radius are "nearly coincident": the
+// smaller grain lies almost wholly inside the other, the contact normal is all but undefined and
+// no contact law describes the pair; such a start is a mistake in the input, not a packing.
+inline constexpr double coincident_fraction = 0.1;
+
+// Refuses two grains whose centres are nearly coincident, naming both.
+void check_coincident_centres(const ParticleRecords& grains, const FailAtKey& fail_for_generated);
+
+// The most steps a run may have: 10^12 steps is years of computing even for a handful of grains,
+// so a larger count (a duration far longer than dt, or a tiny dt) is a mistake, and it would
+// overflow the step counter's arithmetic long before it ended.
+inline constexpr double most_steps = 1e12;
+
+// Refuses a lattice with more grains than 32-bit ids can number, one whose far corner is not a
+// finite position, or one that needs more memory than the process can get (memory_limit.hpp),
+// before any grain is generated.
+void check_lattice_size(const LatticeSpec& spec, const FailAtKey& fail_at_counts);
+
+// Refuses `grains` grains read from a file when they need more memory than the process can get.
+void check_memory_for(std::size_t grains, const FailAtKey& fail);
+
+// Refuses a time-step bound that is not a positive finite number (radii, moduli or densities so
+// extreme that the Rayleigh time underflows).
+void check_time_step_bound(const TimeStepBound& bound, const FailAtKey& fail_at_dt);
+
+// A grain may travel at most half its radius in one step; the engine stops a run that exceeds
+// it (integrator/simulation.cpp). A start that exceeds it at step 1 is refused here instead:
+// gravity with |g| dt² over half the smallest radius, or a grain whose initial speed does.
+inline constexpr double most_travel_per_step = 0.5;
+void check_travel_per_step(const ParticleRecords& grains, Vec3 gravity, double dt,
+                           const FailAtKey& fail_at_gravity, const FailAtKey& fail_for_generated);
 
 } // namespace mcdem::io

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace mcdem::io {
 
@@ -56,7 +57,13 @@ const toml::node& TomlTable::required(std::string_view key) {
 
 double TomlTable::to_number(std::string_view key, const toml::node& node) const {
   if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
-  if (const auto* f = node.as_floating_point()) return f->get();
+  // TOML spells inf and nan; no quantity of a scene may be either.
+  if (const auto* f = node.as_floating_point()) {
+    if (!std::isfinite(f->get()))
+      fail_at(node.source(), key_path(key),
+              fmt::format("is {}; it must be a finite number", f->get()));
+    return f->get();
+  }
   fail_at(node.source(), key_path(key), "must be a number");
 }
 

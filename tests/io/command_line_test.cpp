@@ -117,13 +117,30 @@ TEST(CommandLine, RefusedSceneExitsWithTwoAndNamesTheKey) {
   EXPECT_NE(missing.err.find("nowhere.toml"), std::string::npos) << missing.err;
 }
 
-TEST(CommandLine, BlowUpExitsWithThreeAndKeepsTheProbes) {
+TEST(CommandLine, AStartThatCrossesTenRadiiInItsFirstStepIsRefused) {
   ScratchFolder folder;
   // 1000 m/s with dt = 1e-4 s crosses ten radii in the first step.
   folder.write("scene.toml", falling_grain("[0.0, 0.0, -1000.0]"));
   const Outcome run = run_mcdem(folder, "run scene.toml");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("grain 1 starts at 1000 m/s, which takes it 10 radii in one step"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "out"));
+}
+
+TEST(CommandLine, BlowUpExitsWithThreeAndKeepsTheProbes) {
+  ScratchFolder folder;
+  // Upwards at 4e5 m/s^2 with dt = 1e-4 s the grain gains 0.4 radii per step each step: step 1
+  // passes the start's check (g dt² = 0.4 r, under half a radius), step 2 crosses more than half.
+  folder.write("scene.toml", replaced(falling_grain(), "gravity = [0.0, 0.0, -9.81]",
+                                      "gravity = [0.0, 0.0, 4e5]"));
+  const Outcome run = run_mcdem(folder, "run scene.toml");
   EXPECT_EQ(run.status, 3);
-  EXPECT_NE(run.err.find("unstable at step 1"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("unstable at step 2 (t = 0.0002 s): grain 1 moved 0.6 radii in one step"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("it has no neighbour"), std::string::npos) << run.err;
   const auto rows = read_csv(folder.path() / "out/probes.csv");
   ASSERT_EQ(rows.size(), 2u); // the header and the row of step 0
   EXPECT_EQ(rows[1][0], "0");

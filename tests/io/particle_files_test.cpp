@@ -78,19 +78,44 @@ TEST(LammpsData, RefusesMalformedEntriesNamingTheLine) {
   };
   std::string message = bad("2 1 0.02 1000 0.5 0.5 0.6", "2 1 -0.02 1000 0.5 0.5 0.6");
   EXPECT_NE(message.find("bad.data:11:"), std::string::npos) << message;
-  EXPECT_NE(message.find("atom 2 has diameter -0.02"), std::string::npos) << message;
+  EXPECT_NE(message.find("grain 2 has diameter -0.02"), std::string::npos) << message;
   message = bad("2 1 0.02 1000 0.5 0.5 0.6", "2 1 0.02 1000 0.5 0.5x 0.6");
   EXPECT_NE(message.find("bad.data:11: y '0.5x' is not a number"), std::string::npos) << message;
   message = bad("2 1 0.02 1000 0.5 0.5 0.6", "2 1 0.02 1000 0.5 0.5");
   EXPECT_NE(message.find("bad.data:11:"), std::string::npos) << message;
   message = bad("2 0 0 -0.1 0 0 1", "3 0 0 -0.1 0 0 1");
-  EXPECT_NE(message.find("bad.data:16: velocity of atom 3"), std::string::npos) << message;
+  EXPECT_NE(message.find("bad.data:16: velocity of grain 3"), std::string::npos) << message;
   message = bad("2 atoms", "3 atoms");
-  EXPECT_NE(message.find("announces 3 atoms"), std::string::npos) << message;
+  EXPECT_NE(message.find("bad.data:2: the header announces 3 grains"), std::string::npos)
+      << message;
   message = bad("1 1 0.02", "1 2 0.02");
-  EXPECT_NE(message.find("bad.data:10: atom 1 has type 2"), std::string::npos) << message;
+  EXPECT_NE(message.find("bad.data:10: grain 1 has type 2"), std::string::npos) << message;
   message = bad("Velocities", "Bonds");
   EXPECT_NE(message.find("bad.data:13: section 'Bonds'"), std::string::npos) << message;
+  message = bad("2 0 0 -0.1 0 0 1\n", "");
+  EXPECT_NE(message.find("bad.data:13: the Velocities section lists 1 of the 2 grains"),
+            std::string::npos)
+      << message;
+  message = bad(small_data.substr(small_data.find("Atoms")), "");
+  EXPECT_NE(message.find("bad.data:2: the header announces atoms, but the file has no Atoms"),
+            std::string::npos)
+      << message;
+}
+
+TEST(LammpsData, RefusesValuesThatAreNotFinite) {
+  ScratchFolder folder;
+  const auto bad = [&](std::string_view from, std::string_view to) {
+    return refusal(read_lammps_data,
+                   folder.write("bad.data", replaced(std::string(small_data), from, to)));
+  };
+  std::string message = bad("2 1 0.02 1000 0.5 0.5 0.6", "2 1 0.02 1000 0.5 nan 0.6");
+  EXPECT_NE(message.find("bad.data:11: y is nan; it must be a finite number"), std::string::npos)
+      << message;
+  message = bad("2 0 0 -0.1 0 0 1", "2 0 inf -0.1 0 0 1");
+  EXPECT_NE(message.find("bad.data:16: vy is inf"), std::string::npos) << message;
+  message = bad("2 1 0.02 1000 0.5 0.5 0.6", "2 1 0.02 1e999 0.5 0.5 0.6");
+  EXPECT_NE(message.find("bad.data:11: density '1e999' is not a number"), std::string::npos)
+      << message;
 }
 
 TEST(CsvParticles, ReadsRowsWithAndWithoutVelocity) {
@@ -115,6 +140,10 @@ TEST(CsvParticles, RefusesMalformedRowsNamingTheLine) {
   EXPECT_NE(message.find("b.csv:2:"), std::string::npos) << message;
   message = refusal(read_csv_particles, folder.write("c.csv", "0,0,zero,0.01\n"));
   EXPECT_NE(message.find("c.csv:1: column z 'zero' is not a number"), std::string::npos) << message;
+  message = refusal(read_csv_particles, folder.write("d.csv", "0,0,0,0.01,nan,0,0\n"));
+  EXPECT_NE(message.find("d.csv:1: column vx is nan; it must be a finite number"),
+            std::string::npos)
+      << message;
   message = refusal(read_csv_particles, folder.path() / "missing.csv");
   EXPECT_NE(message.find("missing.csv: cannot open"), std::string::npos) << message;
 }

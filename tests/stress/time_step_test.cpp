@@ -1,7 +1,7 @@
 // The time step at the safe bound of integrator/time_step.hpp, from the scene reader to the
 // `mcdem` executable: just below it a lively glass packing stays stable, just above it the
 // scene is refused with exit 2, and a scene that really blows up stops with exit 3 naming the
-// step, the grain and its neighbours.
+// step, the grain, its worst neighbour and how many it has.
 #include "stability_audit.hpp"
 
 #include "io/input_error.hpp"
@@ -180,21 +180,26 @@ std::vector<Vec3> write_block(const Folder& folder, const std::string& name,
 struct NamedGrains {
   int step = -1;
   std::size_t grain = 0;
-  std::set<std::size_t> neighbours;
+  std::size_t worst_neighbour = 0;
+  std::size_t neighbour_count = 0;
 };
 
 NamedGrains parse_blow_up(const std::string& message) {
   std::smatch match;
   const bool found = std::regex_search(
-      message, match, std::regex(R"(unstable at step (\d+) .*grain (\d+) .*neighbours:(( \d+)+))"));
+      message, match,
+      std::regex(R"(unstable at step (\d+) .*grain (\d+) .*its worst neighbour is grain (\d+) )"
+                 R"(\(the one it overlaps most(, of (\d+) neighbours)?\))"));
   EXPECT_TRUE(found) << message;
   NamedGrains named;
   if (!found) return named;
   named.step = std::stoi(match[1]);
   named.grain = std::stoul(match[2]);
-  std::istringstream tags(match[3].str());
-  for (std::size_t tag; tags >> tag;)
-    named.neighbours.insert(tag);
+  named.worst_neighbour = std::stoul(match[3]);
+  named.neighbour_count = match[5].matched ? std::stoul(match[5]) : 1;
+  // One line of a couple of hundred characters, however many neighbours the grain has.
+  const std::size_t start = message.find("unstable at step");
+  EXPECT_LE(message.find('\n', start) - start, 300u) << message;
   return named;
 }
 
@@ -227,8 +232,10 @@ TEST(BlowUpGuard, ARunThatReallyBlowsUpStopsNamingStepGrainAndNeighbours) {
   ASSERT_GE(named.grain, 1u);
   ASSERT_LE(named.grain, centres.size());
   EXPECT_EQ(named.step, 1);
-  // The check runs before the list is rebuilt, so it names the list built at the start.
-  EXPECT_EQ(named.neighbours, listed_neighbours(centres, named.grain)) << outcome.err;
+  // The check runs before the list is rebuilt, so it counts the list built at the start.
+  const std::set<std::size_t> listed = listed_neighbours(centres, named.grain);
+  EXPECT_EQ(named.neighbour_count, listed.size()) << outcome.err;
+  EXPECT_TRUE(listed.contains(named.worst_neighbour)) << outcome.err;
   EXPECT_NE(outcome.err.find("radii in one step"), std::string::npos) << outcome.err;
   EXPECT_EQ(probe_rows(folder), 1u) << "the row of step 0 is kept";
 }
@@ -248,9 +255,10 @@ TEST(BlowUpGuard, RunawayKineticEnergyStopsTheRunBeforeTheTravelCheckWould) {
   ASSERT_GE(named.grain, 1u);
   ASSERT_LE(named.grain, centres.size());
   ASSERT_GE(named.step, 1);
-  EXPECT_FALSE(named.neighbours.empty());
-  for (std::size_t tag : named.neighbours)
-    EXPECT_TRUE(tag >= 1 && tag <= centres.size() && tag != named.grain) << tag;
+  EXPECT_GE(named.neighbour_count, 1u);
+  EXPECT_TRUE(named.worst_neighbour >= 1 && named.worst_neighbour <= centres.size() &&
+              named.worst_neighbour != named.grain)
+      << outcome.err;
   // A row every step, the last one the row of the step that stopped the run.
   EXPECT_EQ(probe_rows(folder), static_cast<std::size_t>(named.step) + 1);
 }

@@ -1,0 +1,96 @@
+#include "output_folder.hpp"
+
+#include "checkpoint.hpp"
+#include "hdf5_file.hpp"
+#include "hdf5_frames.hpp"
+#include "input_error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <string>
+
+namespace mcdem::io {
+
+namespace {
+
+constexpr const char* probes_name = "probes.csv";
+
+bool is_run_file(const std::string& name) {
+  const auto starts = [&](std::string_view prefix) { return name.starts_with(prefix); };
+  return name == probes_name || name == frames_file_name || name == xdmf_file_name ||
+         name == checkpoint_file_name || name == std::string(checkpoint_file_name) + ".tmp" ||
+         starts("probes-until-step-") || starts("frames-until-step-");
+}
+
+// The last step frames.h5 holds a frame of; 0 when it holds none or cannot be read (the frame
+// writer then refuses to continue it, before anything is set aside).
+std::uint64_t last_frame_step(const std::filesystem::path& frames) {
+  try {
+    const hdf5::Handle file = hdf5::open_file(frames, false);
+    const auto steps = hdf5::read_all<std::uint64_t>(file.get(), "step");
+    return steps.empty() ? 0 : *std::max_element(steps.begin(), steps.end());
+  } catch (const hdf5::Hdf5Error&) {
+    return 0;
+  }
+}
+
+} // namespace
+
+std::vector<std::filesystem::path> run_files_in(const std::filesystem::path& directory) {
+  std::vector<std::filesystem::path> found;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error))
+    if (is_run_file(entry.path().filename().string())) found.push_back(entry.path());
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+void refuse_a_used_folder(const std::filesystem::path& directory) {
+  const auto found = run_files_in(directory);
+  if (found.empty()) return;
+  std::string names;
+  for (std::size_t k = 0; k < found.size() && k < 4; ++k)
+    names += (k == 0 ? "" : ", ") + found[k].filename().string();
+  if (found.size() > 4) names += fmt::format(" and {} more", found.size() - 4);
+  throw InputError(fmt::format("{}: holds the files of another run ({}); give another --out, "
+                               "continue that run with --restart {}, or add --overwrite to "
+                               "replace them",
+                               directory.string(), names,
+                               (directory / checkpoint_file_name).string()));
+}
+
+void remove_run_files(const std::filesystem::path& directory) {
+  for (const auto& file : run_files_in(directory))
+    std::filesystem::remove(file);
+}
+
+std::filesystem::path unused_name(const std::filesystem::path& directory, const std::string& stem,
+                                  const std::string& extension) {
+  std::filesystem::path name = directory / (stem + extension);
+  for (int k = 2; std::filesystem::exists(name); ++k)
+    name = directory / fmt::format("{}-{}{}", stem, k, extension);
+  return name;
+}
+
+std::filesystem::path copy_later_frames_aside(const std::filesystem::path& directory,
+                                              std::uint64_t step) {
+  const auto frames = directory / frames_file_name;
+  if (!std::filesystem::exists(frames)) return {};
+  const std::uint64_t last = last_frame_step(frames);
+  if (last <= step) return {};
+  const auto copy = unused_name(directory, fmt::format("frames-until-step-{}", last), ".h5");
+  std::filesystem::copy_file(frames, copy);
+  return copy;
+}
+
+std::filesystem::path rename_probes_aside(const std::filesystem::path& directory,
+                                          std::uint64_t step) {
+  const auto probes = directory / probes_name;
+  if (!std::filesystem::exists(probes)) return {};
+  const auto kept = unused_name(directory, fmt::format("probes-until-step-{}", step), ".csv");
+  std::filesystem::rename(probes, kept);
+  return kept;
+}
+
+} // namespace mcdem::io

@@ -1,0 +1,73 @@
+#include "scene_fingerprint.hpp"
+
+#include <cstring>
+
+namespace mcdem::io {
+
+namespace {
+
+// FNV-1a over the bytes of the values: a change of any bit of any value changes the hash, and
+// the same scene read twice gives the same bytes.
+class Hash {
+public:
+  void add(const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < size; ++k)
+      value_ = (value_ ^ bytes[k]) * 0x100000001b3ULL;
+  }
+  void add(double v) { add(&v, sizeof v); }
+  void add(std::uint64_t v) { add(&v, sizeof v); }
+  void add(const Vec3& v) { add(v.x), add(v.y), add(v.z); }
+  std::uint64_t value() const { return value_; }
+
+private:
+  std::uint64_t value_ = 0xcbf29ce484222325ULL;
+};
+
+template <class Add> FingerprintEntry entry(const char* field, Add&& add) {
+  Hash hash;
+  add(hash);
+  return {field, hash.value()};
+}
+
+} // namespace
+
+SceneFingerprint scene_fingerprint(const SimulationSetup& setup) {
+  const Particles& p = setup.particles;
+  const auto per_grain = [&](auto value) {
+    return [&p, value](Hash& h) {
+      for (std::size_t i = 0; i < p.size(); ++i)
+        h.add(std::uint64_t{p.tag[i]}), h.add(value(i));
+    };
+  };
+  const MultiContactSettings& mc = setup.multi_contact;
+  const bool multi = setup.effects.multi_contact;
+  return {
+      entry("particles.position", per_grain([&p](std::size_t i) { return p.position(i); })),
+      entry("particles.velocity", per_grain([&p](std::size_t i) { return p.velocity(i); })),
+      entry("particles.spin", per_grain([&p](std::size_t i) { return p.spin(i); })),
+      entry("materials",
+            [&](Hash& h) {
+              for (std::size_t m = 0; m < setup.materials.size(); ++m) {
+                const Material& material = setup.materials.material(static_cast<std::uint32_t>(m));
+                h.add(material.name.data(), material.name.size() + 1);
+                h.add(material.youngs_modulus), h.add(material.poisson_ratio);
+              }
+            }),
+      entry("walls",
+            [&](Hash& h) {
+              for (const Wall& w : setup.walls)
+                h.add(w.normal), h.add(w.initial_point), h.add(std::uint64_t{w.material});
+            }),
+      entry("model.skin", [&](Hash& h) { h.add(setup.skin); }),
+      entry("model.multi_contact",
+            [&](Hash& h) {
+              if (!multi) return;
+              h.add(mc.geometric_factor), h.add(static_cast<std::uint64_t>(mc.coupling));
+              h.add(mc.gap), h.add(std::uint64_t{mc.grow_gap}), h.add(mc.tolerance);
+              h.add(static_cast<std::uint64_t>(mc.max_sweeps)), h.add(mc.relaxation);
+            }),
+  };
+}
+
+} // namespace mcdem::io
