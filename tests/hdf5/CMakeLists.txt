@@ -3,6 +3,8 @@ mcdem_add_test_suite(hdf5_tests
   checkpoint_test.cpp
   contact_snapshot_test.cpp
   frames_test.cpp
+  hostile_checkpoint_test.cpp
+  hostile_restart_test.cpp
   run_test.cpp)
 target_link_libraries(hdf5_tests PRIVATE mcdem::io mcdem_packing)
 add_dependencies(hdf5_tests mcdem)

@@ -3,6 +3,8 @@ mcdem_add_test_suite(io_tests
   bad_input_test.cpp
   case_files_test.cpp
   command_line_test.cpp
+  hostile_process_test.cpp
+  hostile_scene_test.cpp
   pack_test.cpp
   particle_files_test.cpp
   probes_test.cpp)

@@ -1,0 +1,247 @@
+// `mcdem run` and its output folder: nothing a run wrote is lost or overwritten by a later run
+// or restart, a refused run or restart leaves every file as it was, a restart from a checkpoint
+// of another scene is refused naming the field that differs (gravity may change), and the
+// command printed after an interrupt continues the run as printed.
+#include "io/checkpoint.hpp"
+#include "io/folder_snapshot.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/mcdem_process.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <fcntl.h>
+#include <regex>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+
+using namespace mcdem::io;
+using namespace mcdem::io::testing;
+namespace h5 = mcdem::io::hdf5;
+
+extern char** environ;
+
+namespace {
+
+// 27 grains dropped on a floor under a lid that comes down, with frames every 50 steps and a
+// checkpoint every 100.
+std::string scene(std::uint64_t steps, std::string_view extra_frame_field = "") {
+  return fmt::format(R"(gravity = [0.0, 0.0, -9.81]
+[model]
+damping = true
+friction = true
+[[materials]]
+name = "glass"
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+density = 2500.0
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.5
+friction = 0.3
+[particles]
+material = "glass"
+[particles.lattice]
+origin = [0.011, 0.011, 0.0105]
+counts = [3, 3, 3]
+spacing = 0.0205
+radius_range = [0.0095, 0.0102]
+[[walls]]
+name = "floor"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+material = "glass"
+[[walls]]
+name = "lid"
+point = [0.0, 0.0, 0.064]
+normal = [0.0, 0.0, -1.0]
+material = "glass"
+[walls.motion]
+velocity = [0.0, 0.0, -0.02]
+[time]
+dt = "auto"
+steps = {}
+[output]
+every = 10
+[output.frames]
+every = 50
+fields = ["position", "velocity"{}]
+[output.checkpoint]
+every = 100
+)",
+                     steps, extra_frame_field);
+}
+
+class HostileRestart : public ::testing::Test {
+protected:
+  // A run of 100 steps into out/, its checkpoint at step 100 kept as saved.h5.
+  void SetUp() override {
+    folder.write("short.toml", scene(100));
+    folder.write("long.toml", scene(300));
+    ASSERT_EQ(run_mcdem(folder, "run short.toml --out out --threads 1").status, 0);
+    std::filesystem::copy_file(out / checkpoint_file_name, folder.path() / "saved.h5");
+  }
+
+  Outcome restart(const std::string& scene_file, const std::string& checkpoint = "saved.h5") {
+    return run_mcdem(
+        folder, fmt::format("run {} --out out --threads 1 --restart {}", scene_file, checkpoint));
+  }
+
+  // Runs `arguments`, expects exit 2 with `reason` on stderr, and the folder as it was.
+  void expect_refused_untouched(const std::string& arguments, std::string_view reason) {
+    const FolderSnapshot before = snapshot(out);
+    const Outcome outcome = run_mcdem(folder, arguments);
+    EXPECT_EQ(outcome.status, 2) << outcome.err;
+    EXPECT_EQ(outcome.err.rfind("mcdem: ", 0), 0u) << outcome.err;
+    EXPECT_NE(outcome.err.find(reason), std::string::npos) << outcome.err << "\nwanted " << reason;
+    EXPECT_TRUE(snapshot(out) == before) << arguments << " changed the folder";
+  }
+
+  ScratchFolder folder;
+  std::filesystem::path out = folder.path() / "out";
+};
+
+TEST_F(HostileRestart, ANewRunIntoAFolderOfAnotherRunIsRefusedUnlessToldToOverwrite) {
+  expect_refused_untouched("run long.toml --out out --threads 1",
+                           "holds the files of another run (checkpoint.h5, frames.h5, "
+                           "frames.xdmf, probes.csv)");
+  const Outcome overwritten = run_mcdem(folder, "run long.toml --out out --threads 1 --overwrite");
+  ASSERT_EQ(overwritten.status, 0) << overwritten.err;
+  const h5::Handle frames = h5::open_file(out / "frames.h5", false);
+  EXPECT_EQ(h5::read_all<std::uint64_t>(frames.get(), "step").back(), 300u);
+}
+
+TEST_F(HostileRestart, CheckDescribesTheOutputAndTheRestartItWouldMake) {
+  const Outcome check =
+      run_mcdem(folder, "check long.toml --out out --restart saved.h5 --threads 1");
+  ASSERT_EQ(check.status, 0) << check.err;
+  for (const std::string part :
+       {"frames         every 50 steps, to out/frames.h5",
+        "checkpoints    every 100 steps, to out/checkpoint.h5",
+        "restart        from step 100 (t = ", "of saved.h5, 200 steps left"})
+    EXPECT_NE(check.out.find(part), std::string::npos) << part << "\n" << check.out;
+  const Outcome fresh = run_mcdem(folder, "check long.toml --out out --threads 1");
+  EXPECT_NE(fresh.out.find("holds another run's files"), std::string::npos) << fresh.out;
+}
+
+TEST_F(HostileRestart, RestartingTwiceFromTheSameCheckpointKeepsEveryProbeRowAndFrame) {
+  const std::string first_rows = contents(out / "probes.csv");
+  ASSERT_EQ(restart("long.toml").status, 0);
+  const std::string continued_rows = contents(out / "probes.csv");
+  EXPECT_EQ(contents(out / "probes-until-step-100.csv"), first_rows);
+  // Again from step 100, as after a crash that left only the older checkpoint.
+  const Outcome again = restart("long.toml");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(contents(out / "probes-until-step-100.csv"), first_rows);
+  EXPECT_EQ(contents(out / "probes-until-step-100-2.csv"), continued_rows);
+  // The frames of steps 150 to 300 from the first restart, which the second one replaced.
+  const h5::Handle kept = h5::open_file(out / "frames-until-step-300.h5", false);
+  EXPECT_EQ(h5::read_all<std::uint64_t>(kept.get(), "step"),
+            (std::vector<std::uint64_t>{0, 50, 100, 150, 200, 250, 300}));
+}
+
+TEST_F(HostileRestart, ARestartWithNothingLeftToRunIsRefusedAndChangesNothing) {
+  expect_refused_untouched("run short.toml --out out --threads 1 --restart saved.h5",
+                           "the checkpoint is at step 100 and the scene ends at step 100");
+}
+
+TEST_F(HostileRestart, ARefusedRestartChangesNothing) {
+  // frames.h5 holds other fields than this scene's: before, probes.csv was already renamed.
+  folder.write("other_fields.toml", scene(300, ", \"force\""));
+  expect_refused_untouched("run other_fields.toml --out out --threads 1 --restart saved.h5",
+                           "cannot be continued: it holds other fields");
+  // A corrupted checkpoint.
+  {
+    const h5::Handle file = h5::open_file(folder.path() / "saved.h5", true);
+    std::vector<double> radius = h5::read_all<double>(file.get(), "particles/radius");
+    radius[0] = -radius[0];
+    H5Ldelete(file.get(), "particles/radius", H5P_DEFAULT);
+    h5::write_fixed(file.get(), "particles/radius", H5T_NATIVE_DOUBLE, {radius.size()},
+                    radius.data());
+  }
+  expect_refused_untouched("run long.toml --out out --threads 1 --restart saved.h5",
+                           "saved.h5: particles/radius: grain");
+}
+
+TEST_F(HostileRestart, ASceneChangedWhereItMayNotIsRefusedNamingTheField) {
+  struct Change {
+    std::string from, to, field;
+  };
+  for (const Change& c : {
+           Change{"origin = [0.011, 0.011, 0.0105]", "origin = [0.012, 0.011, 0.0105]",
+                  "particles.position: differs"},
+           Change{"point = [0.0, 0.0, 0.064]", "point = [0.0, 0.0, 0.065]", "walls: differs"},
+           Change{"velocity = [0.0, 0.0, -0.02]", "velocity = [0.0, 0.0, -0.03]",
+                  "walls/point: wall 'lid'"},
+           Change{"youngs_modulus = 1e7", "youngs_modulus = 1.1e7", "time.dt"},
+       }) {
+    std::string text = scene(300);
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    folder.write("changed.toml", text);
+    expect_refused_untouched("run changed.toml --out out --threads 1 --restart saved.h5", c.field);
+  }
+  // Gravity is one of the parameters a restart may change.
+  std::string text = scene(300);
+  text.replace(0, std::string("gravity = [0.0, 0.0, -9.81]").size(), "gravity = [0.0, 0.0, 0.0]");
+  folder.write("weightless.toml", text);
+  const Outcome weightless = restart("weightless.toml");
+  EXPECT_EQ(weightless.status, 0) << weightless.err;
+}
+
+int wait_status(pid_t pid) {
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -WTERMSIG(raw);
+}
+
+TEST(RestartHint, TheCommandPrintedAfterAnInterruptContinuesTheRunAsPrinted) {
+  ScratchFolder folder;
+  folder.write("scene.toml", scene(100'000'000));
+  // An output folder whose name needs quoting in a shell.
+  const auto out = folder.path() / "my out";
+  const auto log = folder.path() / "log.txt";
+  std::vector<std::string> arguments{MCDEM_EXECUTABLE, "run",       "scene.toml", "--out",
+                                     "my out",         "--threads", "1"};
+  std::vector<char*> argv;
+  for (std::string& a : arguments)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, folder.path().c_str());
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // Interrupted once the run has written a few probe rows, so its signal handler is in place.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto rows_written = [&] {
+    const std::string probes = contents(out / "probes.csv");
+    return std::count(probes.begin(), probes.end(), '\n');
+  };
+  while (rows_written() < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGINT);
+  ASSERT_EQ(wait_status(pid), 4) << contents(log);
+  const std::string printed = contents(log);
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(printed, match,
+                                std::regex(R"(after step (\d+); continue with\n(mcdem run .*)\n)")))
+      << printed;
+  const std::uint64_t step = std::stoull(match[1]);
+  const std::string hint = match[2];
+  EXPECT_NE(hint.find("--out 'my out'"), std::string::npos) << hint;
+  // A shorter duration, which a restart may change, so that the continued run ends soon.
+  folder.write("scene.toml", scene(step + 20));
+  const std::string command =
+      std::regex_replace(hint, std::regex("^mcdem "), fmt::format("'{}' ", MCDEM_EXECUTABLE));
+  const Outcome continued = run_mcdem(folder, command.substr(command.find(' ') + 1));
+  EXPECT_EQ(continued.status, 0) << hint << "\n" << continued.err;
+  EXPECT_TRUE(std::filesystem::exists(out / fmt::format("probes-until-step-{}.csv", step)));
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "out")) << "the hint continued elsewhere";
+}
+
+} // namespace

@@ -1,0 +1,153 @@
+// The `mcdem` executable on hostile command lines and scenes, as a user runs it: every message
+// starts with `mcdem:`, a bad thread count says what is wrong, more threads than cores are
+// clamped with a notice, a scene or a packing larger than the memory the process may use is
+// refused before allocating (under an address-space limit, so the limit is the same on every
+// machine), and what runs but is likely a mistake is warned about by `check` and `run`.
+#include "base_scene.hpp"
+#include "folder_snapshot.hpp"
+#include "mcdem_process.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+using namespace mcdem::io::testing;
+
+namespace {
+
+// A 2 GiB address-space limit: far more than the small scenes need, far less than the
+// refused ones would.
+constexpr const char* limited = "ulimit -v 2097152 && ";
+
+Outcome run_limited(const ScratchFolder& folder, const std::string& arguments) {
+  const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
+  const std::string command =
+      fmt::format("cd '{}' && {}'{}' {} > '{}' 2> '{}'", folder.path().string(), limited,
+                  MCDEM_EXECUTABLE, arguments, out.string(), err.string());
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
+}
+
+void expect_refusal(const Outcome& outcome, std::initializer_list<std::string_view> parts) {
+  EXPECT_EQ(outcome.status, 2) << outcome.err;
+  EXPECT_EQ(outcome.err.rfind("mcdem: ", 0), 0u) << outcome.err;
+  for (auto part : parts)
+    EXPECT_NE(outcome.err.find(part), std::string::npos) << outcome.err << "\nwanted: " << part;
+}
+
+TEST(HostileCommandLine, EveryMessageStartsWithTheProgramName) {
+  ScratchFolder folder;
+  folder.write("scene.toml", base_scene);
+  expect_refusal(run_mcdem(folder, "run scene.toml --threads 0"),
+                 {"--threads", "is 0; it must be a whole number of threads, at least 1"});
+  expect_refusal(run_mcdem(folder, "run scene.toml --threads many"), {"--threads", "is many"});
+  expect_refusal(run_mcdem(folder, "check scene.toml --threads -3"), {"is -3"});
+  expect_refusal(run_mcdem(folder, "run scene.toml --frobnicate"), {"--frobnicate"});
+  expect_refusal(run_mcdem(folder, "run"), {"scene"});
+  expect_refusal(run_mcdem(folder, "pack --count 100 -o a.data --radius-min 0"),
+                 {"--radius-min", "is 0; it must be a positive number"});
+  const Outcome nothing = run_mcdem(folder, "");
+  EXPECT_EQ(nothing.status, 2);
+  EXPECT_EQ(nothing.err.rfind("mcdem: ", 0), 0u) << nothing.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "out"));
+}
+
+TEST(HostileCommandLine, MoreThreadsThanCoresAreClampedWithANotice) {
+  ScratchFolder folder;
+  folder.write("scene.toml", base_scene);
+  const Outcome run = run_mcdem(folder, "run scene.toml --threads 100000");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const int cores = omp_get_num_procs();
+  EXPECT_NE(run.err.find(fmt::format("mcdem: --threads 100000 is more than the {} cores present; "
+                                     "using {}",
+                                     cores, cores)),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.out.find(fmt::format("on {} threads", cores)), std::string::npos) << run.out;
+}
+
+TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
+  ScratchFolder folder;
+  // 2000 × 2000 × 100 grains need at least 4e8 × 400 B = 160 GB, 2000 × 2000 × 2 still 3.2 GB.
+  for (const char* counts : {"[2000, 2000, 100]", "[2000, 2000, 2]"}) {
+    folder.write("scene.toml", replaced(std::string(base_scene), "counts = [2, 2, 2]",
+                                        fmt::format("counts = {}", counts)));
+    for (const char* command : {"check scene.toml", "run scene.toml"})
+      expect_refusal(run_limited(folder, command),
+                     {"scene.toml:", "particles.lattice.counts", "grains needs at least",
+                      "more than the 2 GiB of the address-space limit of the process (ulimit -v)"});
+  }
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "out"));
+  // The base scene runs under the same limit.
+  folder.write("scene.toml", base_scene);
+  EXPECT_EQ(run_limited(folder, "run scene.toml").status, 0);
+}
+
+TEST(HostileMemory, APackingLargerThanTheAddressSpaceLimitIsRefused) {
+  ScratchFolder folder;
+  expect_refusal(
+      run_limited(folder, "pack --count 2000000000 -o big.data"),
+      {"--count 2000000000: a packing of 2000000000 grains needs at least", "address-space limit"});
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "big.data"));
+}
+
+TEST(HostileWarnings, LargeInitialOverlapsAreWarnedAboutByCheckAndRun) {
+  ScratchFolder folder;
+  // Centres 1.5 cm apart with radii of 1 cm overlap by 0.5 cm, half the radius.
+  folder.write("grains.csv", "x,y,z,r\n0.05,0.05,0.05,0.01\n0.05,0.05,0.065,0.01\n");
+  folder.write("scene.toml",
+               replaced(std::string(base_scene),
+                        "[particles.lattice]\norigin = [0.01, 0.01, 0.011]\ncounts = [2, 2, "
+                        "2]\nspacing = 0.021\nradius = 0.01\n",
+                        "file = \"grains.csv\"\n"));
+  const std::string warning = "1 contacts start with an overlap above 0.1 of the smaller radius; "
+                              "the largest: grain 1 and grain 2 overlap by 0.005 m, 0.5 of the "
+                              "radius";
+  const Outcome check = run_mcdem(folder, "check scene.toml");
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("warning        " + warning), std::string::npos) << check.out;
+  const Outcome run = run_mcdem(folder, "run scene.toml");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("mcdem: warning: " + warning), std::string::npos) << run.err;
+}
+
+TEST(HostileWarnings, AnIteratedCouplingThatDoesNotConvergeAtStepZeroIsWarnedAbout) {
+  ScratchFolder folder;
+  // Eight grains of 1 cm on a cube of side 1.9 cm, pressed together by 0.1 r, with a geometric
+  // factor far above the ~1 at which the sweeps contract, and one sweep allowed: the residual
+  // stays far above the tolerance.
+  std::string rows = "x,y,z,r\n";
+  for (int k = 0; k < 8; ++k)
+    rows += fmt::format("{},{},{},0.01\n", 0.02 + 0.019 * (k & 1), 0.02 + 0.019 * (k >> 1 & 1),
+                        0.02 + 0.019 * (k >> 2));
+  folder.write("grains.csv", rows);
+  std::string text = replaced(std::string(base_scene),
+                              "[particles.lattice]\norigin = [0.01, 0.01, 0.011]\ncounts = [2, 2, "
+                              "2]\nspacing = 0.021\nradius = 0.01\n",
+                              "file = \"grains.csv\"\n");
+  text = replaced(text, "rolling = false",
+                  "rolling = false\n\n[model.multi_contact]\ngeometric_factor = 30.0\n"
+                  "coupling = \"iterated\"\nmax_sweeps = 1");
+  folder.write("scene.toml", text);
+  const Outcome check = run_mcdem(folder, "check scene.toml");
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("warning        the iterated multiple-contact coupling does not "
+                           "converge at step 0: residual"),
+            std::string::npos)
+      << check.out;
+}
+
+TEST(HostileOutput, ARefusedRunLeavesTheFolderAsItWas) {
+  ScratchFolder folder;
+  folder.write("scene.toml", base_scene);
+  ASSERT_EQ(run_mcdem(folder, "run scene.toml").status, 0);
+  const FolderSnapshot before = snapshot(folder.path() / "out");
+  folder.write("bad.toml", replaced(std::string(base_scene), "density = 2500.0", "density = inf"));
+  expect_refusal(run_mcdem(folder, "run bad.toml --overwrite"),
+                 {"bad.toml:", "materials[0].density", "finite"});
+  expect_refusal(run_mcdem(folder, "run scene.toml"), {"holds the files of another run"});
+  EXPECT_TRUE(snapshot(folder.path() / "out") == before);
+}
+
+} // namespace
