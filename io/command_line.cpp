@@ -112,7 +112,9 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
       ->check(CLI::Range(1e-8, 0.1))
       ->capture_default_str();
   pack->add_option("--settle-steps", a.settle_steps,
-                   "engine steps with the material, friction and damping at the end (0: none)")
+                   "engine steps with the material, friction and damping at the end (0: none, "
+                   "at most 1e9)")
+      ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
   pack->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
       ->check(thread_count_check);

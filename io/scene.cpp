@@ -50,6 +50,10 @@ void require_positive(TomlTable& table, std::string_view key, double value) {
   if (!(value > 0.0)) table.fail(key, fmt::format("is {}; it must be positive", value));
 }
 
+void require_in(TomlTable& table, std::string_view key, const ValueRange& range, double value) {
+  if (const std::string why = outside(range, value); !why.empty()) table.fail(key, why);
+}
+
 void require_non_negative(TomlTable& table, std::string_view key, double value) {
   if (!(value >= 0.0)) table.fail(key, fmt::format("is {}; it must not be negative", value));
 }
@@ -142,12 +146,12 @@ MaterialNames read_materials(TomlTable& top) {
     Material m;
     m.name = t.string("name");
     m.youngs_modulus = t.number("youngs_modulus");
-    require_positive(t, "youngs_modulus", m.youngs_modulus);
+    require_in(t, "youngs_modulus", youngs_modulus_range, m.youngs_modulus);
     m.poisson_ratio = t.number("poisson_ratio");
     if (!(m.poisson_ratio >= 0.0 && m.poisson_ratio <= 0.5))
       t.fail("poisson_ratio", fmt::format("is {}; it must lie in [0, 0.5]", m.poisson_ratio));
     if (auto density = t.optional_number("density")) {
-      require_positive(t, "density", *density);
+      require_in(t, "density", density_range, *density);
       m.density = *density;
     }
     t.reject_unknown_keys();
@@ -569,6 +573,7 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
                      fmt::format("{} s is {:.3g} time steps of {} s, more than the {:.0e} a run "
                                  "may have",
                                  *time.duration, *time.duration / setup.dt, setup.dt, most_steps));
+  check_wall_speeds(setup.walls, walls.knot_times, setup.dt, particles.grains, walls.fail_at);
   check_travel_per_step(
       particles.grains, gravity, setup.dt,
       [&](std::string_view message) { top.fail("gravity", message); }, fail_for_generated);

@@ -65,6 +65,12 @@ void check_grains_inside_walls(const ParticleRecords& grains, const std::vector<
     }
 }
 
+std::string outside(const ValueRange& range, double value) {
+  if (value >= range.least && value <= range.most) return {};
+  return fmt::format("is {:g} {}; it must lie in [{:g}, {:g}] {}", value, range.unit, range.least,
+                     range.most, range.unit);
+}
+
 void check_grain_values(const ParticleRecords& grains, const FailAtKey& fail_for_generated) {
   for (const ParticleRecord& grain : grains.records) {
     const ParticleInit& g = grain.init;
@@ -76,14 +82,13 @@ void check_grain_values(const ParticleRecords& grains, const FailAtKey& fail_for
     if (!finite(g.position)) refuse("position", g.position);
     if (!finite(g.velocity)) refuse("velocity", g.velocity);
     if (!finite(g.spin)) refuse("angular velocity", g.spin);
-    if (!(g.radius > 0.0 && std::isfinite(g.radius)))
+    if (const std::string why = outside(radius_range, g.radius); !why.empty())
       fail_for(grains, grain, fail_for_generated,
-               fmt::format("grain {} has radius {} m; it must be a finite positive number", g.tag,
-                           g.radius));
-    if (grain.has_density && !(g.density > 0.0 && std::isfinite(g.density)))
+               fmt::format("grain {} has a radius that {}", g.tag, why));
+    if (const std::string why = outside(density_range, g.density);
+        grain.has_density && !why.empty())
       fail_for(grains, grain, fail_for_generated,
-               fmt::format("grain {} has density {} kg/m^3; it must be a finite positive number",
-                           g.tag, g.density));
+               fmt::format("grain {} has a density that {}", g.tag, why));
   }
 }
 
@@ -186,6 +191,30 @@ void check_travel_per_step(const ParticleRecords& grains, Vec3 gravity, double d
                                 "{:.6g} m in one step of {:.6g} s; at most {} is stable",
                                 norm(gravity), fall / smallest, smallest, dt,
                                 most_travel_per_step));
+}
+
+void check_wall_speeds(const std::vector<Wall>& walls, const std::vector<double>& knot_times,
+                       double dt, const ParticleRecords& grains,
+                       const std::vector<FailAtKey>& fail_at_wall) {
+  double smallest = HUGE_VAL;
+  for (const ParticleRecord& grain : grains.records)
+    smallest = std::min(smallest, grain.init.radius);
+  // A program moves in a straight line between knots, so its speed is that of the segment.
+  std::vector<double> times{0.0};
+  std::vector<double> knots = knot_times;
+  std::sort(knots.begin(), knots.end());
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k)
+    times.push_back(0.5 * (knots[k] + knots[k + 1]));
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    for (const double t : times) {
+      const double speed = norm(walls[w].motion.velocity(t));
+      if (!(speed * dt > most_travel_per_step * smallest)) continue;
+      fail_at_wall[w](fmt::format("wall '{}' moves at {:.6g} m/s at t = {} s, {:.3g} of the "
+                                  "smallest radius {:.6g} m in one step of {:.6g} s; at most {} "
+                                  "is stable",
+                                  walls[w].name, speed, t, speed * dt / smallest, smallest, dt,
+                                  most_travel_per_step));
+    }
 }
 
 } // namespace mcdem::io

@@ -28,8 +28,23 @@ void check_wall_layout(const std::vector<Wall>& walls, const std::vector<double>
 void check_grains_inside_walls(const ParticleRecords& grains, const std::vector<Wall>& walls,
                                const FailAtKey& fail_for_generated);
 
+// The ranges a material or a grain may take: far wider than any real material or grain (rubber
+// to diamond is 1e6 to 1.2e12 Pa, aerogel to osmium 1 to 2.3e4 kg/m^3), narrow enough that the
+// products the engine forms from them (forces E r², masses ρ r³, accelerations E / (ρ r), and
+// the energies) stay far inside the range of a double instead of overflowing in the first step.
+struct ValueRange {
+  double least, most;
+  const char* unit;
+};
+inline constexpr ValueRange youngs_modulus_range{1e-6, 1e16, "Pa"};
+inline constexpr ValueRange density_range{1e-6, 1e8, "kg/m^3"};
+inline constexpr ValueRange radius_range{1e-12, 1e9, "m"};
+
+// "is 1e+300 Pa; it must lie in [1e-06, 1e+16] Pa", or empty when `value` lies in the range.
+std::string outside(const ValueRange& range, double value);
+
 // Refuses a grain whose position, velocity or spin is not finite, or whose radius or density is
-// not a finite positive number, whatever made it (a lattice far from the origin can overflow).
+// outside its range, whatever made it (a lattice far from the origin can overflow).
 void check_grain_values(const ParticleRecords& grains, const FailAtKey& fail_for_generated);
 
 // Two centres closer than this fraction of the smaller radius are "nearly coincident": the
@@ -63,5 +78,11 @@ void check_time_step_bound(const TimeStepBound& bound, const FailAtKey& fail_at_
 inline constexpr double most_travel_per_step = 0.5;
 void check_travel_per_step(const ParticleRecords& grains, Vec3 gravity, double dt,
                            const FailAtKey& fail_at_gravity, const FailAtKey& fail_for_generated);
+
+// The same for the walls: one whose speed (at t = 0 and between the knots of its program) takes
+// it more than half the smallest radius in one step would pass through the grains.
+void check_wall_speeds(const std::vector<Wall>& walls, const std::vector<double>& knot_times,
+                       double dt, const ParticleRecords& grains,
+                       const std::vector<FailAtKey>& fail_at_wall);
 
 } // namespace mcdem::io

@@ -20,3 +20,16 @@ add_subdirectory(io)
 add_subdirectory(cases)
 add_subdirectory(hdf5)
 add_subdirectory(stress)
+
+# The corpus of hostile inputs in hostile/, replayed against the executable: any exit status
+# other than 0 or 2, any signal, any run over 30 s or 3 GiB fails (tools/replay_hostile.py).
+# Sanitizer builds reserve more address space than any limit: their peak memory is checked only.
+set(replay_limits)
+if(MCDEM_SANITIZE)
+  set(replay_limits --no-address-limit)
+endif()
+add_test(NAME hostile_replay
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/replay_hostile.py
+                 --mcdem $<TARGET_FILE:mcdem> --corpus ${CMAKE_CURRENT_SOURCE_DIR}/hostile
+                 ${replay_limits})
+set_tests_properties(hostile_replay PROPERTIES LABELS hostile TIMEOUT 1200)

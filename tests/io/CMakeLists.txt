@@ -12,3 +12,5 @@ target_link_libraries(io_tests PRIVATE mcdem::io)
 add_dependencies(io_tests mcdem)
 target_compile_definitions(io_tests PRIVATE MCDEM_EXECUTABLE="$<TARGET_FILE:mcdem>"
                                             MCDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# AddressSanitizer reserves terabytes of address space: no address-space limit can hold it.
+target_compile_definitions(io_tests PRIVATE $<$<BOOL:${MCDEM_SANITIZE}>:MCDEM_SANITIZED>)

@@ -88,7 +88,8 @@ TEST_F(BadInput, NegativeRadius) {
 
 TEST_F(BadInput, NegativeModulus) {
   expect_refused_at(replaced(base, "youngs_modulus = 1e7", "youngs_modulus = -1e7"),
-                    "youngs_modulus", "materials[0].youngs_modulus", "positive");
+                    "youngs_modulus", "materials[0].youngs_modulus",
+                    "must lie in [1e-06, 1e+16] Pa");
 }
 
 TEST_F(BadInput, PoissonRatioOutsideItsRange) {

@@ -20,6 +20,12 @@ namespace {
 // refused ones would.
 constexpr const char* limited = "ulimit -v 2097152 && ";
 
+#ifdef MCDEM_SANITIZED
+#define SKIP_UNDER_SANITIZERS() GTEST_SKIP() << "a sanitized mcdem cannot start under ulimit -v"
+#else
+#define SKIP_UNDER_SANITIZERS()
+#endif
+
 Outcome run_limited(const ScratchFolder& folder, const std::string& arguments) {
   const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
   const std::string command =
@@ -68,6 +74,7 @@ TEST(HostileCommandLine, MoreThreadsThanCoresAreClampedWithANotice) {
 }
 
 TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
+  SKIP_UNDER_SANITIZERS();
   ScratchFolder folder;
   // 2000 × 2000 × 100 grains need at least 4e8 × 400 B = 160 GB, 2000 × 2000 × 2 still 3.2 GB.
   for (const char* counts : {"[2000, 2000, 100]", "[2000, 2000, 2]"}) {
@@ -85,6 +92,7 @@ TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
 }
 
 TEST(HostileMemory, APackingLargerThanTheAddressSpaceLimitIsRefused) {
+  SKIP_UNDER_SANITIZERS();
   ScratchFolder folder;
   expect_refusal(
       run_limited(folder, "pack --count 2000000000 -o big.data"),
