@@ -3,7 +3,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "MCDEM_BUILD_FUZZ needs clang (configure with CXX=clang++ or the fuzz preset)")
 endif()
 
-foreach(target fuzz_scene fuzz_lammps_data)
+foreach(target fuzz_scene fuzz_lammps_data fuzz_checkpoint)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE mcdem::io)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -185,47 +185,66 @@ template std::uint8_t read_attribute<std::uint8_t>(hid_t, const std::string&);
 
 namespace {
 
-Handle string_type(std::size_t length) {
+// Strings are stored variable-length and UTF-8, so h5py reads them as str, not bytes.
+Handle utf8_string_type() {
+  Handle type(H5Tcopy(H5T_C_S1), "a string type");
+  check(H5Tset_size(type.get(), H5T_VARIABLE), "making a string type variable-length");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "making a string type UTF-8");
+  return type;
+}
+
+Handle fixed_string_type(std::size_t length) {
   Handle type(H5Tcopy(H5T_C_S1), "a string type");
   check(H5Tset_size(type.get(), std::max<std::size_t>(length, 1)), "sizing a string type");
   check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "padding a string type");
   return type;
 }
 
+// No attribute mcdem writes comes near this; a longer one is a corrupted or forged size.
+constexpr std::size_t longest_string_attribute = 1 << 20;
+
 } // namespace
 
 void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
-  const Handle type = string_type(value.size());
+  const Handle type = utf8_string_type();
   const Handle space(H5Screate(H5S_SCALAR), "a scalar dataspace");
   const Handle attribute(
       H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
       "creating attribute " + name);
-  std::string padded = value;
-  padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
-  check(H5Awrite(attribute.get(), type.get(), padded.data()), "writing attribute " + name);
+  const char* text = value.c_str();
+  check(H5Awrite(attribute.get(), type.get(), &text), "writing attribute " + name);
 }
 
 std::string read_string_attribute(hid_t object, const std::string& name) {
   const Handle attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), "opening attribute " + name);
   const Handle stored(H5Aget_type(attribute.get()), "the type of attribute " + name);
-  if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) > 0)
-    throw Hdf5Error("HDF5: attribute " + name + " is not a fixed-length string");
-  std::string value(H5Tget_size(stored.get()), '\0');
-  const Handle type = string_type(value.size());
+  if (H5Tget_class(stored.get()) != H5T_STRING)
+    throw Hdf5Error("HDF5: attribute " + name + " is not a string");
+  if (H5Tis_variable_str(stored.get()) > 0) {
+    const Handle type = utf8_string_type();
+    char* text = nullptr;
+    check(H5Aread(attribute.get(), type.get(), &text), "reading attribute " + name);
+    std::string value = text ? text : "";
+    H5free_memory(text);
+    return value;
+  }
+  const std::size_t size = H5Tget_size(stored.get());
+  if (size > longest_string_attribute)
+    throw Hdf5Error("HDF5: attribute " + name + " claims a string of " + std::to_string(size) +
+                    " bytes");
+  std::string value(size, '\0');
+  const Handle type = fixed_string_type(value.size());
   check(H5Aread(attribute.get(), type.get(), value.data()), "reading attribute " + name);
   value.resize(std::strlen(value.c_str()));
   return value;
 }
 
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values) {
-  std::size_t longest = 1;
+  std::vector<const char*> texts;
   for (const std::string& v : values)
-    longest = std::max(longest, v.size());
-  std::vector<char> packed(values.size() * longest, '\0');
-  for (std::size_t k = 0; k < values.size(); ++k)
-    std::copy(values[k].begin(), values[k].end(), packed.begin() + k * longest);
-  const Handle type = string_type(longest);
-  write_fixed(parent, name, type.get(), {values.size()}, packed.data());
+    texts.push_back(v.c_str());
+  const Handle type = utf8_string_type();
+  write_fixed(parent, name, type.get(), {values.size()}, texts.data());
 }
 
 } // namespace mcdem::io::hdf5

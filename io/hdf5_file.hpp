@@ -91,9 +91,11 @@ template <class T> std::vector<T> read_all(hid_t parent, const std::string& name
 
 template <class T> void write_attribute(hid_t object, const std::string& name, const T& value);
 template <class T> T read_attribute(hid_t object, const std::string& name);
+// Written as a variable-length UTF-8 string (h5py reads str); read from that or from a
+// fixed-length string.
 void write_string_attribute(hid_t object, const std::string& name, const std::string& value);
 std::string read_string_attribute(hid_t object, const std::string& name);
-// A dataset of fixed-length strings, readable by h5py as bytes.
+// A dataset of variable-length UTF-8 strings, which h5py reads as str.
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values);
 
 } // namespace mcdem::io::hdf5

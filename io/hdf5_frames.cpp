@@ -131,6 +131,11 @@ void FrameWriter::create_layout(const Simulation& simulation) {
   hdf5::write_fixed(pg, "tag", H5T_NATIVE_UINT32, {n}, tags.data());
   hdf5::write_fixed(pg, "radius", H5T_NATIVE_DOUBLE, {n}, radii.data());
   hdf5::write_fixed(pg, "material", H5T_NATIVE_UINT32, {n}, materials.data());
+  // The table /particles/material indexes.
+  std::vector<std::string> material_names;
+  for (std::size_t m = 0; m < simulation.materials().size(); ++m)
+    material_names.push_back(simulation.materials().material(static_cast<std::uint32_t>(m)).name);
+  hdf5::write_strings(hdf5::create_group(root, "materials").get(), "name", material_names);
   const auto per_grain = [&](bool on, const char* name, hsize_t width) {
     return on ? hdf5::create_growing(pg, name, H5T_NATIVE_DOUBLE, {n, width}, 1) : Handle{};
   };

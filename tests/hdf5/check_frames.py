@@ -5,8 +5,9 @@ usage: check_frames.py DIR [--same-as OTHER_DIR]
 The frames file must open, its per-frame datasets must hold every frame that /step counts, the
 contact offsets must tile the contact rows, and every HDF DataItem and hyperslab the XDMF names
 must exist in the file with the dimensions the XDMF declares, so ParaView can read each frame.
-With --same-as, every dataset of both files must be equal bit for bit. Exits 1 and prints what
-is wrong otherwise.
+Strings must be variable-length UTF-8 (attributes read as str), and /materials/name must name
+every material /particles/material indexes. With --same-as, every dataset of both files must be
+equal bit for bit. Exits 1 and prints what is wrong otherwise.
 """
 import os
 import sys
@@ -29,6 +30,18 @@ def check_layout(frames):
     expect(count > 0, "no frame")
     expect(frames["time"].shape[0] >= count, "/time shorter than /step")
     n = frames.attrs["particle_count"]
+    # Strings are variable-length UTF-8: h5py gives str, not bytes.
+    for attribute in ("format", "fields", "effects"):
+        expect(isinstance(frames.attrs[attribute], str), f"attribute {attribute} is not a str")
+    for name in ("materials/name", "walls/name"):
+        if name in frames:
+            kind = h5py.check_string_dtype(frames[name].dtype)
+            expect(kind is not None and kind.length is None and kind.encoding == "utf-8",
+                   f"/{name} is not variable-length UTF-8")
+    names = frames["materials/name"].asstr()[()] if "materials/name" in frames else []
+    expect(len(names) > 0 and all(names), "/materials/name does not name the materials")
+    expect(int(frames["particles/material"][:].max(initial=0)) < len(names),
+           "/particles/material indexes past /materials/name")
     expect(frames["particles/tag"].shape == (n,), "/particles/tag is not one row per grain")
     expect(np.all(np.diff(frames["particles/tag"][:].astype(np.int64)) > 0),
            "grains are not in tag order")
@@ -146,8 +159,11 @@ def compare(directory, other):
         for name in names:
             if name in b:
                 x, y = a[name][()], b[name][()]
-                expect(x.shape == y.shape and x.dtype == y.dtype and x.tobytes() == y.tobytes(),
-                       f"/{name} differs")
+                if x.dtype == object:  # variable-length strings: their bytes are pointers
+                    expect(x.tolist() == y.tolist(), f"/{name} differs")
+                else:
+                    expect(x.shape == y.shape and x.dtype == y.dtype
+                           and x.tobytes() == y.tobytes(), f"/{name} differs")
 
 
 def main(arguments):
