@@ -20,7 +20,8 @@ bool is_run_file(const std::string& name) {
   const auto starts = [&](std::string_view prefix) { return name.starts_with(prefix); };
   return name == probes_name || name == frames_file_name || name == xdmf_file_name ||
          name == checkpoint_file_name || name == std::string(checkpoint_file_name) + ".tmp" ||
-         starts("probes-until-step-") || starts("frames-until-step-");
+         starts("probes-until-step-") || starts("frames-until-step-") ||
+         starts("checkpoint-until-step-");
 }
 
 // The last step frames.h5 holds a frame of; 0 when it holds none or cannot be read (the frame
@@ -32,6 +33,16 @@ std::uint64_t last_frame_step(const std::filesystem::path& frames) {
     return steps.empty() ? 0 : *std::max_element(steps.begin(), steps.end());
   } catch (const hdf5::Hdf5Error&) {
     return 0;
+  }
+}
+
+// The step a checkpoint was written at, as text for a file name; "unknown" when it cannot be read.
+std::string checkpoint_step(const std::filesystem::path& checkpoint) {
+  try {
+    const hdf5::Handle file = hdf5::open_file(checkpoint, false);
+    return std::to_string(hdf5::read_attribute<std::uint64_t>(file.get(), "step"));
+  } catch (const hdf5::Hdf5Error&) {
+    return "unknown";
   }
 }
 
@@ -90,6 +101,17 @@ std::filesystem::path rename_probes_aside(const std::filesystem::path& directory
   if (!std::filesystem::exists(probes)) return {};
   const auto kept = unused_name(directory, fmt::format("probes-until-step-{}", step), ".csv");
   std::filesystem::rename(probes, kept);
+  return kept;
+}
+
+std::filesystem::path rename_other_checkpoint_aside(const std::filesystem::path& directory,
+                                                    const std::filesystem::path& restart_file) {
+  const auto checkpoint = directory / checkpoint_file_name;
+  if (!std::filesystem::exists(checkpoint) || std::filesystem::equivalent(checkpoint, restart_file))
+    return {};
+  const auto kept = unused_name(
+      directory, fmt::format("checkpoint-until-step-{}", checkpoint_step(checkpoint)), ".h5");
+  std::filesystem::rename(checkpoint, kept);
   return kept;
 }
 

@@ -34,4 +34,10 @@ std::filesystem::path copy_later_frames_aside(const std::filesystem::path& direc
 std::filesystem::path rename_probes_aside(const std::filesystem::path& directory,
                                           std::uint64_t step);
 
+// Before a restart from `restart_file`: renames the folder's checkpoint.h5 when it is another
+// file (a later checkpoint, say), which the restart's own checkpoints would replace, and returns
+// the new name (empty when nothing was renamed).
+std::filesystem::path rename_other_checkpoint_aside(const std::filesystem::path& directory,
+                                                    const std::filesystem::path& restart_file);
+
 } // namespace mcdem::io

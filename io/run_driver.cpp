@@ -310,7 +310,10 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       }
       if (!frames->last_step()) frames->write(*started);
     }
-    if (restart_state) rename_probes_aside(directory, started->step_count());
+    if (restart_state) {
+      rename_probes_aside(directory, started->step_count());
+      rename_other_checkpoint_aside(directory, *options.restart);
+    }
     probes.emplace(probes_file, scene.output.probes, started->walls());
   } catch (const std::invalid_argument& error) {
     fmt::print(stderr, "mcdem: {}: {}\n", options.restart->string(), error.what());

@@ -132,9 +132,12 @@ TEST_F(HostileRestart, RestartingTwiceFromTheSameCheckpointKeepsEveryProbeRowAnd
   ASSERT_EQ(restart("long.toml").status, 0);
   const std::string continued_rows = contents(out / "probes.csv");
   EXPECT_EQ(contents(out / "probes-until-step-100.csv"), first_rows);
-  // Again from step 100, as after a crash that left only the older checkpoint.
+  // Again from step 100, as after a crash that left only the older checkpoint: the folder's
+  // checkpoint of step 300 is kept aside, not replaced by the new run's.
+  const std::string checkpoint_300 = contents(out / checkpoint_file_name);
   const Outcome again = restart("long.toml");
   ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(contents(out / "checkpoint-until-step-300.h5"), checkpoint_300);
   EXPECT_EQ(contents(out / "probes-until-step-100.csv"), first_rows);
   EXPECT_EQ(contents(out / "probes-until-step-100-2.csv"), continued_rows);
   // The frames of steps 150 to 300 from the first restart, which the second one replaced.
