@@ -286,8 +286,9 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       started.emplace(std::move(scene.setup), std::move(*restart_state));
     else
       started.emplace(std::move(scene.setup));
-    for (const std::string& warning : start_warnings(*started))
-      fmt::print(stderr, "mcdem: warning: {}\n", warning);
+    if (!restart_state)
+      for (const std::string& warning : start_warnings(*started))
+        fmt::print(stderr, "mcdem: warning: {}\n", warning);
     std::error_code error;
     std::filesystem::create_directories(directory, error);
     if (error)
@@ -316,7 +317,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     }
     probes.emplace(probes_file, scene.output.probes, started->walls());
   } catch (const std::invalid_argument& error) {
-    fmt::print(stderr, "mcdem: {}: {}\n", options.restart->string(), error.what());
+    fmt::print(stderr, "mcdem: {}: {}\n", options.restart.value_or(scene_file).string(),
+               error.what());
     return ExitStatus::refused;
   } catch (const InputError& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());

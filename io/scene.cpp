@@ -525,7 +525,9 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
     TomlTable(root, "", file).optional_table("particles")->fail("lattice", message);
   };
   check_grain_values(particles.grains, fail_for_generated);
-  check_coincident_centres(particles.grains, fail_for_generated);
+  // A lattice cannot have coincident centres (check_lattice_size); a file can.
+  if (!particles.grains.source.empty())
+    check_coincident_centres(particles.grains, fail_for_generated);
   if (!particles.grains.source.empty())
     check_memory_for(particles.grains.records.size(),
                      [&](std::string_view message) { top.fail_here(message); });

@@ -114,30 +114,38 @@ void check_coincident_centres(const ParticleRecords& grains, const FailAtKey& fa
   }
   const auto by_cell = [](const Entry& a, const Entry& b) { return a.cell < b.cell; };
   std::sort(entries.begin(), entries.end(), by_cell);
+  // Half the stencil: the cell itself and the 13 neighbours that follow it, so each pair of
+  // cells is visited once.
+  std::vector<std::array<int, 3>> stencil;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (std::array<int, 3>{dx, dy, dz} >= std::array<int, 3>{0, 0, 0})
+          stencil.push_back({dx, dy, dz});
   for (const Entry& e : entries) {
     const ParticleRecord& a = records[e.index];
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const Entry target{{e.cell[0] + dx, e.cell[1] + dy, e.cell[2] + dz}, 0};
-          const auto [first, last] =
-              std::equal_range(entries.begin(), entries.end(), target, by_cell);
-          for (auto other = first; other != last; ++other) {
-            if (other->index <= e.index) continue;
-            const ParticleRecord& b = records[other->index];
-            const double smaller = std::min(a.init.radius, b.init.radius);
-            const double distance = norm(b.init.position - a.init.position);
-            if (distance >= coincident_fraction * smaller) continue;
-            fail_for(grains, b, fail_for_generated,
-                     fmt::format("grains {} and {} have centres {:.6g} m apart, less than {} of "
-                                 "the smaller radius {:.6g} m: one lies almost wholly inside the "
-                                 "other{}",
-                                 a.init.tag, b.init.tag, distance, coincident_fraction, smaller,
-                                 grains.source.empty() ? std::string()
-                                                       : fmt::format(" (grain {} is on line {})",
-                                                                     a.init.tag, a.line)));
-          }
-        }
+    for (const auto& [dx, dy, dz] : stencil) {
+      const bool own_cell = dx == 0 && dy == 0 && dz == 0;
+      const Entry target{{e.cell[0] + dx, e.cell[1] + dy, e.cell[2] + dz}, 0};
+      const auto [first, last] = std::equal_range(entries.begin(), entries.end(), target, by_cell);
+      for (auto other = first; other != last; ++other) {
+        if (own_cell && other->index <= e.index) continue;
+        const ParticleRecord& b = records[other->index];
+        const double smaller = std::min(a.init.radius, b.init.radius);
+        const double distance = norm(b.init.position - a.init.position);
+        if (distance >= coincident_fraction * smaller) continue;
+        const ParticleRecord& later = a.line > b.line ? a : b;
+        const ParticleRecord& earlier = a.line > b.line ? b : a;
+        fail_for(grains, later, fail_for_generated,
+                 fmt::format("grains {} and {} have centres {:.6g} m apart, less than {} of the "
+                             "smaller radius {:.6g} m: one lies almost wholly inside the other{}",
+                             earlier.init.tag, later.init.tag, distance, coincident_fraction,
+                             smaller,
+                             grains.source.empty() ? std::string()
+                                                   : fmt::format(" (grain {} is on line {})",
+                                                                 earlier.init.tag, earlier.line)));
+      }
+    }
   }
 }
 
@@ -156,6 +164,16 @@ void check_lattice_size(const LatticeSpec& spec, const FailAtKey& fail_at_counts
                                         static_cast<double>(spec.counts[2] - 1)};
   if (!finite(spec.origin) || !finite(far_corner))
     fail_at_counts("put the far corner of the lattice at a position that is not a finite number");
+  // Far enough from the origin, doubles no longer resolve the spacing and lattice sites merge;
+  // a hundredth of the smallest radius keeps every centre a diameter from its neighbours.
+  for (const double x :
+       {spec.origin.x, spec.origin.y, spec.origin.z, far_corner.x, far_corner.y, far_corner.z}) {
+    const double magnitude = std::abs(x);
+    if (std::nextafter(magnitude, HUGE_VAL) - magnitude > 0.01 * spec.smallest_radius)
+      fail_at_counts(fmt::format("put grains at {} m, so far from the origin that positions there "
+                                 "are not resolved to a hundredth of the radius {} m",
+                                 x, spec.smallest_radius));
+  }
 }
 
 void check_memory_for(std::size_t grains, const FailAtKey& fail) {

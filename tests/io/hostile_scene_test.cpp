@@ -128,13 +128,21 @@ TEST_F(HostileScene, AnInitialSpeedThatCrossesHalfARadiusInOneStepIsRefusedAtIts
 
 TEST_F(HostileScene, ALatticeFarFromTheOriginIsRefused) {
   // 1.7e308 + 1e308 overflows to inf; 1.7e308 + 0.021 rounds back to 1.7e308, so two grains
-  // land on the same centre.
+  // would land on the same centre, and at 1e14 m the doubles are 0.0156 m apart, more than a
+  // hundredth of the radius 0.01 m.
   std::string text =
       replaced(replaced(base, "origin = [0.01, 0.01, 0.011]", "origin = [1.7e308, 0.01, 0.011]"),
                "spacing = 0.021", "spacing = 1e308");
   expect_refused(text, {"particles.lattice.counts", "not a finite number"});
-  text = replaced(base, "origin = [0.01, 0.01, 0.011]", "origin = [1.7e308, 0.01, 0.011]");
-  expect_refused(text, {"particles.lattice", "grains 1 and 2 have centres 0 m apart"});
+  for (const char* origin : {"[1.7e308, 0.01, 0.011]", "[0.01, 1e14, 0.011]"}) {
+    text = replaced(base, "origin = [0.01, 0.01, 0.011]", fmt::format("origin = {}", origin));
+    expect_refused(text, {"particles.lattice.counts", "are not resolved to a hundredth of the "
+                                                      "radius 0.01 m"});
+  }
+  // At 1e10 m they are 2e-6 m apart: the lattice is resolved.
+  EXPECT_NO_THROW(
+      read_scene(folder.write("scene.toml", replaced(base, "origin = [0.01, 0.01, 0.011]",
+                                                     "origin = [0.01, 1e10, 0.011]"))));
 }
 
 TEST_F(HostileScene, LatticesLargerThanTheMemoryAreRefusedBeforeAnyGrainIsMade) {
