@@ -558,6 +558,11 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   setup.skin = model.skin.value_or(0.1 * mean_radius);
   setup.multi_contact.gap = model.gap.value_or(0.05 * mean_radius);
   setup.multi_contact.grow_gap = !model.gap.has_value();
+  // An entry holds a partner index, and with friction half a tangential spring (one per pair).
+  check_neighbour_list_memory(
+      particles.grains, setup.skin + (setup.effects.multi_contact ? setup.multi_contact.gap : 0.0),
+      sizeof(std::uint32_t) + (setup.effects.friction ? 0.5 * sizeof(Vec3) : 0.0),
+      [&](std::string_view message) { top.fail_here(message); });
 
   scene.time_step_bound = time_step_bound(setup.particles, setup.materials);
   scene.automatic_dt = !time.dt.has_value();

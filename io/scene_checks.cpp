@@ -92,48 +92,83 @@ void check_grain_values(const ParticleRecords& grains, const FailAtKey& fail_for
   }
 }
 
-void check_coincident_centres(const ParticleRecords& grains, const FailAtKey& fail_for_generated) {
-  const auto& records = grains.records;
-  if (records.size() < 2) return;
-  double largest = 0.0;
-  for (const ParticleRecord& r : records)
-    largest = std::max(largest, r.init.radius);
-  // Cells as wide as the largest distance that can count as coincident: a pair that does lies
-  // in the same cell or in adjacent ones.
-  const double cell = coincident_fraction * largest;
+namespace {
+
+// The grains binned in cubic cells of a given width, sorted by cell: every grain within that
+// width of a centre lies in the centre's cell or one of its 26 neighbours.
+class CellIndex {
+public:
+  CellIndex(const std::vector<ParticleRecord>& records, double width) : width_(width) {
+    entries_.reserve(records.size());
+    for (std::uint32_t k = 0; k < records.size(); ++k)
+      entries_.push_back({cell_of(records[k].init.position), k});
+    std::sort(entries_.begin(), entries_.end(), by_cell);
+  }
+
+  std::array<double, 3> cell_of(const Vec3& x) const {
+    return {std::floor(x.x / width_), std::floor(x.y / width_), std::floor(x.z / width_)};
+  }
+
   struct Entry {
     std::array<double, 3> cell;
     std::uint32_t index;
   };
-  std::vector<Entry> entries;
-  entries.reserve(records.size());
-  for (std::uint32_t k = 0; k < records.size(); ++k) {
-    const Vec3& x = records[k].init.position;
-    entries.push_back(
-        {{std::floor(x.x / cell), std::floor(x.y / cell), std::floor(x.z / cell)}, k});
+  const std::vector<Entry>& entries() const { return entries_; }
+
+  // Calls visit(index) for every grain in the cell `offset` away from `cell`.
+  template <class Visit>
+  void for_each_in(const std::array<double, 3>& cell, const std::array<int, 3>& offset,
+                   Visit&& visit) const {
+    const Entry target{{cell[0] + offset[0], cell[1] + offset[1], cell[2] + offset[2]}, 0};
+    const auto [first, last] = std::equal_range(entries_.begin(), entries_.end(), target, by_cell);
+    for (auto e = first; e != last; ++e)
+      visit(e->index);
   }
-  const auto by_cell = [](const Entry& a, const Entry& b) { return a.cell < b.cell; };
-  std::sort(entries.begin(), entries.end(), by_cell);
-  // Half the stencil: the cell itself and the 13 neighbours that follow it, so each pair of
-  // cells is visited once.
-  std::vector<std::array<int, 3>> stencil;
+
+private:
+  static bool by_cell(const Entry& a, const Entry& b) { return a.cell < b.cell; }
+
+  double width_;
+  std::vector<Entry> entries_;
+};
+
+std::vector<std::array<int, 3>> neighbour_cells(bool half) {
+  std::vector<std::array<int, 3>> offsets;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz)
-        if (std::array<int, 3>{dx, dy, dz} >= std::array<int, 3>{0, 0, 0})
-          stencil.push_back({dx, dy, dz});
-  for (const Entry& e : entries) {
+        if (!half || std::array<int, 3>{dx, dy, dz} >= std::array<int, 3>{0, 0, 0})
+          offsets.push_back({dx, dy, dz});
+  return offsets;
+}
+
+double largest_radius(const std::vector<ParticleRecord>& records) {
+  double largest = 0.0;
+  for (const ParticleRecord& r : records)
+    largest = std::max(largest, r.init.radius);
+  return largest;
+}
+
+} // namespace
+
+void check_coincident_centres(const ParticleRecords& grains, const FailAtKey& fail_for_generated) {
+  const auto& records = grains.records;
+  if (records.size() < 2) return;
+  // Cells as wide as the largest distance that can count as coincident.
+  const CellIndex index(records, coincident_fraction * largest_radius(records));
+  // Half the stencil, the cell itself and the 13 neighbours that follow it, visits each pair of
+  // cells once.
+  const auto stencil = neighbour_cells(true);
+  for (const CellIndex::Entry& e : index.entries()) {
     const ParticleRecord& a = records[e.index];
-    for (const auto& [dx, dy, dz] : stencil) {
-      const bool own_cell = dx == 0 && dy == 0 && dz == 0;
-      const Entry target{{e.cell[0] + dx, e.cell[1] + dy, e.cell[2] + dz}, 0};
-      const auto [first, last] = std::equal_range(entries.begin(), entries.end(), target, by_cell);
-      for (auto other = first; other != last; ++other) {
-        if (own_cell && other->index <= e.index) continue;
-        const ParticleRecord& b = records[other->index];
+    for (const auto& offset : stencil)
+      index.for_each_in(e.cell, offset, [&](std::uint32_t other) {
+        const bool own_cell = offset == std::array<int, 3>{0, 0, 0};
+        if (own_cell && other <= e.index) return;
+        const ParticleRecord& b = records[other];
         const double smaller = std::min(a.init.radius, b.init.radius);
         const double distance = norm(b.init.position - a.init.position);
-        if (distance >= coincident_fraction * smaller) continue;
+        if (distance >= coincident_fraction * smaller) return;
         const ParticleRecord& later = a.line > b.line ? a : b;
         const ParticleRecord& earlier = a.line > b.line ? b : a;
         fail_for(grains, later, fail_for_generated,
@@ -144,8 +179,48 @@ void check_coincident_centres(const ParticleRecords& grains, const FailAtKey& fa
                              grains.source.empty() ? std::string()
                                                    : fmt::format(" (grain {} is on line {})",
                                                                  earlier.init.tag, earlier.line)));
-      }
-    }
+      });
+  }
+}
+
+void check_neighbour_list_memory(const ParticleRecords& grains, double margin,
+                                 double bytes_per_entry, const FailAtKey& fail) {
+  const auto& records = grains.records;
+  const std::size_t n = records.size();
+  if (n < 2) return;
+  const CellIndex index(records, 2.0 * largest_radius(records) + margin);
+  const auto stencil = neighbour_cells(false);
+  const auto limit = memory_limit();
+  // Every grain up to 10 000, then an even sample of them: the mean number of partners per
+  // grain is what the estimate needs, and a sample gives it to a few per cent.
+  constexpr std::size_t most_counted = 10'000;
+  const std::size_t stride = std::max<std::size_t>(1, n / most_counted);
+  double entries = 0.0;
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < n; i += stride) {
+    const ParticleRecord& a = records[i];
+    const std::array<double, 3> cell = index.cell_of(a.init.position);
+    for (const auto& offset : stencil)
+      index.for_each_in(cell, offset, [&](std::uint32_t j) {
+        if (j == i) return;
+        const double reach = a.init.radius + records[j].init.radius + margin;
+        if (squared_norm(records[j].init.position - a.init.position) < reach * reach)
+          entries += 1.0;
+      });
+    ++counted;
+    const double estimate = entries / static_cast<double>(counted) * static_cast<double>(n);
+    const bool too_many = estimate > static_cast<double>(std::numeric_limits<std::uint32_t>::max());
+    const bool too_large = limit && estimate * bytes_per_entry > limit->bytes;
+    if (!too_many && !too_large) continue;
+    fail(fmt::format(
+        "with a neighbour-list margin of {:.6g} m (skin plus gap) the {} grains have about "
+        "{:.3g} neighbour entries ({:.3g} per grain), {}",
+        margin, n, estimate, estimate / static_cast<double>(n),
+        too_many ? fmt::format("more than the {} that 32-bit list offsets can index",
+                               std::numeric_limits<std::uint32_t>::max())
+                 : fmt::format("which need at least {}, more than the {} of {}",
+                               describe_gibibytes(estimate * bytes_per_entry),
+                               describe_gibibytes(limit->bytes), limit->source)));
   }
 }
 

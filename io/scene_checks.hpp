@@ -65,6 +65,13 @@ inline constexpr double most_steps = 1e12;
 // before any grain is generated.
 void check_lattice_size(const LatticeSpec& spec, const FailAtKey& fail_at_counts);
 
+// Refuses grains whose neighbour list, at the given margin (skin plus gap), would have more
+// entries than 32-bit offsets index or need more memory than the process can get
+// (memory_limit.hpp), at `bytes_per_entry`: a skin of metres over millimetre grains lists
+// every pair. The count is exact up to 10 000 grains and sampled beyond.
+void check_neighbour_list_memory(const ParticleRecords& grains, double margin,
+                                 double bytes_per_entry, const FailAtKey& fail);
+
 // Refuses `grains` grains read from a file when they need more memory than the process can get.
 void check_memory_for(std::size_t grains, const FailAtKey& fail);
 

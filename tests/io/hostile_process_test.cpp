@@ -91,6 +91,21 @@ TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
   EXPECT_EQ(run_limited(folder, "run scene.toml").status, 0);
 }
 
+TEST(HostileMemory, ANeighbourListLargerThanTheAddressSpaceLimitIsRefused) {
+  SKIP_UNDER_SANITIZERS();
+  ScratchFolder folder;
+  // 30^3 grains within a 1 m skin of each other: 7.3e8 entries of at least 16 B (a partner and
+  // half a spring), 11 GiB.
+  std::string text =
+      replaced(std::string(base_scene), "counts = [2, 2, 2]", "counts = [30, 30, 30]");
+  text = replaced(text, "rolling = false", "rolling = false\nskin = 1.0");
+  text = replaced(text, "point = [0.0, 0.0, 0.1]", "point = [0.0, 0.0, 2.0]"); // above the lattice
+  folder.write("scene.toml", text);
+  expect_refusal(run_limited(folder, "check scene.toml"),
+                 {"the 27000 grains have about 7.29e+08 neighbour entries",
+                  "need at least 10.9 GiB", "address-space limit"});
+}
+
 TEST(HostileMemory, APackingLargerThanTheAddressSpaceLimitIsRefused) {
   SKIP_UNDER_SANITIZERS();
   ScratchFolder folder;

@@ -162,6 +162,18 @@ TEST_F(HostileScene, LatticesLargerThanTheMemoryAreRefusedBeforeAnyGrainIsMade) 
                         limit->source});
 }
 
+TEST_F(HostileScene, ASkinThatListsEveryPairIsRefusedBeforeTheListIsBuilt) {
+  // 50^3 grains of 1 cm spaced 2.1 cm span 1.03 m: a skin of 10 m lists all 1.25e5 × 124999
+  // ordered pairs, 1.6e10 entries, past the 2^32 that 32-bit offsets can index.
+  std::string text = replaced(base, "counts = [2, 2, 2]", "counts = [50, 50, 50]");
+  text = replaced(text, "rolling = false", "rolling = false\nskin = 10.0");
+  text = replaced(text, "point = [0.0, 0.0, 0.1]", "point = [0.0, 0.0, 2.0]"); // above the lattice
+  expect_refused(text, {"scene.toml:",
+                        "margin of 10 m (skin plus gap) the 125000 grains have "
+                        "about 1.56e+10 neighbour entries (1.25e+05 per grain)",
+                        "more than the 4294967295 that 32-bit list offsets can index"});
+}
+
 TEST_F(HostileScene, CoincidentCentresAreRefusedNamingBothGrains) {
   expect_refused(from_csv("x,y,z,r\n0.05,0.05,0.05,0.01\n0.05,0.05,0.08,0.01\n"
                           "0.05,0.05,0.05,0.01\n"),
