@@ -222,12 +222,6 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
                          hdf5::read_string_attribute(root, "effects"), setup.effects.describe()));
     if (hdf5::read_string_attribute(root, "wall_names") != wall_names(setup.walls))
       refuse(file, "walls: written for other walls than the scene's (names or order differ)");
-    for (const FingerprintEntry& entry : scene_fingerprint(setup))
-      if (hdf5::read_attribute<std::uint64_t>(root, "scene." + entry.field) != entry.hash)
-        refuse(file, fmt::format("{}: differs from the scene the checkpoint was written for; a "
-                                 "restart may change only the duration, the output settings, "
-                                 "gravity and the [[interactions]] coefficients",
-                                 entry.field));
     SimulationState state;
     state.time = hdf5::read_attribute<double>(root, "time");
     state.step = hdf5::read_attribute<std::uint64_t>(root, "step");
@@ -257,6 +251,15 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
     for (std::size_t w = 0; w < points.size(); ++w)
       state.walls.push_back({points[w], velocities[w], forces[w], torques[w]});
     check_checkpoint_state(file, state, setup);
+    // After the state's own checks, which name a grain or a wall where they differ from the
+    // scene, so that a setting derived from them (the default skin from the radii) is not
+    // blamed first.
+    for (const FingerprintEntry& entry : scene_fingerprint(setup))
+      if (hdf5::read_attribute<std::uint64_t>(root, "scene." + entry.field) != entry.hash)
+        refuse(file, fmt::format("{}: differs from the scene the checkpoint was written for; a "
+                                 "restart may change only the duration, the output settings, "
+                                 "gravity and the [[interactions]] coefficients",
+                                 entry.field));
     return state;
   } catch (const hdf5::Hdf5Error& error) {
     refuse(file, fmt::format("cannot be read as a checkpoint ({})", error.what()));

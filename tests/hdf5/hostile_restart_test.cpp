@@ -176,7 +176,9 @@ TEST_F(HostileRestart, ASceneChangedWhereItMayNotIsRefusedNamingTheField) {
   for (const Change& c : {
            Change{"origin = [0.011, 0.011, 0.0105]", "origin = [0.012, 0.011, 0.0105]",
                   "particles.position: differs"},
-           Change{"point = [0.0, 0.0, 0.064]", "point = [0.0, 0.0, 0.065]", "walls: differs"},
+           Change{"point = [0.0, 0.0, 0.064]", "point = [0.0, 0.0, 0.065]",
+                  "walls/point: wall 'lid'"},
+           Change{"normal = [0.0, 0.0, -1.0]", "normal = [0.0, 0.1, -1.0]", "walls: differs"},
            Change{"velocity = [0.0, 0.0, -0.02]", "velocity = [0.0, 0.0, -0.03]",
                   "walls/point: wall 'lid'"},
            Change{"youngs_modulus = 1e7", "youngs_modulus = 1.1e7", "time.dt"},
@@ -192,6 +194,26 @@ TEST_F(HostileRestart, ASceneChangedWhereItMayNotIsRefusedNamingTheField) {
   folder.write("weightless.toml", text);
   const Outcome weightless = restart("weightless.toml");
   EXPECT_EQ(weightless.status, 0) << weightless.err;
+}
+
+TEST_F(HostileRestart, OtherRadiiInTheSceneAreRefusedNamingTheGrain) {
+  // With a fixed dt (under the safe bound of about 1.7e-4 s) other radii leave the time step as
+  // it was, and the grains themselves differ.
+  const auto fixed = [](std::string text, std::string_view range) {
+    const std::string automatic = "dt = \"auto\"", radii = "radius_range = [0.0095, 0.0102]";
+    text.replace(text.find(automatic), automatic.size(), "dt = 5e-5");
+    text.replace(text.find(radii), radii.size(), fmt::format("radius_range = {}", range));
+    return text;
+  };
+  folder.write("fixed.toml", fixed(scene(100), "[0.0095, 0.0102]"));
+  ASSERT_EQ(run_mcdem(folder, "run fixed.toml --out fixed_out --threads 1").status, 0);
+  folder.write("other_radii.toml", fixed(scene(300), "[0.0096, 0.0102]"));
+  const Outcome outcome = run_mcdem(
+      folder, "run other_radii.toml --out fixed_out --threads 1 --restart fixed_out/checkpoint.h5");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_NE(outcome.err.find("fixed_out/checkpoint.h5: particles/radius: grain"), std::string::npos)
+      << outcome.err;
+  EXPECT_NE(outcome.err.find("in the checkpoint and"), std::string::npos) << outcome.err;
 }
 
 int wait_status(pid_t pid) {
