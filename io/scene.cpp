@@ -51,6 +51,10 @@ void require_positive(TomlTable& table, std::string_view key, double value) {
   if (!(value > 0.0)) table.fail(key, fmt::format("is {}; it must be positive", value));
 }
 
+void require_in(TomlTable& table, std::string_view key, const ValueRange& range, double value) {
+  if (const std::string why = outside(range, value); !why.empty()) table.fail(key, why);
+}
+
 void require_non_negative(TomlTable& table, std::string_view key, double value) {
   if (!(value >= 0.0)) table.fail(key, fmt::format("is {}; it must not be negative", value));
 }
@@ -171,12 +175,12 @@ MaterialNames read_materials(TomlTable& top) {
     Material m;
     m.name = t.string("name");
     m.youngs_modulus = t.number("youngs_modulus");
-    require_positive(t, "youngs_modulus", m.youngs_modulus);
+    require_in(t, "youngs_modulus", youngs_modulus_range, m.youngs_modulus);
     m.poisson_ratio = t.number("poisson_ratio");
     if (!(m.poisson_ratio >= 0.0 && m.poisson_ratio <= 0.5))
       t.fail("poisson_ratio", fmt::format("is {}; it must lie in [0, 0.5]", m.poisson_ratio));
     if (auto density = t.optional_number("density")) {
-      require_positive(t, "density", *density);
+      require_in(t, "density", density_range, *density);
       m.density = *density;
     }
     t.reject_unknown_keys();
@@ -264,6 +268,7 @@ ParticleRecords read_lattice(TomlTable& lattice) {
   if (auto seed = lattice.optional_integer("seed")) spec.seed = static_cast<std::uint64_t>(*seed);
   spec.velocity = lattice.optional_vector("velocity").value_or(Vec3{});
   lattice.reject_unknown_keys();
+  check_lattice_size(spec, [&](std::string_view message) { lattice.fail("counts", message); });
   return lattice_particles(spec);
 }
 
@@ -320,7 +325,7 @@ ParticleInput read_particles(TomlTable& top, const std::filesystem::path& folder
     const auto found = material_of_type.find(r.type);
     if (found == material_of_type.end())
       fail_at_line(input.grains.source, r.line,
-                   fmt::format("atom {} has type {}, which particles.materials_by_type in {} does "
+                   fmt::format("grain {} has type {}, which particles.materials_by_type in {} does "
                                "not map to a material",
                                r.init.tag, r.type, top.file().string()));
     r.init.material = found->second;
@@ -458,7 +463,9 @@ TimeInput read_time(TomlTable& top) {
     input.duration = duration;
   }
   if (auto steps = t.optional_integer("steps")) {
-    if (*steps < 1) t.fail("steps", fmt::format("is {}; it must be at least 1", *steps));
+    if (*steps < 1 || static_cast<double>(*steps) > most_steps)
+      t.fail("steps",
+             fmt::format("is {}; it must be at least 1 and at most {:.0e}", *steps, most_steps));
     input.steps = static_cast<std::uint64_t>(*steps);
   }
   t.reject_unknown_keys();
@@ -486,9 +493,10 @@ OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, 
     output.every = static_cast<std::uint64_t>(*every);
   }
   if (auto interval = table->optional_number("interval")) {
-    if (!(*interval >= dt))
-      table->fail("interval",
-                  fmt::format("is {} s; it must be at least one time step ({} s)", *interval, dt));
+    if (!(*interval >= dt && *interval / dt <= most_steps))
+      table->fail("interval", fmt::format("is {} s; it must be at least one time step ({} s) and "
+                                          "at most {:.0e} of them",
+                                          *interval, dt, most_steps));
     output.every = static_cast<std::uint64_t>(std::llround(*interval / dt));
   }
   if (table->contains("probes")) {
@@ -542,13 +550,21 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   WallInput walls = read_walls(top, names);
   const Vec3 gravity = top.optional_vector("gravity").value_or(Vec3{});
   TimeInput time = read_time(top);
+  const auto fail_for_generated = [&](std::string_view message) {
+    TomlTable(root, "", file).optional_table("particles")->fail("lattice", message);
+  };
+  check_grain_values(particles.grains, fail_for_generated);
+  // A lattice cannot have coincident centres (check_lattice_size); a file can.
+  if (!particles.grains.source.empty())
+    check_coincident_centres(particles.grains, fail_for_generated);
+  if (!particles.grains.source.empty())
+    check_memory_for(particles.grains.records.size(),
+                     [&](std::string_view message) { top.fail_here(message); });
 
   check_interactions_cover(top, interactions, particles.materials_used, walls.walls, names,
                            model.model);
   check_wall_layout(walls.walls, walls.knot_times, walls.fail_at);
-  check_grains_inside_walls(particles.grains, walls.walls, [&](std::string_view message) {
-    TomlTable(root, "", file).optional_table("particles")->fail("lattice", message);
-  });
+  check_grains_inside_walls(particles.grains, walls.walls, fail_for_generated);
 
   SimulationSetup& setup = scene.setup;
   double radius_sum = 0.0;
@@ -573,15 +589,32 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   setup.skin = model.skin.value_or(0.1 * mean_radius);
   setup.multi_contact.gap = model.gap.value_or(0.05 * mean_radius);
   setup.multi_contact.grow_gap = !model.gap.has_value();
+  // An entry holds a partner index, and with friction half a tangential spring (one per pair).
+  check_neighbour_list_memory(
+      particles.grains,
+      setup.skin + (setup.model.induced_overlap() ? setup.multi_contact.gap : 0.0),
+      sizeof(std::uint32_t) + (setup.model.has_tangential() ? 0.5 * sizeof(Vec3) : 0.0),
+      [&](std::string_view message) { top.fail_here(message); });
 
   scene.time_step_bound = time_step_bound(setup.particles, setup.materials, normal.time_step_basis);
   scene.automatic_dt = !time.dt.has_value();
+  check_time_step_bound(scene.time_step_bound,
+                        [&](std::string_view message) { time.table->fail("dt", message); });
   setup.dt = time.dt.value_or(scene.time_step_bound.safe_dt);
   if (setup.dt > scene.time_step_bound.safe_dt)
     time.table->fail("dt", fmt::format("{} s is above the safe bound {:.4g} s ({}); use a smaller "
                                        "dt or \"auto\"",
                                        setup.dt, scene.time_step_bound.safe_dt,
                                        scene.time_step_bound.basis));
+  if (time.duration && !(*time.duration / setup.dt <= most_steps))
+    time.table->fail("duration",
+                     fmt::format("{} s is {:.3g} time steps of {} s, more than the {:.0e} a run "
+                                 "may have",
+                                 *time.duration, *time.duration / setup.dt, setup.dt, most_steps));
+  check_wall_speeds(setup.walls, walls.knot_times, setup.dt, particles.grains, walls.fail_at);
+  check_travel_per_step(
+      particles.grains, gravity, setup.dt,
+      [&](std::string_view message) { top.fail("gravity", message); }, fail_for_generated);
   scene.steps = time.steps.value_or(time.duration ? steps_for(*time.duration, setup.dt) : 0);
   scene.output = read_output(top, folder, setup.dt, scene.steps, model.model);
   scene.particle_source = particles.grains.source;

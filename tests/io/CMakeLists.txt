@@ -4,6 +4,8 @@ mcdem_add_test_suite(io_tests
   case_files_test.cpp
   command_line_test.cpp
   contact_law_scene_test.cpp
+  hostile_process_test.cpp
+  hostile_scene_test.cpp
   pack_test.cpp
   particle_files_test.cpp
   probes_test.cpp)
@@ -11,3 +13,5 @@ target_link_libraries(io_tests PRIVATE mcdem::io)
 add_dependencies(io_tests mcdem)
 target_compile_definitions(io_tests PRIVATE MCDEM_EXECUTABLE="$<TARGET_FILE:mcdem>"
                                             MCDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# AddressSanitizer reserves terabytes of address space: no address-space limit can hold it.
+target_compile_definitions(io_tests PRIVATE $<$<BOOL:${MCDEM_SANITIZE}>:MCDEM_SANITIZED>)
