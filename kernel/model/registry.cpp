@@ -96,6 +96,7 @@ SelectedModel select_model(const ModelChoice& choice, Coupling coupling, bool on
           one_material ? &ContactForces<M, true>::evaluate : &ContactForces<M, false>::evaluate;
       selected.normal = model::law_of<typename M::Normal>();
       selected.history = {M::history_doubles > 0, M::induced_overlap};
+      selected.one_material = one_material;
     };
     ((!selected.evaluate && model::matches<Model>(choice, coupling)
           ? (take.template operator()<Model>(), 0)

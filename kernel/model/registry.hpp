@@ -49,6 +49,7 @@ struct SelectedModel {
   ContactLoop evaluate = nullptr;
   model::NormalLaw normal;
   ContactHistory history;
+  bool one_material = false; // the loop reads one pair's constants instead of gathering them
 };
 
 // Throws std::invalid_argument naming the slot and its choices for a name no policy has, or
