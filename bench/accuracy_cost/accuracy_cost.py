@@ -301,7 +301,8 @@ def packing_case(mcdem, runs_dir, quick, threads):
     pour["output"]["frames"]["fields"] = ["position"]
     scene_path = os.path.join(folder, "scene.toml")
     open(scene_path, "w").write(toml_text(pour) + "\n")
-    subprocess.run([mcdem, "run", scene_path, "--out", folder, "--threads", str(threads)],
+    subprocess.run([mcdem, "run", scene_path, "--out", folder, "--threads", str(threads),
+                    "--overwrite"],
                    check=True, stdout=subprocess.DEVNULL)
     import h5py
     with h5py.File(os.path.join(folder, "frames.h5"), "r") as f:
@@ -370,7 +371,8 @@ def run_setting(mcdem, case, setting, runs_dir, threads):
     open(path, "w").write(toml_text(scene) + "\n")
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    done = subprocess.run([mcdem, "run", path, "--out", folder, "--threads", str(threads)],
+    done = subprocess.run([mcdem, "run", path, "--out", folder, "--threads", str(threads),
+                           "--overwrite"],
                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -341,7 +341,7 @@ probes = ["kinetic_energy", "contacts", "walls"]
 
 
 def run_mcdem(mcdem, folder, threads):
-    out, _ = run([mcdem, "run", "scene.toml", "--threads", str(threads), "--out",
+    out, _ = run([mcdem, "run", "scene.toml", "--threads", str(threads), "--overwrite", "--out",
                   f"out-{threads}"], folder, log=folder / f"mcdem-{threads}.log")
     seconds = float(re.search(r"steps \(.*\) in ([0-9.eE+-]+) s", out).group(1))
     rows = (folder / f"out-{threads}" / "probes.csv").read_text().splitlines()

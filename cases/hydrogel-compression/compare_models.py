@@ -99,7 +99,8 @@ def plot_force_distribution(by_model, path):
 
 def run(mcdem, scene, out_dir, threads):
     start = time.monotonic()
-    subprocess.run([mcdem, "run", scene, "--out", out_dir, "--threads", str(threads)], check=True,
+    subprocess.run([mcdem, "run", scene, "--out", out_dir, "--threads", str(threads),
+                    "--overwrite"], check=True,
                    stdout=subprocess.DEVNULL)
     return time.monotonic() - start
 
