@@ -96,7 +96,7 @@ struct ItemForces {
   AlignedVector<double> tx, ty, tz;
   AlignedVector<double> px, py, pz;
   AlignedVector<double> rx, ry, rz;
-  AlignedVector<double> normal_force; // N of the normal force −N n on a
+  AlignedVector<double> normal_force; // N of the normal force −N n on a, when recording
 };
 
 struct ContactBatch {
@@ -104,6 +104,7 @@ struct ContactBatch {
   TakenOverlaps overlaps;
   KeptItems kept;
   ItemForces forces;
+  bool recording = false; // the law stores forces.normal_force only for a force record
 
   // Points at items [first, last) and makes room for the later stages.
   void take(const ContactItems& items, std::size_t first, std::size_t last) {
@@ -179,6 +180,8 @@ template <class Model, bool one_material>
   double* __restrict ry = out.ry.data();
   double* __restrict rz = out.rz.data();
   double* __restrict normal_force = out.normal_force.data();
+  // Loop-invariant: GCC unswitches the loop, so a step without a record stores nothing more.
+  const bool recording = batch.recording;
   [[maybe_unused]] const std::uint32_t* __restrict entry = batch.kept.entry.data();
   [[maybe_unused]] const double* __restrict kept_effective = batch.kept.effective.data();
   [[maybe_unused]] double* __restrict kept_elastic = batch.kept.elastic.data();
@@ -297,7 +300,7 @@ template <class Model, bool one_material>
     const Vec3 partner_torque =
         cross((i_is_a ? g.lever_b : g.lever_a) * g.normal, cf.tangential_on_a);
     fx[k] = force.x, fy[k] = force.y, fz[k] = force.z;
-    normal_force[k] = cf.normal_force;
+    if (recording) normal_force[k] = cf.normal_force;
     tx[k] = tangential_torque.x, ty[k] = tangential_torque.y, tz[k] = tangential_torque.z;
     px[k] = partner_torque.x, py[k] = partner_torque.y, pz[k] = partner_torque.z;
     if constexpr (Model::has_rolling) {

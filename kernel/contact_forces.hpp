@@ -48,6 +48,7 @@ public:
           ContactForceRecord* block_record =
               record ? &block_records[first / contact_block_grains] : nullptr;
           block.assign(last - first, GrainSums{});
+          batch.recording = block_record != nullptr;
           for (std::size_t run = first; run < last; run += batch_grains) {
             const std::size_t run_end = std::min(run + batch_grains, last);
             evaluate_batch<Model, one_material>(run, run_end, p, materials, state, settings.dt, mc,
