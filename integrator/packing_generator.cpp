@@ -72,7 +72,6 @@ constexpr int placement_candidates = 8;
 constexpr int max_stages = 60;
 // A loose packing shrinks the box by 1 % per stage until it jams.
 constexpr double compression_step = 0.01;
-constexpr double settle_restitution = 0.1, settle_friction = 0.5;
 
 using Clock = std::chrono::steady_clock;
 

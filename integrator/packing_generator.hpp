@@ -48,6 +48,10 @@ struct PackingRecipe {
   std::uint64_t settle_steps = 100; // engine steps at the end, at half the safe time step
 };
 
+// The pair constants of the settling steps: damped and frictional enough to bring the packing to
+// rest within a hundred steps. The scene `mcdem pack` writes beside its file uses them too.
+inline constexpr double settle_restitution = 0.1, settle_friction = 0.5;
+
 // An empty string when the recipe can be made, else what is wrong with it.
 std::string packing_recipe_problem(const PackingRecipe& recipe);
 

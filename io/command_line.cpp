@@ -17,11 +17,10 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
       "The grains start at random centres, are pushed apart by a frictionless Hertz energy\n"
       "minimisation (FIRE), and the box is resized until the touching pairs overlap by\n"
       "--overlap on average; the engine then runs the packing with the material, friction\n"
-      "0.5 and restitution 0.1 for --settle-steps steps. The walls of a scene that loads the file "
-      "go on the\n"
-      "box bounds of its header (xlo xhi, ylo yhi, zlo zhi), normals inwards, with the same\n"
-      "material. The same options and seed give the same file, byte for byte, on any number\n"
-      "of threads.\n\n"
+      "0.5 and restitution 0.1 for --settle-steps steps. Beside the data file it writes a scene\n"
+      "of the same name ending in .toml that runs the packing as is: walls on the box bounds of\n"
+      "the header (xlo xhi, ylo yhi, zlo zhi), normals inwards, with the same material. The same\n"
+      "options and seed give the same file, byte for byte, on any number of threads.\n\n"
       "Example: mcdem pack --count 100000 --distribution lognormal --sigma 0.25 -o pack.data");
   pack->add_option("--count", a.count, "number of grains (at least 2)")->required();
   pack->add_option("-o,--output", a.output, "the LAMMPS data file to write")->required();

@@ -104,6 +104,87 @@ ParticleRecords records_of(const Particles& p, double density) {
   return records;
 }
 
+// The first line of the scene `mcdem pack` writes beside its data file. A later `mcdem pack` to the
+// same file replaces a scene only while it starts with this line, so a scene the user wrote, or
+// marked as theirs by deleting the line, is never overwritten.
+constexpr std::string_view scene_marker = "# Written by mcdem pack";
+
+std::filesystem::path scene_path_for(const std::filesystem::path& data_file) {
+  std::filesystem::path scene = data_file;
+  return scene.replace_extension(".toml");
+}
+
+// Empty when `mcdem pack` may write the scene; else why not.
+std::string scene_problem(const std::filesystem::path& data_file) {
+  const std::filesystem::path scene = scene_path_for(data_file);
+  if (scene == data_file)
+    return fmt::format("-o {}: the data file would take the name of the scene written beside it; "
+                       "use another extension (.data)",
+                       data_file.string());
+  if (!std::filesystem::exists(scene)) return {};
+  std::ifstream in(scene, std::ios::binary);
+  std::string first_line;
+  std::getline(in, first_line);
+  if (first_line.starts_with(scene_marker)) return {};
+  return fmt::format("{} exists and was not written by mcdem pack; move it or choose another -o",
+                     scene.string());
+}
+
+// A scene that runs the packing as it was made: walls on the box faces of the data file's
+// header (the planes the generator packed against), the material, and the restitution and
+// friction of the settling steps, without gravity, so the grains stay at rest until the user
+// changes something.
+std::string scene_for(const PackingRecipe& recipe, const GeneratedPacking& g,
+                      const std::filesystem::path& data_file) {
+  const Material& m = recipe.material;
+  std::string text = fmt::format(
+      R"({}: {}
+# Runs the packing as it was made, at rest: walls on the box bounds of the data file's header,
+# the restitution and friction it was settled with, no gravity. Edit it freely (the keys are in
+# docs/user-guide.md); a later `mcdem pack` to the same file replaces it only while its first
+# line stays as it is.
+
+gravity = [0.0, 0.0, 0.0]
+
+[model]
+damping = true
+friction = true
+
+[[materials]]
+name = "{}"
+youngs_modulus = {} # [Pa]
+poisson_ratio = {}  # density: per grain, from the data file
+
+[[interactions]]
+materials = ["{}", "{}"]
+restitution = {}
+friction = {}
+
+[particles]
+file = "{}"
+material = "{}"
+)",
+      scene_marker, describe_recipe(recipe), m.name, m.youngs_modulus, m.poisson_ratio, m.name,
+      m.name, settle_restitution, settle_friction, data_file.filename().string(), m.name);
+  const auto wall = [&](const char* name, Vec3 point, Vec3 normal) {
+    text += fmt::format("\n[[walls]]\nname = \"{}\"\npoint = [{}, {}, {}]\nnormal = [{}, {}, {}]\n"
+                        "material = \"{}\"\n",
+                        name, point.x, point.y, point.z, normal.x, normal.y, normal.z, m.name);
+  };
+  wall("xlo", g.box_low, {1.0, 0.0, 0.0});
+  wall("xhi", g.box_high, {-1.0, 0.0, 0.0});
+  wall("ylo", g.box_low, {0.0, 1.0, 0.0});
+  wall("yhi", g.box_high, {0.0, -1.0, 0.0});
+  wall("zlo", g.box_low, {0.0, 0.0, 1.0});
+  wall("zhi", g.box_high, {0.0, 0.0, -1.0});
+  text += R"(
+[time]
+dt = "auto"   # the safe bound, 0.2 Rayleigh times of the smallest grain
+steps = 1000
+)";
+  return text;
+}
+
 void print_summary(std::ostream& out, const PackingRecipe& recipe, const GeneratedPacking& g,
                    const std::filesystem::path& file, double seconds) {
   const Particles& p = g.particles;
@@ -146,6 +227,8 @@ void print_summary(std::ostream& out, const PackingRecipe& recipe, const Generat
                g.elastic_energy, g.settle_largest_displacement);
   fmt::print(out, "written         {} in {:.1f} s on {} threads\n", file.string(), seconds,
              thread_count());
+  fmt::print(out, "scene           {} runs it: mcdem run {}\n", scene_path_for(file).string(),
+             scene_path_for(file).string());
 }
 
 } // namespace
@@ -191,6 +274,10 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
     fmt::print(stderr, "mcdem pack: {}\n", error.what());
     return ExitStatus::refused;
   }
+  if (std::string problem = scene_problem(arguments.output); !problem.empty()) {
+    fmt::print(stderr, "mcdem pack: {}\n", problem);
+    return ExitStatus::refused;
+  }
   // Opened first, so an unwritable path is refused before minutes of work.
   std::ofstream file(arguments.output, std::ios::binary | std::ios::trunc);
   if (!file) {
@@ -215,6 +302,15 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
   file.close();
   if (!file) {
     fmt::print(stderr, "mcdem pack: writing {} failed: {}\n", arguments.output.string(),
+               std::strerror(errno));
+    return ExitStatus::refused;
+  }
+  const std::filesystem::path scene_file = scene_path_for(arguments.output);
+  std::ofstream scene(scene_file, std::ios::binary | std::ios::trunc);
+  scene << scene_for(recipe, packing, arguments.output);
+  scene.close();
+  if (!scene) {
+    fmt::print(stderr, "mcdem pack: writing {} failed: {}\n", scene_file.string(),
                std::strerror(errno));
     return ExitStatus::refused;
   }

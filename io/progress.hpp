@@ -4,6 +4,7 @@
 // so logs and CI output stay free of carriage-return noise.
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 
 namespace mcdem::io {
 
@@ -11,14 +12,15 @@ bool stderr_is_terminal();
 
 class ProgressLine {
 public:
-  ProgressLine(std::uint64_t total_steps, bool enabled);
+  ProgressLine(std::uint64_t total_steps, bool enabled, std::FILE* out = stderr);
   void update(std::uint64_t step, double time);
-  void finish(); // ends the line, if one was drawn
+  void finish(); // erases the line, if one was drawn
 
 private:
   using Clock = std::chrono::steady_clock;
   std::uint64_t total_steps_;
   bool enabled_;
+  std::FILE* out_;
   bool drawn_ = false;
   Clock::time_point start_, last_draw_;
 };

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -258,6 +259,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   ProgressLine progress(steps, stderr_is_terminal());
   const InterruptGuard interrupt;
   const auto start = std::chrono::steady_clock::now();
+  bool checkpoint_written = false;
   try {
     for (std::uint64_t step = first + 1; step <= steps; ++step) {
       simulation.step();
@@ -268,8 +270,10 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
         budget.check(simulation);
       }
       if (frames && (step % frame_settings.every == 0 || step == steps)) frames->write(simulation);
-      if (checkpoint_every != 0 && step % checkpoint_every == 0)
+      if (checkpoint_every != 0 && step % checkpoint_every == 0) {
         write_checkpoint(checkpoint_file, simulation);
+        checkpoint_written = true;
+      }
       progress.update(step, simulation.time());
       if (InterruptGuard::requested() && step < steps) {
         write_checkpoint(checkpoint_file, simulation);
@@ -296,10 +300,16 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::uint64_t ran = steps > first ? steps - first : 0;
+  std::vector<std::string> written{probes_file.string()};
+  if (frames) {
+    written.push_back((directory / frames_file_name).string());
+    written.push_back((directory / xdmf_file_name).string());
+  }
+  if (checkpoint_written) written.push_back(checkpoint_file.string());
   fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "
-             "probes in {}\n",
+             "wrote {}\n",
              ran, simulation.time(), seconds, static_cast<double>(ran) / seconds, thread_count(),
-             probes_file.string());
+             fmt::join(written, ", "));
   return ExitStatus::done;
 }
 

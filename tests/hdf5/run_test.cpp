@@ -162,6 +162,22 @@ TEST(Run, FramesOpenInH5pyAndTheXdmfNamesWhatTheFileHolds) {
   ASSERT_EQ(run_mcdem(scene_file, out), done) << contents(out.string() + ".log");
   EXPECT_EQ(frames_listed(out / "frames.xdmf"), 11u);
   EXPECT_EQ(check_frames(out), 0) << contents(out.string() + ".check");
+  // The summary names every file the run wrote, and no checkpoint, which it did not write.
+  const std::string log = contents(out.string() + ".log");
+  EXPECT_NE(log.find(fmt::format("wrote {}, {}, {}\n", (out / "probes.csv").string(),
+                                 (out / "frames.h5").string(), (out / "frames.xdmf").string())),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("checkpoint"), std::string::npos) << log;
+}
+
+TEST(Run, TheSummaryNamesTheCheckpointItWrote) {
+  mcdem::io::testing::ScratchFolder folder;
+  const auto out = folder.path() / "out";
+  ASSERT_EQ(run_mcdem(folder.write("scene.toml", scene(200, 40, 100)), out), done);
+  const std::string log = contents(out.string() + ".log");
+  EXPECT_NE(log.find(fmt::format(", {}\n", (out / "checkpoint.h5").string())), std::string::npos)
+      << log;
 }
 
 TEST(Run, ExtendedWithRestartEqualsTheUninterruptedRun) {

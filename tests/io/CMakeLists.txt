@@ -5,7 +5,8 @@ mcdem_add_test_suite(io_tests
   command_line_test.cpp
   pack_test.cpp
   particle_files_test.cpp
-  probes_test.cpp)
+  probes_test.cpp
+  progress_test.cpp)
 target_link_libraries(io_tests PRIVATE mcdem::io)
 add_dependencies(io_tests mcdem)
 target_compile_definitions(io_tests PRIVATE MCDEM_EXECUTABLE="$<TARGET_FILE:mcdem>"

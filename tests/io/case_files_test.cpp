@@ -1,4 +1,5 @@
-// The hydrogel compression case (MODEL.md §5) as the scene files in cases/ describe it.
+// The hydrogel compression case (docs/model.md §5) as the files in cases/ describe it.
+#include "io/lammps_data.hpp"
 #include "io/scene.hpp"
 
 #include <gtest/gtest.h>
@@ -25,12 +26,37 @@ const Wall& wall_named(const std::vector<Wall>& walls, std::string_view name) {
   throw std::out_of_range(std::string(name));
 }
 
-TEST(HydrogelCase, DataCopyIsByteIdenticalToTheSharedFile) {
-  const auto shared = source_dir / "../shared/data/hydrogel-514.data";
-  if (!std::filesystem::exists(shared)) GTEST_SKIP() << "no " << shared << " beside the repository";
-  const std::string copy = contents(case_dir / "data/hydrogel-514.data");
-  ASSERT_FALSE(copy.empty());
-  EXPECT_TRUE(copy == contents(shared));
+// FNV-1a, 64 bits: a fingerprint of the file's bytes, not a cryptographic hash.
+std::uint64_t fingerprint(const std::string& bytes) {
+  std::uint64_t hash = 0xcbf29ce484222325u;
+  for (const char c : bytes)
+    hash = (hash ^ static_cast<unsigned char>(c)) * 0x100000001b3u;
+  return hash;
+}
+
+TEST(HydrogelCase, DataFileIsTheReconstructedPacking) {
+  const auto file = case_dir / "data/hydrogel-514.data";
+  // The bytes of the packing reconstructed from the experiment, as distributed with it (53 754
+  // bytes): any edit of the copy changes the fingerprint.
+  const std::string bytes = contents(file);
+  EXPECT_EQ(bytes.size(), 53754u);
+  EXPECT_EQ(fingerprint(bytes), 0x89c001ef62941bdeu);
+  const ParticleRecords grains = read_lammps_data(file);
+  ASSERT_EQ(grains.records.size(), 514u);
+  for (std::size_t k = 0; k < grains.records.size(); ++k) {
+    const ParticleInit& g = grains.records[k].init;
+    EXPECT_EQ(g.tag, k + 1);
+    EXPECT_EQ(g.density, 11.5);
+    // Diameters 18.2 to 24.6 mm; every centre inside the experiment's box (docs/model.md §5).
+    EXPECT_GE(g.radius, 0.5 * 0.01816704);
+    EXPECT_LE(g.radius, 0.5 * 0.0245606);
+    EXPECT_GT(g.position.x, 0.0);
+    EXPECT_LT(g.position.x, 0.165190844117647);
+    EXPECT_GT(g.position.y, 0.0);
+    EXPECT_LT(g.position.y, 0.165833589215686);
+    EXPECT_GT(g.position.z, 0.0);
+    EXPECT_LT(g.position.z, 0.1676430125);
+  }
 }
 
 TEST(HydrogelCase, ClassicalSceneResolvesToTheReferenceSetUp) {
@@ -83,7 +109,8 @@ TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
 }
 
 TEST(SceneFormat, TheDocumentedExampleIsAValidScene) {
-  std::ifstream in(source_dir / "README.md"); // its first toml block is the complete example
+  // The user guide's first toml block is its complete, annotated example.
+  std::ifstream in(source_dir / "docs/user-guide.md");
   std::string text, line;
   bool inside = false;
   while (std::getline(in, line)) {

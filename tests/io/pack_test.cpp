@@ -135,6 +135,49 @@ TEST(Pack, WritesAFileThatAScenePointsAt) {
   const Outcome check = run_mcdem(folder, "check scene.toml --threads 1");
   EXPECT_EQ(check.status, 0) << check.err;
   EXPECT_NE(check.out.find("particles      800 from"), std::string::npos) << check.out;
+
+  // The scene written beside the file has its walls on the same bounds, bit for bit, and runs.
+  EXPECT_NE(made.out.find("mcdem run " + (folder.path() / "grains.toml").string()),
+            std::string::npos)
+      << made.out;
+  const io::Scene written = io::read_scene(folder.path() / "grains.toml");
+  EXPECT_EQ(written.setup.particles.size(), 800u);
+  ASSERT_EQ(written.setup.walls.size(), 6u);
+  const Vec3 normals[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const double bounds_of[] = {box.box_low.x,  box.box_high.x, box.box_low.y,
+                              box.box_high.y, box.box_low.z,  box.box_high.z};
+  for (std::size_t w = 0; w < 6; ++w) {
+    const Wall& wall = written.setup.walls[w];
+    const Vec3& p = wall.initial_point;
+    EXPECT_EQ(wall.normal, normals[w]) << wall.name;
+    EXPECT_EQ(w < 2 ? p.x : w < 4 ? p.y : p.z, bounds_of[w]) << wall.name;
+  }
+  const Outcome ran = run_mcdem(folder, "run grains.toml --out run --threads 1");
+  EXPECT_EQ(ran.status, 0) << ran.err;
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "run/probes.csv"));
+}
+
+TEST(Pack, ReplacesItsOwnSceneButNoOther) {
+  ScratchFolder folder;
+  const std::string options = "pack --count 50 --settle-steps 0 --threads 1 -o grains.data";
+  ASSERT_EQ(run_mcdem(folder, options).status, 0);
+  const std::string first = contents(folder.path() / "grains.toml");
+  ASSERT_EQ(run_mcdem(folder, options + " --seed 2").status, 0);
+  EXPECT_NE(contents(folder.path() / "grains.toml"), first) << "a new box, a new scene";
+
+  // A scene without the first line of mcdem's is the user's: refused before any work.
+  folder.write("grains.toml", "# my own scene\n");
+  const Outcome refused = run_mcdem(folder, options);
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("grains.toml exists and was not written by mcdem pack"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(contents(folder.path() / "grains.toml"), "# my own scene\n");
+
+  const Outcome same_name = run_mcdem(folder, "pack --count 50 -o grains.toml");
+  EXPECT_EQ(same_name.status, 2);
+  EXPECT_NE(same_name.err.find("would take the name of the scene"), std::string::npos)
+      << same_name.err;
 }
 
 TEST(Pack, TheFileReadsBackBitForBit) {
