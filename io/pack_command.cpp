@@ -227,7 +227,7 @@ void print_summary(std::ostream& out, const PackingRecipe& recipe, const Generat
                g.elastic_energy, g.settle_largest_displacement);
   fmt::print(out, "written         {} in {:.1f} s on {} threads\n", file.string(), seconds,
              thread_count());
-  fmt::print(out, "scene           {} runs it: mcdem run {}\n", scene_path_for(file).string(),
+  fmt::print(out, "scene           {} runs it as is: mcdem run {}\n", scene_path_for(file).string(),
              scene_path_for(file).string());
 }
 

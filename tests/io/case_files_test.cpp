@@ -108,9 +108,9 @@ TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
   EXPECT_NEAR(multi.setup.multi_contact.gap, 0.05 * mean_radius, 1e-15);
 }
 
-TEST(SceneFormat, TheDocumentedExampleIsAValidScene) {
-  // The user guide's first toml block is its complete, annotated example.
-  std::ifstream in(source_dir / "docs/user-guide.md");
+// The first ```toml block of a Markdown file.
+std::string first_toml_block(const std::filesystem::path& file) {
+  std::ifstream in(file);
   std::string text, line;
   bool inside = false;
   while (std::getline(in, line)) {
@@ -121,12 +121,29 @@ TEST(SceneFormat, TheDocumentedExampleIsAValidScene) {
     else if (inside)
       text += line + "\n";
   }
+  return text;
+}
+
+TEST(SceneFormat, TheUserGuidesCompleteSceneIsValid) {
+  const std::string text = first_toml_block(source_dir / "docs/user-guide.md");
   ASSERT_FALSE(text.empty());
   // As if it sat in the case folder, where its data path leads.
   const Scene scene = parse_scene(text, case_dir / "documented_example.toml");
   EXPECT_EQ(scene.setup.particles.size(), 514u);
   EXPECT_EQ(scene.setup.multi_contact.coupling, Coupling::iterated);
   EXPECT_EQ(scene.steps, 60000u);
+}
+
+// The README's first scene, whose output the README shows: 64 grains on one floor, and the step
+// count its run prints (the safe time step of the smallest drawn radius covering 0.1 s).
+TEST(SceneFormat, TheReadmesFirstSceneIsValid) {
+  const std::string text = first_toml_block(source_dir / "README.md");
+  ASSERT_FALSE(text.empty());
+  const Scene scene = parse_scene(text, source_dir / "drop.toml");
+  EXPECT_EQ(scene.setup.particles.size(), 64u);
+  EXPECT_EQ(scene.setup.walls.size(), 1u);
+  EXPECT_TRUE(scene.automatic_dt);
+  EXPECT_EQ(scene.steps, 386113u);
 }
 
 } // namespace

@@ -137,9 +137,7 @@ TEST(Pack, WritesAFileThatAScenePointsAt) {
   EXPECT_NE(check.out.find("particles      800 from"), std::string::npos) << check.out;
 
   // The scene written beside the file has its walls on the same bounds, bit for bit, and runs.
-  EXPECT_NE(made.out.find("mcdem run " + (folder.path() / "grains.toml").string()),
-            std::string::npos)
-      << made.out;
+  EXPECT_NE(made.out.find("mcdem run grains.toml"), std::string::npos) << made.out;
   const io::Scene written = io::read_scene(folder.path() / "grains.toml");
   EXPECT_EQ(written.setup.particles.size(), 800u);
   ASSERT_EQ(written.setup.walls.size(), 6u);

@@ -1,0 +1,351 @@
+#!/usr/bin/python3
+"""Runs mcdem's benchmarks and writes their tables to docs/performance.md.
+
+    bench/report.py [--quick] [--build DIR] [--out FILE] [--peers]
+
+Runs, in this order: the hydrogel reference case with both models (`build/mcdem run`), the stage
+benchmarks (`build/bench/mcdem_stages`), the multiple-contact model against the classical step
+(`build/bench/multi_contact_cost`), the machine's bounds (`build/bench/machine_bounds`) and, with
+--peers and LAMMPS installed, the comparison with LAMMPS and LIGGGHTS (bench/peers/run_peers.py).
+Every table names its command, and the page names the commit, date and machine.
+
+--quick runs each benchmark briefly (10^4 grains, one repetition, the hydrogel scenes cut to
+2000 steps) to check that the script and the benchmarks work; its numbers are not for quoting,
+so it writes out/performance-quick.md unless --out says otherwise.
+"""
+import argparse
+import datetime
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "cases" / "hydrogel-compression"
+
+# The comparison with LAMMPS and LIGGGHTS needs both codes installed; where they are not, the page
+# carries the last run of the same command, with the commit and date it was run at.
+PEERS_LAST_RUN = """\
+Last run: `bench/peers/run_peers.py --repeats 3`, the classical code of commit feb7a16 (unchanged
+since), 2026-12-17, on the machine above, with LAMMPS (29 Sep 2021) and LIGGGHTS from Debian 12;
+10⁵ glass beads from `mcdem pack`, 1000 steps, the same Hertz–Mindlin model with Tsuji damping and
+tangential history in all three codes, the same dt and skin; each code's own loop time, the codes
+interleaved, median of three rounds; two runs an hour apart.
+
+| code | workers | loop time, run 1 / run 2 [s] | particle-steps/s | mcdem is faster by |
+|---|---|---|---|---|
+| mcdem | 1 thread | 11.10 / 14.20 | 9.0 M / 7.0 M | – |
+| LAMMPS | 1 rank | 28.93 / 33.46 | 3.5 M / 3.0 M | **2.61 / 2.36** |
+| LIGGGHTS | 1 rank | 24.12 / 34.36 | 4.1 M / 2.9 M | **2.17 / 2.42** |
+| mcdem | 2 threads | 6.65 / 6.96 | 15.0 M / 14.4 M | – |
+| LAMMPS | 2 ranks | 14.47 / 14.00 | 6.9 M / 7.1 M | 2.18 / 2.01 |
+| LIGGGHTS | 2 ranks | 13.13 / 12.88 | 7.6 M / 7.8 M | 1.97 / 1.85 |
+
+The three codes end in the same state: 301 494 contacts in mcdem against 301 490 in LAMMPS,
+kinetic energies within 0.3 %, wall loads equal to five digits.
+"""
+
+NOT_TAKEN = """\
+## Approaches measured and not taken
+
+Each was built, timed in alternating runs against the code without it with the benchmark named,
+and dropped; none changed a result.
+
+- A packed copy of every grain's gathered fields per step: no faster
+  (`contact_forces/hertz_mindlin`, 10⁵ grains); the per-batch copy of the kept pairs is faster.
+- Software prefetch of the next batch's own grains: no faster (`mcdem run` of the peers' scene);
+  the hardware prefetcher already follows them. The partners' prefetch 32 items ahead is kept.
+- A second, tighter list inside the Verlet list: it kept 86 % of the items against 76 % within
+  reach, so the force loop grew by what the test saved.
+- Grains ordered along a Hilbert instead of a Morton curve: the same time (`mcdem run`, peers).
+- Sums kept in registers across a grain's items: slower (`step/hertz_mindlin`, 10⁴ grains).
+- The multiple-contact items reading copied motion instead of gathering it: slower
+  (`contact_forces/multi_contact_lagged`, 10⁴ grains).
+- The Boussinesq targets four lanes at a time instead of eight: slower (`multi_contact_cost`).
+- Stage one's geometry fused with the set-up of the sums: slower (`multi_contact_stage/lagged`).
+- The Boussinesq kernels kept across the iterated sweeps: slower (`multi_contact_cost`): storing
+  and reloading a lane costs more than computing it.
+- A law-of-cosines form of the Boussinesq term: about a quarter fewer flops in the term, but close
+  contact points lose precision and results change; considered, not built.
+- The contact blocks handed to the threads dynamically: no faster on two threads.
+"""
+
+
+def run(command, cwd=ROOT, env=None):
+    """Runs a command, returns its stdout; stops the report when it fails."""
+    shown = " ".join(str(c) for c in command)
+    print(f"report: {shown}", flush=True)
+    done = subprocess.run([str(c) for c in command], cwd=cwd, env=env, capture_output=True,
+                          text=True)
+    if done.returncode != 0:
+        sys.exit(f"report: `{shown}` failed ({done.returncode}):\n{done.stdout}\n{done.stderr}")
+    return done.stdout
+
+
+def commit():
+    described = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                               capture_output=True, text=True).stdout.strip() or "unknown"
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
+                           capture_output=True, text=True).stdout.strip()
+    return described + (" with uncommitted changes" if dirty else "")
+
+
+def machine():
+    model, cores = "unknown CPU", os.cpu_count()
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+        flags = next((line for line in open("/proc/cpuinfo") if line.startswith("flags")), "")
+        if "avx512f" in flags.split():
+            model += ", AVX-512"
+    except OSError:
+        pass
+    memory = ""
+    try:
+        kib = int(next(line for line in open("/proc/meminfo") if line.startswith("MemTotal"))
+                  .split()[1])
+        memory = f", {kib / 2**20:.0f} GiB"
+    except (OSError, StopIteration):
+        pass
+    return f"{cores} cores of an {model}{memory}"
+
+
+def cut_scene(scene, steps, folder):
+    """A copy of a case scene that runs `steps` steps, its data path made absolute."""
+    text = scene.read_text()
+    text = text.replace('file = "data/', f'file = "{CASE / "data"}/')
+    text, count = re.subn(r"^duration = .*$", f"steps = {steps}", text, flags=re.M)
+    if count != 1:
+        sys.exit(f"report: cannot cut {scene} to {steps} steps")
+    copy = Path(folder) / scene.name
+    copy.write_text(text)
+    return copy
+
+
+def plate_force_peak(probes):
+    lines = probes.read_text().splitlines()
+    column = lines[0].split(",").index("wall.top.fz")
+    return max(float(line.split(",")[column]) for line in lines[1:])
+
+
+def hydrogel(mcdem, quick, folder):
+    rows = []
+    for name, label in (("classical.toml", "classical Hertz–Mindlin"),
+                        ("multicontact.toml", "multiple-contact, γ = 1.125, lagged")):
+        scene = cut_scene(CASE / name, 2000, folder) if quick else CASE / name
+        out = Path(folder) / name.replace(".toml", "")
+        start = time.monotonic()
+        summary = run([mcdem, "run", scene, "--threads", "1", "--out", out])
+        seconds = time.monotonic() - start
+        steps = int(re.search(r"mcdem: (\d+) steps", summary).group(1))
+        rows.append((label, steps, seconds, plate_force_peak(out / "probes.csv")))
+    command = ("`build/mcdem run cases/hydrogel-compression/classical.toml --threads 1`, then "
+               "`multicontact.toml`" + (" (quick: cut to 2000 steps)" if quick else ""))
+    text = ["## The hydrogel reference case", "",
+            f"{command}; wall time of the whole command, one run each. 514 grains, the plate "
+            "down 30.1 mm and back up twice (docs/model.md §5).", "",
+            "| run | steps | wall time [s] | steps/s | peak plate force [N] | time ratio |",
+            "|---|---|---|---|---|---|"]
+    for label, steps, seconds, peak in rows:
+        text.append(f"| {label} | {steps} | {seconds:.1f} | {steps / seconds:.0f} | {peak:.3f} | "
+                    f"{seconds / rows[0][2]:.2f} |")
+    return text + [""]
+
+
+def google_benchmark(binary, pattern, quick, repetitions=3, env=None):
+    """Median real time [ms] and counters of each benchmark matching `pattern`."""
+    arguments = [binary, f"--benchmark_filter={pattern}", "--benchmark_format=json"]
+    if quick:
+        arguments += ["--benchmark_min_time=0.01"]
+    else:
+        arguments += [f"--benchmark_repetitions={repetitions}",
+                      "--benchmark_report_aggregates_only=true"]
+    results = {}
+    for b in json.loads(run(arguments, env=env))["benchmarks"]:
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        name = b.get("run_name", b["name"]).replace("/real_time", "")
+        scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+        results[name] = dict(b, ms=b["real_time"] * scale)
+    return results
+
+
+def stage_tables(stages, quick):
+    sizes = ["10000"] if quick else ["10000", "100000"]
+    grains = "|".join(sizes)
+    filter_classical = (f"(cell_grid_build|neighbor_list_build|space_filling_reorder|"
+                        f"contact_forces/hertz_mindlin|integration|step/hertz_mindlin)/"
+                        f"grains:({grains})/threads:1")
+    r = google_benchmark(stages, filter_classical, quick)
+    repetition = "one short repetition" if quick else "medians of three repetitions"
+    heads = " | ".join(f"{int(s):,} grains [ms]".replace(",", " ") for s in sizes)
+    text = ["## The classical Hertz–Mindlin step, by stage", "",
+            f"`build/bench/mcdem_stages --benchmark_filter='{filter_classical}'` "
+            f"(one thread, {repetition}; a settled packing from `mcdem pack`, radii uniform in "
+            "[0.8, 1.2] r̄, damping and friction; milliseconds per call).", "",
+            f"| stage | {heads} | per grain at {int(sizes[-1]):,} |".replace(",", " "),
+            "|---|" + "---|" * len(sizes) + "---|"]
+    stages_shown = [("neighbour update: cell grid", "cell_grid_build"),
+                    ("neighbour update: Verlet rows", "neighbor_list_build"),
+                    ("neighbour update: space-filling reorder", "space_filling_reorder"),
+                    ("contact forces", "contact_forces/hertz_mindlin"),
+                    ("integration (two half kicks and a drift)", "integration"),
+                    ("**whole step**", "step/hertz_mindlin")]
+    for label, key in stages_shown:
+        cells = [f"{r[f'{key}/grains:{s}/threads:1']['ms']:.3g}" for s in sizes]
+        last = r[f"{key}/grains:{sizes[-1]}/threads:1"]["ms"] * 1e6 / int(sizes[-1])
+        text.append(f"| {label} | " + " | ".join(cells) + f" | {last:.3g} ns |")
+    steps = [r[f"step/hertz_mindlin/grains:{s}/threads:1"] for s in sizes]
+    text.append("| particle-steps per second | " +
+                " | ".join(f"{int(s) / (b['ms'] * 1e-3) / 1e6:.1f} M" for s, b in zip(sizes, steps))
+                + " | |")
+    text.append("| memory per grain / per contact | " +
+                " | ".join(f"{b['bytes_per_grain']:.0f} B / {b['bytes_per_contact']:.0f} B"
+                           for b in steps) + " | |")
+    text += ["", "A step rebuilds the neighbour list only when a grain has moved half the skin: "
+             "the settled packing rebuilds rarely, so the whole step is mostly the contact forces "
+             "and the integration.", ""]
+
+    # Two threads: the same benchmark at 1 and 2 threads, interleaved so drift hits both alike.
+    size = sizes[-1]
+    filter_threads = f"step/hertz_mindlin/grains:{size}/"
+    env = dict(os.environ, OMP_WAIT_POLICY="passive")
+    arguments_note = "" if quick else " --benchmark_enable_random_interleaving=true"
+    threads = google_benchmark(stages, filter_threads, quick, repetitions=6, env=env) if quick \
+        else google_benchmark_interleaved(stages, filter_threads, env)
+    one = threads[f"step/hertz_mindlin/grains:{size}/threads:1"]["ms"]
+    two = threads[f"step/hertz_mindlin/grains:{size}/threads:2"]["ms"]
+    text += ["## Two threads", "",
+             f"`OMP_WAIT_POLICY=passive build/bench/mcdem_stages "
+             f"--benchmark_filter='{filter_threads}'{arguments_note}` "
+             f"({'one short repetition' if quick else 'medians of six, the thread counts interleaved'}).",
+             "", "| grains | 1 thread [ms] | 2 threads [ms] | speed-up |", "|---|---|---|---|",
+             f"| {int(size):,} | {one:.3g} | {two:.3g} | {one / two:.2f} |".replace(",", " "), ""]
+
+    # What each effect costs: the contact evaluation on the same fixed state.
+    filter_effects = f"contact_forces/.*/grains:({grains})/threads:1"
+    e = google_benchmark(stages, filter_effects, quick)
+    text += ["## What each effect costs", "",
+             f"`build/bench/mcdem_stages --benchmark_filter='{filter_effects}'` "
+             f"({repetition}): the contact evaluation alone on the same fixed state, each row "
+             "adding one effect to the row above; memory is the whole run's per grain. An effect "
+             "that is off is compiled out and allocates nothing.", "",
+             f"| effects | {heads} | bytes per grain |", "|---|" + "---|" * len(sizes) + "---|"]
+    for label, key in (("Hertz, frictionless, undamped", "hertz"),
+                       ("+ viscous damping", "hertz_damping"),
+                       ("+ Mindlin friction (springs)", "hertz_mindlin"),
+                       ("+ rolling resistance", "hertz_mindlin_rolling"),
+                       ("+ multiple-contact model, lagged", "multi_contact_lagged")):
+        rows = [e[f"contact_forces/{key}/grains:{s}/threads:1"] for s in sizes]
+        text.append(f"| {label} | " + " | ".join(f"{b['ms']:.3g}" for b in rows) +
+                    f" | {rows[-1]['bytes_per_grain']:.0f} |")
+    return text + [""]
+
+
+def google_benchmark_interleaved(binary, pattern, env):
+    arguments = [binary, f"--benchmark_filter={pattern}", "--benchmark_format=json",
+                 "--benchmark_repetitions=6", "--benchmark_report_aggregates_only=true",
+                 "--benchmark_enable_random_interleaving=true", "--benchmark_min_time=0.3"]
+    results = {}
+    for b in json.loads(run(arguments, env=env))["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+            results[b["run_name"].replace("/real_time", "")] = dict(b, ms=b["real_time"] * scale)
+    return results
+
+
+def multi_contact_cost(binary, quick):
+    runs = [("10000", "10", "1")] if quick else [("10000", "40", "5"), ("100000", "10", "5")]
+    tables = []
+    for grains, steps, repeats in runs:
+        output = run([binary, grains, steps, repeats, "1"])
+        rows = [line for line in output.splitlines() if line.startswith("| ") and
+                not line.startswith("| mode")]
+        tables.append((grains, output.splitlines()[0], rows))
+    commands = " and ".join(f"`build/bench/multi_contact_cost {g} {s} {r} 1`" for g, s, r in runs)
+    text = ["## The multiple-contact model against the classical step", "",
+            f"{commands} (grains, steps per repeat, repeats, threads): the modes interleaved in "
+            "one process on the same settled packing, medians.", ""]
+    for grains, heading, rows in tables:
+        text += [f"{heading}:", "",
+                 "| mode | ms per step | particle-steps/s | sweeps per step | ratio to classical |",
+                 "|---|---|---|---|---|"] + rows + [""]
+    return text
+
+
+def machine_bounds(binary, quick):
+    r = google_benchmark(binary, ".", quick)
+    triad = r["memory_triad"]
+    text = ["## The machine's bounds", "",
+            "`build/bench/machine_bounds` (one core): streaming bandwidth (a triad on arrays far "
+            "larger than the caches) and the throughput of vectorised double operations on data "
+            "in L1, without fused multiply-add (the engine is built with `-ffp-contract=off`).", "",
+            "| measure | rate |", "|---|---|",
+            f"| streaming from memory | {triad['bytes_per_second'] / 1e9:.1f} GB/s |",
+            f"| multiply-adds (2 flops each) | {2 * r['multiply_add']['items_per_second'] / 1e9:.1f}"
+            " Gflop/s |",
+            f"| square roots | {r['square_root']['items_per_second'] / 1e9:.1f} G/s |",
+            f"| divisions | {r['division']['items_per_second'] / 1e9:.1f} G/s |", ""]
+    return text
+
+
+def peers(build, quick, asked):
+    text = ["## Against LAMMPS and LIGGGHTS", ""]
+    if asked and shutil.which("lmp"):
+        arguments = [ROOT / "bench" / "peers" / "run_peers.py", "--mcdem", build / "mcdem"]
+        arguments += ["--quick"] if quick else ["--repeats", "3"]
+        output = run(arguments)
+        text += [f"`bench/peers/run_peers.py {'--quick' if quick else '--repeats 3'}` "
+                 "(bench/peers/README.md):", "", "```"] + output.strip().splitlines() + ["```", ""]
+    else:
+        text += [PEERS_LAST_RUN]
+    return text
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="short runs, to check the script")
+    parser.add_argument("--build", default=str(ROOT / "build"))
+    parser.add_argument("--out", help="default: docs/performance.md (out/performance-quick.md "
+                                      "with --quick)")
+    parser.add_argument("--peers", action="store_true",
+                        help="also run bench/peers/run_peers.py (needs LAMMPS)")
+    args = parser.parse_args()
+    build = Path(args.build).resolve()
+    out = Path(args.out) if args.out else (
+        ROOT / "out" / "performance-quick.md" if args.quick else ROOT / "docs" / "performance.md")
+    for binary in ("mcdem", "bench/mcdem_stages", "bench/multi_contact_cost",
+                   "bench/machine_bounds"):
+        if not (build / binary).exists():
+            sys.exit(f"report: no {build / binary} (build the release preset first: tools/setup)")
+
+    date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    head = ["# Performance", "",
+            "<!-- Generated by bench/report.py; edit the script, not this file. -->", "",
+            f"Measured at commit {commit()} on {date}, on {machine()}, with the release build "
+            "(`-march=native`) of `tools/setup`, one thread unless a table says otherwise. "
+            "Regenerate with `bench/report.py` (about a quarter of an hour; `--quick` checks the "
+            "script in a minute). Timings on a machine shared with other jobs vary by tens of "
+            "percent between runs: compare numbers from one run of the script.", ""]
+    if args.quick:
+        head += ["**Quick mode: short runs, not for quoting.**", ""]
+    with tempfile.TemporaryDirectory(prefix="mcdem-report-") as folder:
+        body = hydrogel(build / "mcdem", args.quick, folder)
+        body += stage_tables(build / "bench" / "mcdem_stages", args.quick)
+        body += multi_contact_cost(build / "bench" / "multi_contact_cost", args.quick)
+        body += machine_bounds(build / "bench" / "machine_bounds", args.quick)
+        body += peers(build, args.quick, args.peers)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(head + body) + "\n" + NOT_TAKEN)
+    print(f"report: wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
