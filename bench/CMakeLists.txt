@@ -8,7 +8,8 @@ add_executable(mcdem_stages cell_grid.cpp neighbor_list.cpp contact_forces.cpp m
                             integration.cpp step.cpp)
 target_link_libraries(mcdem_stages PRIVATE mcdem_bench_support benchmark::benchmark_main)
 
-# This machine's streaming bandwidth and arithmetic rates: the bound the stages are compared with.
+# The streaming bandwidth and arithmetic rates of the machine it runs on: the bound the stages are
+# compared with.
 add_executable(machine_bounds machine_bounds.cpp)
 target_link_libraries(machine_bounds PRIVATE mcdem_kernel benchmark::benchmark_main)
 

@@ -1,7 +1,7 @@
-// What one core of this machine can do at most, for the bound the contact stage is compared
-// with (README "Performance"): streaming bandwidth from memory (a triad on arrays far larger
-// than the caches), and the rates of vectorised double multiply-adds (no fused multiply-add: the
-// engine is built with -ffp-contract=off), square roots and divisions on data in L1.
+// What one core of the machine it runs on can do at most, for the bound the contact stage is
+// compared with (docs/performance.md): streaming bandwidth from memory (a triad on arrays far
+// larger than the caches), and the rates of vectorised double multiply-adds (no fused multiply-add:
+// the engine is built with -ffp-contract=off), square roots and divisions on data in L1.
 #include <benchmark/benchmark.h>
 
 #include "kernel/aligned_vector.hpp"

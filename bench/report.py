@@ -31,11 +31,11 @@ CASE = ROOT / "cases" / "hydrogel-compression"
 # The comparison with LAMMPS and LIGGGHTS needs both codes installed; where they are not, the page
 # carries the last run of the same command, with the commit and date it was run at.
 PEERS_LAST_RUN = """\
-Last run: `bench/peers/run_peers.py --repeats 3`, the classical code of commit feb7a16 (unchanged
-since), 2026-12-17, on the machine above, with LAMMPS (29 Sep 2021) and LIGGGHTS from Debian 12;
-10⁵ glass beads from `mcdem pack`, 1000 steps, the same Hertz–Mindlin model with Tsuji damping and
-tangential history in all three codes, the same dt and skin; each code's own loop time, the codes
-interleaved, median of three rounds; two runs an hour apart.
+Last run: `bench/peers/run_peers.py --repeats 3`, with the code of commit feb7a16, 2026-12-17, on 2
+cores of an AMD EPYC (AVX-512, 24 GiB) shared with other jobs, LAMMPS (29 Sep 2021) and LIGGGHTS
+from Debian 12; 10⁵ glass beads from `mcdem pack`, 1000 steps, the same Hertz–Mindlin model with
+Tsuji damping and tangential history in all three codes, the same dt and skin; each code's own
+loop time, the codes interleaved, median of three rounds; two runs an hour apart.
 
 | code | workers | loop time, run 1 / run 2 [s] | particle-steps/s | mcdem is faster by |
 |---|---|---|---|---|
@@ -222,10 +222,11 @@ def stage_tables(stages, quick):
         else google_benchmark_interleaved(stages, filter_threads, env)
     one = threads[f"step/hertz_mindlin/grains:{size}/threads:1"]["ms"]
     two = threads[f"step/hertz_mindlin/grains:{size}/threads:2"]["ms"]
+    interleaved = "medians of six, the thread counts interleaved"
     text += ["## Two threads", "",
              f"`OMP_WAIT_POLICY=passive build/bench/mcdem_stages "
              f"--benchmark_filter='{filter_threads}'{arguments_note}` "
-             f"({'one short repetition' if quick else 'medians of six, the thread counts interleaved'}).",
+             f"({'one short repetition' if quick else interleaved}).",
              "", "| grains | 1 thread [ms] | 2 threads [ms] | speed-up |", "|---|---|---|---|",
              f"| {int(size):,} | {one:.3g} | {two:.3g} | {one / two:.2f} |".replace(",", " "), ""]
 
@@ -283,14 +284,14 @@ def multi_contact_cost(binary, quick):
 def machine_bounds(binary, quick):
     r = google_benchmark(binary, ".", quick)
     triad = r["memory_triad"]
+    multiply_adds = r["multiply_add"]["items_per_second"]
     text = ["## The machine's bounds", "",
             "`build/bench/machine_bounds` (one core): streaming bandwidth (a triad on arrays far "
             "larger than the caches) and the throughput of vectorised double operations on data "
             "in L1, without fused multiply-add (the engine is built with `-ffp-contract=off`).", "",
             "| measure | rate |", "|---|---|",
             f"| streaming from memory | {triad['bytes_per_second'] / 1e9:.1f} GB/s |",
-            f"| multiply-adds (2 flops each) | {2 * r['multiply_add']['items_per_second'] / 1e9:.1f}"
-            " Gflop/s |",
+            f"| multiply-adds (2 flops each) | {2 * multiply_adds / 1e9:.1f} Gflop/s |",
             f"| square roots | {r['square_root']['items_per_second'] / 1e9:.1f} G/s |",
             f"| divisions | {r['division']['items_per_second'] / 1e9:.1f} G/s |", ""]
     return text

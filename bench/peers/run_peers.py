@@ -7,7 +7,7 @@ LIGGGHTS MPI ranks), and the script prints particle-steps per second, the ratio 
 peer, and what each code's packing looks like at the end, so that the comparison can be seen to
 be of the same physics. It skips, saying so, where LAMMPS is absent; CI does not run it.
 
-The model (MODEL.md section 2), and how each code is told it:
+The model (docs/model.md section 2), and how each code is told it:
   mcdem     Hertz normal force (4/3) E* sqrt(R*) delta^(3/2); viscous damping
             gamma = -2 sqrt(5/6) beta sqrt(S m*), beta = ln e / sqrt(ln^2 e + pi^2), with
             S_n = 2 E* a, S_t = 8 G* a, a = sqrt(R* delta); Mindlin spring with Coulomb cap
@@ -65,7 +65,7 @@ FRICTION = 0.5
 
 
 def effective_moduli(e, nu):
-    """E* and G* of two grains (or a grain and a wall) of one material, MODEL.md section 1."""
+    """E* and G* of two grains (or a grain and a wall) of one material, docs/model.md section 1."""
     e_star = 1.0 / (2.0 * (1.0 - nu * nu) / e)
     g_star = 1.0 / (2.0 * 2.0 * (2.0 - nu) * (1.0 + nu) / e)
     return e_star, g_star
@@ -188,7 +188,7 @@ OVERLAP, APPROACH, SLIDING = 1e-5, 0.01, 0.02
 
 
 def expected_check_forces(density, moving):
-    """(normal, tangential) force magnitudes on grains 2 and 3 by MODEL.md section 2 at zero
+    """(normal, tangential) force magnitudes on grains 2 and 3 by docs/model.md section 2 at zero
     spring (a run 0 has not advanced it)."""
     e_star, g_star = effective_moduli(YOUNGS_MODULUS, POISSON_RATIO)
     factor = -2.0 * math.sqrt(5.0 / 6.0) * beta(RESTITUTION)
@@ -272,7 +272,7 @@ run 0
 def model_check(work, density, lammps, liggghts):
     """Calibrates LAMMPS' wall modulus on grains at rest (the elastic force is linear in it)
     and returns it, with a line per code on how far its forces on moving grains (elastic,
-    damped normal, damped tangential) lie from MODEL.md."""
+    damped normal, damped tangential) lie from docs/model.md."""
     folder = work / "check"
     folder.mkdir(parents=True, exist_ok=True)
 
@@ -469,6 +469,8 @@ def main():
         _, seconds = run([mcdem, "pack", "--count", str(args.grains), "--seed", str(args.seed),
                           "-o", "packing.data.part"], folder, log=folder / "pack.log")
         os.replace(folder / "packing.data.part", data)
+        # The scene mcdem pack writes beside its file; this script writes its own (scene.toml).
+        (folder / "packing.data.toml").unlink(missing_ok=True)
         summary = (folder / "pack.log").read_text().splitlines()
         print(f"  {seconds:.0f} s")
         for line in summary:
@@ -482,7 +484,7 @@ def main():
     print(f"\n{count} grains, {args.steps} steps of {dt:.4g} s, skin {skin:.4g} m, "
           f"e = {RESTITUTION}, mu = {FRICTION}, glass E = {YOUNGS_MODULUS:.3g} Pa, "
           f"nu = {POISSON_RATIO}")
-    print("model check, one grain pair and one grain on a wall against MODEL.md:")
+    print("model check, one grain pair and one grain on a wall against docs/model.md:")
     for line in check:
         print("  " + line)
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Runs the hydrogel compression (MODEL.md §5) with the classical and the multiple-contact model
-and compares them: plate force against plate displacement, peak forces and their ratio, the
+"""Runs the hydrogel compression (docs/model.md §5) with the classical and the multiple-contact
+model and compares them: plate force against plate displacement, peak forces and their ratio, the
 hysteresis of each cycle, wall times; optionally the sensitivity to γ and to the coupling mode,
 and the contact forces at the largest compression.
 
@@ -22,7 +22,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-TOP_START = 0.1676430125  # [m], MODEL.md §5
+TOP_START = 0.1676430125  # [m], docs/model.md §5
 # The plate program: down, up, down, up, 0.3 s each (classical.toml).
 BRANCHES = [(0.0, 0.3, 1, "loading"), (0.3, 0.6, 1, "unloading"), (0.6, 0.9, 2, "loading"),
             (0.9, 1.2, 2, "unloading")]
@@ -140,7 +140,7 @@ def plot_curves(curves, path):
                     label=f"{name}, cycle {cycle} {branch}")
     ax.set_xlabel("plate displacement [mm]")
     ax.set_ylabel("vertical force on the top plate [N]")
-    ax.set_title("514 hydrogel grains, uniaxial compression (MODEL.md §5)")
+    ax.set_title("514 hydrogel grains, uniaxial compression (docs/model.md §5)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

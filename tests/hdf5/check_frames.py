@@ -123,13 +123,18 @@ def check_xdmf(directory, frames, count):
 
 
 def documented_example(file_name):
-    # The five lines of README.md, section "Frames, the contact network and checkpoints".
-    with h5py.File(file_name, "r") as f:
-        frames = len(f["step"])                     # complete frames
-        x = f["particles/position"][frames - 1]     # (grains, 3), rows in tag order
-        sigma = f["particles/stress"][frames - 1].reshape(-1, 3, 3)
-        mean_stress = np.trace(sigma, axis1=1, axis2=2) / 3  # < 0 in compression
+    """Runs the h5py recipe of docs/user-guide.md, as printed there, on `file_name`."""
+    guide = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
+                         "user-guide.md")
+    text = open(guide, encoding="utf-8").read()
+    recipe = text.split("```python\n", 1)[1].split("```", 1)[0]
+    expect('"out/frames.h5"' in recipe, "the user guide's h5py recipe no longer reads out/frames.h5")
+    names = {}
+    exec(recipe.replace('"out/frames.h5"', repr(file_name)), names)
+    x, mean_stress = names["x"], names["mean_stress"]
     expect(x.shape[1] == 3 and mean_stress.shape == (x.shape[0],), "documented example fails")
+    expect(len(names["pairs"]) == len(names["fn"]) and names["wall_force"].shape[1] == 3,
+           "documented example fails on the contacts or the walls")
 
 
 def all_datasets(f):

@@ -120,8 +120,8 @@ TEST(Stress, SqueezedPackingHasNegativeMeanStress) {
 }
 
 // With damping and friction a sliding contact's force cannot be recovered exactly from the
-// capped spring (README.md, "Contact forces"); what must still hold is the Coulomb bound, at the
-// full μ.
+// capped spring (docs/user-guide.md, "Contact forces"); what must still hold is the Coulomb bound,
+// at the full μ.
 TEST(ContactSnapshot, DampedFrictionalForcesRespectTheCoulombBound) {
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
   Simulation simulation{SimulationSetup(setup)};

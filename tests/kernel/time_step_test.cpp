@@ -1,5 +1,5 @@
 // The time-step bound (integrator/time_step.hpp) against the Rayleigh time worked by hand,
-// MODEL.md §3: t_R = π r √(ρ/G) / (0.1631 ν + 0.8766), G = E / (2(1+ν)).
+// docs/model.md §3: t_R = π r √(ρ/G) / (0.1631 ν + 0.8766), G = E / (2(1+ν)).
 #include "integrator/time_step.hpp"
 
 #include <gtest/gtest.h>

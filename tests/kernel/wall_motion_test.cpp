@@ -10,7 +10,7 @@
 using namespace mcdem;
 
 namespace {
-// Down 3 cm in 0.3 s, back up in 0.3 s, then held: the shape of MODEL.md §5's plate program.
+// Down 3 cm in 0.3 s, back up in 0.3 s, then held: the shape of docs/model.md §5's plate program.
 WallMotion plate_program() {
   return WallMotion::program({0.0, 0.3, 0.6}, {{0, 0, 0}, {0, 0, -0.03}, {0, 0, 0}});
 }

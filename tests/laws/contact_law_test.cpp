@@ -1,4 +1,4 @@
-// The assembled force of one contact (kernel/contact_law.hpp): the signs of MODEL.md §2.
+// The assembled force of one contact (kernel/contact_law.hpp): the signs of docs/model.md §2.
 #include "kernel/contact_law.hpp"
 
 #include <gtest/gtest.h>

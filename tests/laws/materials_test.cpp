@@ -1,4 +1,4 @@
-// The pair constants of MODEL.md §1 (kernel/materials.hpp).
+// The pair constants of docs/model.md §1 (kernel/materials.hpp).
 #include "kernel/materials.hpp"
 
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ TEST(Materials, EffectiveModulusOfOneMaterialIsHalfThePlaneStrainModulus) {
 }
 
 TEST(Materials, EffectiveShearModulusInTermsOfTheShearModuli) {
-  // 1/G* = (2 − ν_i)/G_i + (2 − ν_j)/G_j with G = E/(2(1+ν)), the textbook form of MODEL.md's
+  // 1/G* = (2 − ν_i)/G_i + (2 − ν_j)/G_j with G = E/(2(1+ν)), the textbook form of docs/model.md's
   // 2(2−ν)(1+ν)/E: an independent route to the same number.
   const auto shear = [](const Material& m) {
     return m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio));

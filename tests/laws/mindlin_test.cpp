@@ -1,4 +1,4 @@
-// Mindlin tangential spring with Coulomb cap (kernel/laws/mindlin.hpp), MODEL.md §2.
+// Mindlin tangential spring with Coulomb cap (kernel/laws/mindlin.hpp), docs/model.md §2.
 #include "kernel/laws/mindlin.hpp"
 
 #include <gtest/gtest.h>

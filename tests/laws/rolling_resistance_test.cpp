@@ -1,4 +1,4 @@
-// Constant directional rolling resistance (kernel/laws/rolling_resistance.hpp), MODEL.md §2.
+// Constant directional rolling resistance (kernel/laws/rolling_resistance.hpp), docs/model.md §2.
 #include "kernel/laws/rolling_resistance.hpp"
 
 #include <gtest/gtest.h>

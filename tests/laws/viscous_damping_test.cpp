@@ -1,5 +1,5 @@
 // Tsuji damping (kernel/laws/viscous_damping.hpp, kernel/materials.hpp damping_factor) against
-// its closed form, MODEL.md §2.
+// its closed form, docs/model.md §2.
 #include "kernel/laws/viscous_damping.hpp"
 #include "kernel/materials.hpp"
 

@@ -57,7 +57,7 @@ TEST(Boussinesq, MatchesComponentFormOfTheHalfSpaceSolution) {
 }
 
 TEST(Boussinesq, OppositePolesClosedForm) {
-  // MODEL.md §4: m_k·m_c = −1, u = m_k, d = 2r give δ = γ(1+ν)(3−2ν)F/(4πEr) > 0.
+  // docs/model.md §4: m_k·m_c = −1, u = m_k, d = 2r give δ = γ(1+ν)(3−2ν)F/(4πEr) > 0.
   const double radius = 0.02, youngs = 5e4, gamma = 1.2, force = 3e-3;
   for (double nu : {0.0, 0.25, 0.5}) {
     const Vec3 m_k{0, 0, 1}, m_c{0, 0, -1};
@@ -73,7 +73,7 @@ TEST(Boussinesq, OppositePolesClosedForm) {
 }
 
 TEST(Boussinesq, DoesNotDependOnYoungsModulusForAHertzianSource) {
-  // MODEL.md §4: with F_k = (4/3)E*√R* δ^{3/2} the induced overlap carries E*/E only.
+  // docs/model.md §4: with F_k = (4/3)E*√R* δ^{3/2} the induced overlap carries E*/E only.
   const double nu = 0.5, radius = 0.01, overlap = 1e-4;
   const Vec3 m_k{0, 0, 1}, m_c = Vec3{0.6, 0, -0.8};
   const Vec3 offset = radius * (Vec3{0, 0, 1} - Vec3{-0.6, 0, 0.8});

@@ -1,5 +1,5 @@
-// Geometry where the point-force picture is singular (MODEL.md §4): the engine must stay finite,
-// regularise, and count what it regularised.
+// Geometry where the point-force picture is singular (docs/model.md §4): the engine must stay
+// finite, regularise, and count what it regularised.
 #include "scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // A grain squeezed between two plates: each plate contact raises the overlap at the opposite pole
-// by δ = γ(1+ν)(3−2ν)F/(4πE ℓ), ℓ the centre-to-contact distance (MODEL.md §4), so the plate force
-// solves F = F_Hertz(δ_L + c F). The fixed point is solved here by bisection, independently of
-// the engine, and compared with the wall force the engine reports.
+// by δ = γ(1+ν)(3−2ν)F/(4πE ℓ), ℓ the centre-to-contact distance (docs/model.md §4), so the plate
+// force solves F = F_Hertz(δ_L + c F). The fixed point is solved here by bisection, independently
+// of the engine, and compared with the wall force the engine reports.
 #include "scenes.hpp"
 
 #include "kernel/laws/hertz.hpp"

@@ -1,5 +1,5 @@
-// Head-on impact of two equal spheres, MODEL.md §2 checks: restitution, Hertz contact time, and
-// energy conservation of the elastic contact.
+// Head-on impact of two equal spheres, docs/model.md §2 checks: restitution, Hertz contact time,
+// and energy conservation of the elastic contact.
 #include "kernel/laws/hertz.hpp"
 #include "scenes.hpp"
 
@@ -64,8 +64,8 @@ Impact collide(double restitution) {
 } // namespace
 
 TEST(HeadOnImpact, RestitutionIsTheRequestedOne) {
-  // Tsuji's damping with the Hertz stiffness gives a speed-independent restitution; the issue
-  // asks for the requested e within 1%, ten times the integration error at this dt.
+  // Tsuji's damping with the Hertz stiffness gives a speed-independent restitution; docs/model.md
+  // §2 asks for the requested e to about 1%, ten times the integration error at this dt.
   for (double e : {0.5, 0.9}) {
     const Impact impact = collide(e);
     EXPECT_NEAR(impact.restitution, e, 0.01 * e) << "requested e = " << e;
@@ -74,8 +74,8 @@ TEST(HeadOnImpact, RestitutionIsTheRequestedOne) {
 
 TEST(HeadOnImpact, ElasticContactLastsTheHertzTime) {
   // Exact Hertz (Johnson eq. 11.24): t_c = 2.9432 (15 m*/(16 E* √R*))^{2/5} v₀^{-1/5}, computed
-  // here from its own constant, independently of Hertz::contact_time's rounded 2.87. The
-  // issue's 2% is twenty times the ±1 step resolution.
+  // here from its own constant, independently of Hertz::contact_time's rounded 2.87. The 2%
+  // tolerance is twenty times the ±1 step resolution.
   const double effective_mass = 0.5 * grain_mass(), effective_radius = 0.5 * radius;
   const double expected =
       2.9432 *

@@ -1,5 +1,5 @@
 // Oblique impact of a sphere on a plane (Maw, Barber & Fawcett 1976; the rigid-body impulse
-// picture of Walton 1993 for gross sliding), MODEL.md §2.
+// picture of Walton 1993 for gross sliding), docs/model.md §2.
 #include "scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@ using namespace mcdem::scenes;
 
 namespace {
 // Slow impacts (2 cm/s): the largest overlap stays below 0.4% of the radius, so the lever of the
-// tangential force (r − δ/2, MODEL.md §4) is within 0.2% of the rigid-body r. The contact then
+// tangential force (r − δ/2, docs/model.md §4) is within 0.2% of the rigid-body r. The contact then
 // lasts ~2 ms; dt = 2 µs resolves it with ~1000 steps.
 constexpr double dt = 2e-6;
 

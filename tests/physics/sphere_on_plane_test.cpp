@@ -1,5 +1,5 @@
 // A sphere on a plane: static Hertz overlap, the sign and size of the Mindlin–Coulomb
-// tangential force, and rolling without slipping (MODEL.md §2). Rigid-body results from any
+// tangential force, and rolling without slipping (docs/model.md §2). Rigid-body results from any
 // mechanics text (e.g. Goldstein; the 5/7 rules follow from I = (2/5) m r²).
 #include "scenes.hpp"
 
@@ -56,7 +56,7 @@ TEST(SphereOnPlane, SlidingSphereIsDeceleratedByMuG) {
   const double t = static_cast<double>(steps) * dt;
   const double slowed = v0 - sim.particles().vx[0];
   EXPECT_NEAR(slowed, friction * gravity * t, 1e-3 * friction * gravity * t);
-  // The torque's lever is r − δ/2 (the middle of the overlap, MODEL.md §4), 0.09% short of r.
+  // The torque's lever is r − δ/2 (the middle of the overlap, docs/model.md §4), 0.09% short of r.
   const double lever = radius - 0.5 * static_overlap(grain_mass() * gravity);
   const double spin = 2.5 * friction * gravity * t * lever / (radius * radius);
   EXPECT_NEAR(sim.particles().wy[0], spin, 1e-4 * spin);

@@ -84,7 +84,7 @@ class PoissonRatioEnds : public ::testing::TestWithParam<double> {};
 
 TEST_P(PoissonRatioEnds, CompressionIsStableAndTheMultiContactModelIsStiffer) {
   // Two poles of a grain squeezed together raise each other's overlap by γ(1+ν)(3−2ν)F/(4πEr)
-  // (MODEL.md §4), positive for every ν in [0, 0.5]: the lid needs more force for the same
+  // (docs/model.md §4), positive for every ν in [0, 0.5]: the lid needs more force for the same
   // travel than with independent contacts.
   double lid_force[3];
   int k = 0;

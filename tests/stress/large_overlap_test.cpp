@@ -88,7 +88,7 @@ TEST_P(LargeOverlap, FastPlatePushesAGrainIntoTheFloor) {
       laws::Hertz::elastic_force(sim.materials().pair(0, 0).effective_modulus,
                                  laws::Hertz::contact_radius(radius, plate_overlap), plate_overlap);
   if (sim.effects().multi_contact)
-    // Two contacts at opposite poles raise each other's overlap (MODEL.md §4): stiffer.
+    // Two contacts at opposite poles raise each other's overlap (docs/model.md §4): stiffer.
     EXPECT_GT(plate_load, 1.01 * hertz);
   else
     EXPECT_NEAR(plate_load, hertz, 1e-3 * hertz);
