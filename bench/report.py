@@ -135,7 +135,7 @@ def plate_force_peak(probes):
     return max(float(line.split(",")[column]) for line in lines[1:])
 
 
-def hydrogel(mcdem, quick, folder):
+def hydrogel(mcdem, quick, folder, headline):
     rows = []
     for name, label in (("classical.toml", "classical Hertz–Mindlin"),
                         ("multicontact.toml", "multiple-contact, γ = 1.125, lagged")):
@@ -153,6 +153,13 @@ def hydrogel(mcdem, quick, folder):
             "down 30.1 mm and back up twice (docs/model.md §5).", "",
             "| run | steps | wall time [s] | steps/s | peak plate force [N] | time ratio |",
             "|---|---|---|---|---|---|"]
+    (_, _, classical_seconds, classical_peak), (_, _, model_seconds, model_peak) = rows
+    headline["hydrogel_forces"] = (f"peak plate force {classical_peak:.3f} N classical, "
+                                   f"{model_peak:.3f} N multiple-contact: "
+                                   f"**{model_peak / classical_peak:.2f} times**")
+    headline["hydrogel_times"] = (f"{classical_seconds:.1f} s classical, {model_seconds:.1f} s "
+                                  f"multiple-contact: {model_seconds / classical_seconds:.2f} "
+                                  "times")
     for label, steps, seconds, peak in rows:
         text.append(f"| {label} | {steps} | {seconds:.1f} | {steps / seconds:.0f} | {peak:.3f} | "
                     f"{seconds / rows[0][2]:.2f} |")
@@ -177,7 +184,7 @@ def google_benchmark(binary, pattern, quick, repetitions=3, env=None):
     return results
 
 
-def stage_tables(stages, quick):
+def stage_tables(stages, quick, headline):
     sizes = ["10000"] if quick else ["10000", "100000"]
     grains = "|".join(sizes)
     filter_classical = (f"(cell_grid_build|neighbor_list_build|space_filling_reorder|"
@@ -203,6 +210,10 @@ def stage_tables(stages, quick):
         last = r[f"{key}/grains:{sizes[-1]}/threads:1"]["ms"] * 1e6 / int(sizes[-1])
         text.append(f"| {label} | " + " | ".join(cells) + f" | {last:.3g} ns |")
     steps = [r[f"step/hertz_mindlin/grains:{s}/threads:1"] for s in sizes]
+    rate = int(sizes[-1]) / (steps[-1]["ms"] * 1e-3)
+    headline["step"] = (f"{rate / 1e6:.1f} M particle-steps/s ({steps[-1]['ms']:.3g} ms per step "
+                        f"of {int(sizes[-1]):,} grains".replace(",", " ") +
+                        f", {steps[-1]['bytes_per_grain']:.0f} bytes per grain)")
     text.append("| particle-steps per second | " +
                 " | ".join(f"{int(s) / (b['ms'] * 1e-3) / 1e6:.1f} M" for s, b in zip(sizes, steps))
                 + " | |")
@@ -223,6 +234,8 @@ def stage_tables(stages, quick):
     one = threads[f"step/hertz_mindlin/grains:{size}/threads:1"]["ms"]
     two = threads[f"step/hertz_mindlin/grains:{size}/threads:2"]["ms"]
     interleaved = "medians of six, the thread counts interleaved"
+    headline["threads"] = (f"speed-up {one / two:.2f} at {int(size):,} grains"
+                           .replace(",", " "))
     text += ["## Two threads", "",
              f"`OMP_WAIT_POLICY=passive build/bench/mcdem_stages "
              f"--benchmark_filter='{filter_threads}'{arguments_note}` "
@@ -262,7 +275,7 @@ def google_benchmark_interleaved(binary, pattern, env):
     return results
 
 
-def multi_contact_cost(binary, quick):
+def multi_contact_cost(binary, quick, headline):
     runs = [("10000", "10", "1")] if quick else [("10000", "40", "5"), ("100000", "10", "5")]
     tables = []
     for grains, steps, repeats in runs:
@@ -270,6 +283,10 @@ def multi_contact_cost(binary, quick):
         rows = [line for line in output.splitlines() if line.startswith("| ") and
                 not line.startswith("| mode")]
         tables.append((grains, output.splitlines()[0], rows))
+        for row in rows:
+            cells = [c.strip() for c in row.strip("|").split("|")]
+            headline.setdefault("ratios", {}).setdefault(cells[0], []).append(
+                (grains, float(cells[-1])))
     commands = " and ".join(f"`build/bench/multi_contact_cost {g} {s} {r} 1`" for g, s, r in runs)
     text = ["## The multiple-contact model against the classical step", "",
             f"{commands} (grains, steps per repeat, repeats, threads): the modes interleaved in "
@@ -310,6 +327,25 @@ def peers(build, quick, asked):
     return text
 
 
+def summary(headline):
+    """The headline numbers of the tables below, for the README."""
+    def ratios(mode):
+        return ", ".join(f"{r:.2f} at {int(g):,} grains".replace(",", " ")
+                         for g, r in headline["ratios"][mode])
+    return ["## Summary", "",
+            "| measure | result |", "|---|---|",
+            f"| hydrogel case, one thread | {headline['hydrogel_forces']}; run time "
+            f"{headline['hydrogel_times']} |",
+            f"| classical Hertz–Mindlin step, one thread | {headline['step']} |",
+            f"| two threads | {headline['threads']} |",
+            "| multiple-contact step over the classical step | "
+            f"lagged {ratios('multi-contact, lagged')}; "
+            f"iterated to 1e-4 {ratios('multi-contact, iterated 1e-4')} |",
+            "| against LAMMPS and LIGGGHTS, one core, 10⁵ grains | mcdem 2.36 and 2.61 times as "
+            "fast as LAMMPS, 2.17 and 2.42 times as fast as LIGGGHTS (commit feb7a16, below) |",
+            ""]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="short runs, to check the script")
@@ -338,13 +374,14 @@ def main():
     if args.quick:
         head += ["**Quick mode: short runs, not for quoting.**", ""]
     with tempfile.TemporaryDirectory(prefix="mcdem-report-") as folder:
-        body = hydrogel(build / "mcdem", args.quick, folder)
-        body += stage_tables(build / "bench" / "mcdem_stages", args.quick)
-        body += multi_contact_cost(build / "bench" / "multi_contact_cost", args.quick)
+        headline = {}
+        body = hydrogel(build / "mcdem", args.quick, folder, headline)
+        body += stage_tables(build / "bench" / "mcdem_stages", args.quick, headline)
+        body += multi_contact_cost(build / "bench" / "multi_contact_cost", args.quick, headline)
         body += machine_bounds(build / "bench" / "machine_bounds", args.quick)
         body += peers(build, args.quick, args.peers)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(head + body) + "\n" + NOT_TAKEN)
+    out.write_text("\n".join(head + summary(headline) + body) + "\n" + NOT_TAKEN)
     print(f"report: wrote {out}")
 
 
