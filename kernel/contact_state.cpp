@@ -34,10 +34,10 @@ void carry(AlignedVector<T>& values, const std::vector<std::int64_t>& old_entry,
   values.swap(carried);
 }
 
-// A spring is ξ of its pair in canonical order (the lower index first, kernel/contact_law.hpp),
-// and the lower grain's entry always holds a current copy (its grain evaluates the pair). Every
-// new slot gets that copy, and −ξ when the reorder gives the other grain of the pair the lower
-// index (ξ_ba = −ξ_ab).
+// A spring is ξ of its pair in canonical order (the lower index first,
+// kernel/model/contact_model.hpp), and the lower grain's entry always holds a current copy (its
+// grain evaluates the pair). Every new slot gets that copy, and −ξ when the reorder gives the other
+// grain of the pair the lower index (ξ_ba = −ξ_ab).
 AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
                                   const AlignedVector<std::uint32_t>& old_offsets,
                                   const std::vector<std::int64_t>& old_entry,

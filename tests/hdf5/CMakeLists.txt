@@ -1,7 +1,7 @@
 # tests of the HDF5 frames, XDMF, contact network, stress, checkpoints and restarts
 mcdem_add_test_suite(hdf5_tests
   checkpoint_test.cpp
-  contact_snapshot_test.cpp
+  contact_record_test.cpp
   frames_test.cpp
   hostile_checkpoint_test.cpp
   hostile_restart_test.cpp
