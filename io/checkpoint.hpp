@@ -1,8 +1,8 @@
 #pragma once
-// Checkpoints: the complete SimulationState in one HDF5 file (layout in README.md, "Checkpoints and
-// restart"), so a run restored from one continues bit for bit as if it had not stopped. A
-// checkpoint is written under a temporary name, synced and renamed over the old one, so a crash at
-// any moment leaves either the previous checkpoint or the new one, never a torn file.
+// Checkpoints: the complete SimulationState in one HDF5 file (layout in docs/user-guide.md,
+// "Checkpoints and restart"), so a run restored from one continues bit for bit as if it had not
+// stopped. A checkpoint is written under a temporary name, synced and renamed over the old one, so
+// a crash at any moment leaves either the previous checkpoint or the new one, never a torn file.
 #include "integrator/simulation.hpp"
 #include "scene_fingerprint.hpp"
 

@@ -1,8 +1,8 @@
 #pragma once
-// A scene file (TOML, format in README.md, "Using mcdem") read into the engine's SimulationSetup
-// plus what the run around it needs: how many steps, how the time step was chosen, what to write
-// and where. Reading also validates: anything malformed or inconsistent throws InputError before a
-// Simulation exists, with the file, line and key in the message.
+// A scene file (TOML, format in docs/user-guide.md, "Scenes") read into the engine's
+// SimulationSetup plus what the run around it needs: how many steps, how the time step was chosen,
+// what to write and where. Reading also validates: anything malformed or inconsistent throws
+// InputError before a Simulation exists, with the file, line and key in the message.
 #include "frame_output_settings.hpp"
 #include "integrator/simulation.hpp"
 #include "integrator/time_step.hpp"
