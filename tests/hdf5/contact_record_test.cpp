@@ -25,6 +25,26 @@ const ContactForceRecord& record_after(Simulation& s, std::uint64_t steps) {
   return s.contact_record();
 }
 
+// One grain resting on a floor at the given overlap, elastic and frictionless.
+Simulation grain_on_a_plane(double radius, double overlap, double modulus, double poisson) {
+  SimulationSetup setup;
+  setup.materials = MaterialTable({{"grain", modulus, poisson, 2500.0}}, {{0, 0, 0.5, 0.5, 0.0}});
+  setup.model = support::model_with(false, false, false, false);
+  setup.dt = 1e-6;
+  setup.skin = 0.1 * radius;
+  ParticleInit grain;
+  grain.position = {0.0, 0.0, radius - overlap};
+  grain.radius = radius;
+  grain.density = 2500.0;
+  grain.tag = 1;
+  setup.particles.add(grain);
+  Wall floor;
+  floor.name = "floor";
+  floor.normal = {0.0, 0.0, 1.0};
+  setup.walls.push_back(floor);
+  return Simulation(std::move(setup));
+}
+
 class ForceBalance : public ::testing::TestWithParam<ModelChoice> {};
 
 } // namespace
@@ -74,22 +94,7 @@ INSTANTIATE_TEST_SUITE_P(Effects, ForceBalance,
 
 TEST(Stress, GrainOnAPlaneHasTheClosedFormTensor) {
   const double radius = 5e-3, overlap = 1e-5, modulus = 1e7, poisson = 0.3;
-  SimulationSetup setup;
-  setup.materials = MaterialTable({{"grain", modulus, poisson, 2500.0}}, {{0, 0, 0.5, 0.5, 0.0}});
-  setup.model = support::model_with(false, false, false, false);
-  setup.dt = 1e-6;
-  setup.skin = 0.1 * radius;
-  ParticleInit grain;
-  grain.position = {0.0, 0.0, radius - overlap};
-  grain.radius = radius;
-  grain.density = 2500.0;
-  grain.tag = 1;
-  setup.particles.add(grain);
-  Wall floor;
-  floor.name = "floor";
-  floor.normal = {0.0, 0.0, 1.0};
-  setup.walls.push_back(floor);
-  Simulation simulation(std::move(setup));
+  Simulation simulation = grain_on_a_plane(radius, overlap, modulus, poisson);
 
   const ContactForceRecord& snapshot = record_after(simulation, 0);
   ASSERT_EQ(snapshot.wall_contacts.size(), 1u);
@@ -107,23 +112,7 @@ TEST(Stress, GrainOnAPlaneHasTheClosedFormTensor) {
 }
 
 TEST(Fabric, GrainOnAPlaneHasItsOneContactNormalAsPrincipalDirection) {
-  const double radius = 5e-3, overlap = 1e-5;
-  SimulationSetup setup;
-  setup.materials = MaterialTable({{"grain", 1e7, 0.3, 2500.0}}, {{0, 0, 0.5, 0.5, 0.0}});
-  setup.model = support::model_with(false, false, false, false);
-  setup.dt = 1e-6;
-  setup.skin = 0.1 * radius;
-  ParticleInit grain;
-  grain.position = {0.0, 0.0, radius - overlap};
-  grain.radius = radius;
-  grain.density = 2500.0;
-  grain.tag = 1;
-  setup.particles.add(grain);
-  Wall floor;
-  floor.name = "floor";
-  floor.normal = {0.0, 0.0, 1.0};
-  setup.walls.push_back(floor);
-  Simulation simulation(std::move(setup));
+  Simulation simulation = grain_on_a_plane(5e-3, 1e-5, 1e7, 0.3);
   const ContactForceRecord& record = record_after(simulation, 0);
   const FabricTensor phi = grain_fabric(record, simulation.particles())[0];
   // One contact straight below: n = −z, φ = n ⊗ n has φ_zz = 1 and nothing else.

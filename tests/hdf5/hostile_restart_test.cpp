@@ -6,6 +6,7 @@
 #include "io/folder_snapshot.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/mcdem_process.hpp"
+#include "lid_scene.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -26,44 +27,9 @@ extern char** environ;
 
 namespace {
 
-// 27 grains dropped on a floor under a lid that comes down, with frames every 50 steps and a
-// checkpoint every 100.
+// The lid scene with frames every 50 steps and a checkpoint every 100.
 std::string scene(std::uint64_t steps, std::string_view extra_frame_field = "") {
-  return fmt::format(R"(gravity = [0.0, 0.0, -9.81]
-[model]
-damping = true
-friction = true
-[[materials]]
-name = "glass"
-youngs_modulus = 1e7
-poisson_ratio = 0.3
-density = 2500.0
-[[interactions]]
-materials = ["glass", "glass"]
-restitution = 0.5
-friction = 0.3
-[particles]
-material = "glass"
-[particles.lattice]
-origin = [0.011, 0.011, 0.0105]
-counts = [3, 3, 3]
-spacing = 0.0205
-radius_range = [0.0095, 0.0102]
-[[walls]]
-name = "floor"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "glass"
-[[walls]]
-name = "lid"
-point = [0.0, 0.0, 0.064]
-normal = [0.0, 0.0, -1.0]
-material = "glass"
-[walls.motion]
-velocity = [0.0, 0.0, -0.02]
-[time]
-dt = "auto"
-steps = {}
+  return std::string(mcdem::hdf5_testing::lid_scene) + fmt::format(R"(steps = {}
 [output]
 every = 10
 [output.frames]
@@ -72,7 +38,7 @@ fields = ["position", "velocity"{}]
 [output.checkpoint]
 every = 100
 )",
-                     steps, extra_frame_field);
+                                                                   steps, extra_frame_field);
 }
 
 class HostileRestart : public ::testing::Test {

@@ -6,6 +6,7 @@
 #include "io/exit_status.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scratch_folder.hpp"
+#include "lid_scene.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -27,45 +28,11 @@ extern char** environ;
 
 namespace {
 
-// 27 grains dropped on a floor under a lid that comes down: contacts, wall forces and
-// rebuilds within a few hundred steps.
-// checkpoint_every 0 leaves [output.checkpoint] out.
+// The lid scene with frames every frame_every steps; checkpoint_every 0 leaves
+// [output.checkpoint] out.
 std::string scene(std::uint64_t steps, std::uint64_t frame_every, std::uint64_t checkpoint_every) {
-  return fmt::format(R"(gravity = [0.0, 0.0, -9.81]
-[model]
-damping = true
-friction = true
-[[materials]]
-name = "glass"
-youngs_modulus = 1e7
-poisson_ratio = 0.3
-density = 2500.0
-[[interactions]]
-materials = ["glass", "glass"]
-restitution = 0.5
-friction = 0.3
-[particles]
-material = "glass"
-[particles.lattice]
-origin = [0.011, 0.011, 0.0105]
-counts = [3, 3, 3]
-spacing = 0.0205
-radius_range = [0.0095, 0.0102]
-[[walls]]
-name = "floor"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "glass"
-[[walls]]
-name = "lid"
-point = [0.0, 0.0, 0.064]
-normal = [0.0, 0.0, -1.0]
-material = "glass"
-[walls.motion]
-velocity = [0.0, 0.0, -0.02]
-[time]
-dt = "auto"
-steps = {}
+  return std::string(mcdem::hdf5_testing::lid_scene) +
+         fmt::format(R"(steps = {}
 [output]
 every = 50
 [output.frames]
