@@ -106,11 +106,10 @@ Simulation::Simulation(SimulationSetup setup, SimulationState state)
       walls_(std::move(setup.walls)), materials_(std::move(setup.materials)),
       model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
       selected_(select_model_for(model_, setup.multi_contact.coupling, materials_)),
-      skin_(setup.skin), time_(state.time), step_(state.step),
-      rebuilds_(state.rebuilds), list_(std::move(state.neighbor_list)),
-      state_(std::move(state.contacts)), report_(state.report),
-      x_at_rebuild_(std::move(state.x_at_rebuild)), y_at_rebuild_(std::move(state.y_at_rebuild)),
-      z_at_rebuild_(std::move(state.z_at_rebuild)),
+      skin_(setup.skin), time_(state.time), step_(state.step), rebuilds_(state.rebuilds),
+      list_(std::move(state.neighbor_list)), state_(std::move(state.contacts)),
+      report_(state.report), x_at_rebuild_(std::move(state.x_at_rebuild)),
+      y_at_rebuild_(std::move(state.y_at_rebuild)), z_at_rebuild_(std::move(state.z_at_rebuild)),
       wall_points_at_rebuild_(std::move(state.wall_points_at_rebuild)),
       rebuild_pending_(state.rebuild_pending) {
   state_.index_springs(list_, selected_.history); // a checkpoint keeps the springs only

@@ -65,4 +65,3 @@ TEST(RadiusDistribution, BidisperseRadiiComeInTheRequestedNumbers) {
   EXPECT_EQ(small, 300);
   EXPECT_EQ(std::count(r.begin(), r.end(), 1e-3), 1001 - 300);
 }
-
