@@ -270,7 +270,7 @@ template <class Model, bool one_material>
     }
     const double r_star = ra * rb / radius_sum;
     double m_star = 0.0;
-    if constexpr (Model::has_damping) m_star = 1.0 / (inverse_mass_a + inverse_mass_b);
+    if constexpr (Model::needs.mass) m_star = 1.0 / (inverse_mass_a + inverse_mass_b);
     Vec3 spring{};
     if constexpr (Model::has_tangential) spring = {springs[k].x, springs[k].y, springs[k].z};
     std::size_t pair_index = 0;
