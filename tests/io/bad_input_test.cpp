@@ -3,6 +3,7 @@
 #include "base_scene.hpp"
 #include "io/input_error.hpp"
 #include "io/scene.hpp"
+#include "scene_refusal.hpp"
 #include "scratch_folder.hpp"
 
 #include <fmt/format.h>
@@ -17,16 +18,7 @@ namespace {
 class BadInput : public ::testing::Test {
 protected:
   // The message read_scene refuses `text` with; empty (and a failure) when it accepts it.
-  std::string refusal(const std::string& text) {
-    const auto file = folder.write("scene.toml", text);
-    try {
-      read_scene(file);
-    } catch (const InputError& error) {
-      return error.what();
-    }
-    ADD_FAILURE() << "accepted:\n" << text;
-    return {};
-  }
+  std::string refusal(const std::string& text) { return scene_refusal(folder, text); }
 
   // Expects a refusal at the line of `needle` in `text`, naming `key` and saying `what`.
   void expect_refused_at(const std::string& text, std::string_view needle, std::string_view key,

@@ -6,6 +6,7 @@
 #include "io/scene.hpp"
 #include "kernel/laws/hooke.hpp"
 #include "mcdem_process.hpp"
+#include "scene_refusal.hpp"
 #include "scratch_folder.hpp"
 
 #include <gtest/gtest.h>
@@ -21,14 +22,7 @@ const std::string hooke_scene =
              "rolling = false\nnormal = \"hooke\"\nstiffness = 2e3 # [N/m]");
 
 std::string refusal(const std::string& text) {
-  ScratchFolder folder;
-  try {
-    read_scene(folder.write("scene.toml", text));
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "accepted:\n" << text;
-  return {};
+  return scene_refusal(ScratchFolder{}, text);
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include "io/memory_limit.hpp"
 #include "io/scene.hpp"
 #include "io/scene_checks.hpp"
+#include "scene_refusal.hpp"
 #include "scratch_folder.hpp"
 
 #include <fmt/format.h>
@@ -24,16 +25,7 @@ constexpr std::string_view lattice_block = "[particles.lattice]\norigin = [0.01,
 
 class HostileScene : public ::testing::Test {
 protected:
-  std::string refusal(const std::string& text) {
-    const auto file = folder.write("scene.toml", text);
-    try {
-      read_scene(file);
-    } catch (const InputError& error) {
-      return error.what();
-    }
-    ADD_FAILURE() << "accepted:\n" << text;
-    return {};
-  }
+  std::string refusal(const std::string& text) { return scene_refusal(folder, text); }
 
   // Expects the refusal to carry every part, the first being the location.
   void expect_refused(const std::string& text, std::initializer_list<std::string_view> parts) {
