@@ -9,11 +9,13 @@
 
 namespace {
 
-void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling) {
+void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling,
+                         mcdem::SumPrecision precision) {
   const auto grains = static_cast<std::size_t>(state.range(0));
   mcdem::set_thread_count(static_cast<int>(state.range(1)));
   mcdem::MultiContactSettings mc;
   mc.coupling = coupling;
+  mc.precision = precision;
   mc.gap = mcdem::bench::benchmark_gap();
   mc.tolerance = 1e-6;
   const mcdem::Simulation sim = mcdem::bench::settled_simulation(
@@ -22,16 +24,26 @@ void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling) {
   const mcdem::MultiContactInputs in{sim.particles(), sim.walls(), sim.materials(),
                                      sim.neighbor_list()};
   mcdem::MultiContactReport report;
+  const mcdem::MultiContactOverlaps overlaps =
+      precision == mcdem::SumPrecision::mixed
+          ? &mcdem::multi_contact_overlaps<mcdem::SumPrecision::mixed>
+          : &mcdem::multi_contact_overlaps<mcdem::SumPrecision::double_precision>;
   for (auto _ : state) {
-    mcdem::multi_contact_overlaps(in, mc, rows, report);
+    overlaps(in, mc, rows, report);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grains));
   state.counters["sweeps"] = report.sweeps;
 }
-BENCHMARK_CAPTURE(multi_contact_stage, lagged, mcdem::Coupling::lagged)
+constexpr auto in_double = mcdem::SumPrecision::double_precision;
+constexpr auto mixed = mcdem::SumPrecision::mixed;
+BENCHMARK_CAPTURE(multi_contact_stage, lagged, mcdem::Coupling::lagged, in_double)
     ->Apply(mcdem::bench::grains_and_threads);
-BENCHMARK_CAPTURE(multi_contact_stage, iterated, mcdem::Coupling::iterated)
+BENCHMARK_CAPTURE(multi_contact_stage, iterated, mcdem::Coupling::iterated, in_double)
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(multi_contact_stage, lagged_mixed, mcdem::Coupling::lagged, mixed)
+    ->Apply(mcdem::bench::grains_and_threads);
+BENCHMARK_CAPTURE(multi_contact_stage, iterated_mixed, mcdem::Coupling::iterated, mixed)
     ->Apply(mcdem::bench::grains_and_threads);
 
 } // namespace

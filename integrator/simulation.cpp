@@ -13,7 +13,7 @@
 namespace mcdem {
 
 namespace {
-SelectedModel select_model_for(const ModelChoice& model, Coupling coupling,
+SelectedModel select_model_for(const ModelChoice& model, const MultiContactSettings& multi_contact,
                                const MaterialTable& materials);
 } // namespace
 
@@ -21,8 +21,7 @@ Simulation::Simulation(SimulationSetup setup)
     : particles_(std::move(setup.particles)), walls_(std::move(setup.walls)),
       materials_(std::move(setup.materials)),
       model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
-      selected_(select_model_for(model_, setup.multi_contact.coupling, materials_)),
-      skin_(setup.skin) {
+      selected_(select_model_for(model_, setup.multi_contact, materials_)), skin_(setup.skin) {
   if (!model_.induced_overlap()) force_settings_.multi_contact.gap = 0.0;
   for (Wall& w : walls_)
     w.move_to(0.0);
@@ -45,20 +44,20 @@ void Simulation::start_lagging_from_the_fixed_point() {
   const MultiContactInputs in{particles_, walls_, materials_, list_};
   const MultiContactRows unsolved = state_.multi;
   MultiContactReport solved;
-  multi_contact_overlaps(in, settings, state_.multi, solved);
+  selected_.induced_overlaps(in, settings, state_.multi, solved);
   if (!(solved.residual <= settings.tolerance)) state_.multi = unsolved;
 }
 
 namespace {
 
 // Takes the table the simulation owns: the setup's has been moved from by then.
-SelectedModel select_model_for(const ModelChoice& model, Coupling coupling,
+SelectedModel select_model_for(const ModelChoice& model, const MultiContactSettings& multi_contact,
                                const MaterialTable& materials) {
   if (materials.normal_law() != model.normal)
     throw std::invalid_argument("the material table was made for the " +
                                 std::string(materials.normal_law()) +
                                 " normal law, the model asks for " + model.normal);
-  return select_model(model, coupling, materials.size() == 1);
+  return select_model(model, multi_contact, materials.size() == 1);
 }
 
 // Catches a checkpoint of another scene before it indexes out of bounds; a state of the same
@@ -87,7 +86,7 @@ void check_state_fits(const SimulationSetup& setup, const SimulationState& state
   if (c.wall_forces.size() != list.walls.size()) fail("wall forces not aligned with the list");
   ContactState layout;
   const ContactHistory kept =
-      select_model_for(setup.model, setup.multi_contact.coupling, setup.materials).history;
+      select_model_for(setup.model, setup.multi_contact, setup.materials).history;
   layout.index_springs(list, kept);
   if (kept.springs && (c.grain_springs.size() != layout.items.offsets.back() ||
                        c.wall_springs.size() != list.walls.size()))
@@ -105,8 +104,8 @@ Simulation::Simulation(SimulationSetup setup, SimulationState state)
     : particles_((check_state_fits(setup, state), std::move(state.particles))),
       walls_(std::move(setup.walls)), materials_(std::move(setup.materials)),
       model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
-      selected_(select_model_for(model_, setup.multi_contact.coupling, materials_)),
-      skin_(setup.skin), time_(state.time), step_(state.step), rebuilds_(state.rebuilds),
+      selected_(select_model_for(model_, setup.multi_contact, materials_)), skin_(setup.skin),
+      time_(state.time), step_(state.step), rebuilds_(state.rebuilds),
       list_(std::move(state.neighbor_list)), state_(std::move(state.contacts)),
       report_(state.report), x_at_rebuild_(std::move(state.x_at_rebuild)),
       y_at_rebuild_(std::move(state.y_at_rebuild)), z_at_rebuild_(std::move(state.z_at_rebuild)),

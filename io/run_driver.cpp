@@ -85,8 +85,8 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "compiled laws  {}\n", compiled);
   if (simulation.model().induced_overlap()) {
     const MultiContactSettings& mc = simulation.multi_contact();
-    fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, gap {:.6g} m", mc.geometric_factor,
-               to_string(mc.coupling), mc.gap);
+    fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, {} sums, gap {:.6g} m",
+               mc.geometric_factor, to_string(mc.coupling), to_string(mc.precision), mc.gap);
     if (mc.coupling == Coupling::iterated)
       fmt::print(out, ", tolerance {:.3g}, at most {} sweeps, relaxation {:.3g}", mc.tolerance,
                  mc.max_sweeps, mc.relaxation);

@@ -72,12 +72,11 @@ void read_multi_contact(TomlTable& model, ModelSettings& settings) {
   auto table = model.optional_table("multi_contact");
   if (!table) return;
   const bool on = table->optional_boolean("enabled").value_or(true);
-  settings.model.overlap =
-      on ? model::InducedOverlap<Coupling::lagged>::name : model::GeometricOverlap::name;
+  settings.model.overlap = on ? model::induced_overlap_name : model::GeometricOverlap::name;
   const std::string switch_key = table->key_path("enabled");
   MultiContactSettings& mc = settings.multi_contact;
-  for (const char* key :
-       {"geometric_factor", "coupling", "gap", "tolerance", "max_sweeps", "relaxation"})
+  for (const char* key : {"geometric_factor", "coupling", "precision", "gap", "tolerance",
+                          "max_sweeps", "relaxation"})
     refuse_if_off(*table, key, on, switch_key);
   if (!on) {
     table->reject_unknown_keys();
@@ -95,6 +94,13 @@ void read_multi_contact(TomlTable& model, ModelSettings& settings) {
   else
     table->fail("coupling",
                 fmt::format("is '{}'; it must be \"lagged\" or \"iterated\"", coupling));
+  const std::string precision = table->optional_string("precision").value_or("double");
+  if (precision == "double")
+    mc.precision = SumPrecision::double_precision;
+  else if (precision == "mixed")
+    mc.precision = SumPrecision::mixed;
+  else
+    table->fail("precision", fmt::format("is '{}'; it must be \"double\" or \"mixed\"", precision));
   if (auto gap = table->optional_number("gap")) {
     require_non_negative(*table, "gap", *gap);
     settings.gap = *gap;
@@ -159,7 +165,7 @@ ModelSettings read_model(TomlTable& top) {
   }
   read_multi_contact(*model, settings);
   try {
-    select_model(settings.model, settings.multi_contact.coupling, true);
+    select_model(settings.model, settings.multi_contact, true);
   } catch (const std::invalid_argument& error) {
     model->fail(m.induced_overlap() ? "multi_contact" : "normal", error.what());
   }

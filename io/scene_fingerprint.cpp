@@ -64,6 +64,10 @@ SceneFingerprint scene_fingerprint(const SimulationSetup& setup) {
             [&](Hash& h) {
               if (!multi) return;
               h.add(mc.geometric_factor), h.add(static_cast<std::uint64_t>(mc.coupling));
+              // Only when not the default, so that checkpoints written before the choice existed
+              // still match their scenes.
+              if (mc.precision != SumPrecision::double_precision)
+                h.add(static_cast<std::uint64_t>(mc.precision));
               h.add(mc.gap), h.add(std::uint64_t{mc.grow_gap}), h.add(mc.tolerance);
               h.add(static_cast<std::uint64_t>(mc.max_sweeps)), h.add(mc.relaxation);
             }),

@@ -18,9 +18,16 @@ namespace mcdem {
 
 enum class Coupling { lagged, iterated };
 
+// The arithmetic of the induced sums. Double: everything in double precision. Mixed: each grain's
+// contact points, normals, floors and Boussinesq terms in single precision, lengths in units of
+// the grain's radius (so that every value is of order one whatever the scene's units), at twice
+// the vector width; each target's sum, δ_eff and the forces stay double (docs/model.md §4).
+enum class SumPrecision { double_precision, mixed };
+
 struct MultiContactSettings {
   double geometric_factor = 1.125; // γ
   Coupling coupling = Coupling::lagged;
+  SumPrecision precision = SumPrecision::double_precision;
   double gap = 0.0; // candidates have δ_L > −gap [m]
   // A pair outside the gap can only become a contact through induced overlaps larger than the
   // gap. With grow_gap the run widens the gap to gap_headroom × the largest induced overlap
@@ -33,6 +40,7 @@ struct MultiContactSettings {
 };
 
 std::string to_string(Coupling coupling);
+std::string to_string(SumPrecision precision); // "double" or "mixed", as scenes spell it
 
 struct MultiContactReport {
   int sweeps = 0;
@@ -68,7 +76,13 @@ inline TargetOverlap wall_target_overlap(const MultiContactRows& rows, std::uint
 // Iterated: sweeps of sums and δ_eff until converged, leaving δ_eff and F_el in the rows.
 // Lagged: the sums from the last step's forces only; the force pass then sets δ_eff and F_el
 // as it goes, which saves a pass over the rows and a square root per contact.
+// The sums are computed in `precision`, the overlap slot's choice
+// (kernel/model/overlap_source.hpp); settings.precision is what the run asked for, which picked
+// that slot.
+template <SumPrecision precision>
 void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
                             MultiContactRows& rows, MultiContactReport& report);
+using MultiContactOverlaps = void (*)(const MultiContactInputs&, const MultiContactSettings&,
+                                      MultiContactRows&, MultiContactReport&);
 
 } // namespace mcdem

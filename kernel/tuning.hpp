@@ -39,6 +39,12 @@ inline constexpr std::size_t multi_contact_target_lanes = 8;
 // Benchmark: mcdem_stages --benchmark_filter='multi_contact_stage/lagged'
 inline constexpr std::size_t multi_contact_half_lanes = multi_contact_target_lanes / 2;
 
+// The same two widths for the mixed-precision sums, whose terms are floats: 16 fill one AVX-512
+// register, and each target's double sum then takes two.
+// Benchmark: mcdem_stages --benchmark_filter='multi_contact_stage/lagged_mixed'
+inline constexpr std::size_t multi_contact_mixed_target_lanes = 16;
+inline constexpr std::size_t multi_contact_mixed_half_lanes = multi_contact_mixed_target_lanes / 2;
+
 // Loops over fewer indices than this run on the calling thread: for a few thousand grains a
 // parallel region costs about what it saves, and on a busy machine its spinning workers take
 // cores from other processes (kernel/parallel.hpp; tests lower it to exercise the threads).

@@ -41,13 +41,14 @@ struct Boussinesq {
 
   // −scale / d · bracket, given u·m_k, u·m_c, m_k·m_c, 1/d (already lowered to 1/floor where d is
   // below the floor) and 1/floored_denominator; scale = γ(1+ν)F_k/(2πE). Free of branches and
-  // divisions, so that a loop over the contact pairs of a grain vectorises and shares them.
-  static double term(double u_dot_source, double u_dot_target, double normals_dot,
-                     double inverse_distance, double inverse_denominator, double source_scale,
-                     double poisson_ratio) {
-    const double bracket =
-        u_dot_source * u_dot_target + (3.0 - 4.0 * poisson_ratio) * normals_dot -
-        (1.0 - 2.0 * poisson_ratio) * (normals_dot + u_dot_target) * inverse_denominator;
+  // divisions, so that a loop over the contact pairs of a grain vectorises and shares them. Real
+  // is double, or float for the mixed-precision sums.
+  template <class Real>
+  static Real term(Real u_dot_source, Real u_dot_target, Real normals_dot, Real inverse_distance,
+                   Real inverse_denominator, Real source_scale, Real poisson_ratio) {
+    const Real bracket =
+        u_dot_source * u_dot_target + (Real(3) - Real(4) * poisson_ratio) * normals_dot -
+        (Real(1) - Real(2) * poisson_ratio) * (normals_dot + u_dot_target) * inverse_denominator;
     return -source_scale * inverse_distance * bracket;
   }
 

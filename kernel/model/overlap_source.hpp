@@ -2,7 +2,8 @@
 // The overlap slot: where the δ the laws see comes from. Geometric: δ_L of the positions.
 // Induced: δ_eff = δ_L plus the induced overlaps of the multiple-contact model
 // (kernel/multi_contact.hpp), with the coupling of its implicit equations closed either from
-// the previous step's forces (lagged) or by sweeps inside the step (iterated).
+// the previous step's forces (lagged) or by sweeps inside the step (iterated), and the sums
+// computed in double or mixed precision.
 #include "kernel/multi_contact.hpp"
 
 #include <string_view>
@@ -15,11 +16,19 @@ struct GeometricOverlap {
   static constexpr bool lagged = false;
 };
 
-template <Coupling closed_by> struct InducedOverlap {
-  static constexpr std::string_view name = "induced";
+// One name for every coupling and precision: those are chosen by their own scene keys.
+inline constexpr std::string_view induced_overlap_name = "induced";
+
+template <Coupling closed_by, SumPrecision summed_in> struct InducedOverlap {
+  static constexpr std::string_view name = induced_overlap_name;
   static constexpr bool induced = true;
   static constexpr Coupling coupling = closed_by;
   static constexpr bool lagged = closed_by == Coupling::lagged;
+  static constexpr SumPrecision precision = summed_in;
+  static void overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
+                       MultiContactRows& rows, MultiContactReport& report) {
+    multi_contact_overlaps<summed_in>(in, settings, rows, report);
+  }
 };
 
 } // namespace mcdem::model

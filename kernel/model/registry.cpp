@@ -32,9 +32,10 @@ void require_known(std::string_view slot, const std::string& name,
         fmt::format("the {} law \"{}\" is not one of {}", slot, name, listed(names)));
 }
 
-template <class Model> bool matches(const ModelChoice& c, Coupling coupling) {
+template <class Model> bool matches(const ModelChoice& c, const MultiContactSettings& mc) {
   if constexpr (Model::induced_overlap)
-    if (Model::Overlap::coupling != coupling) return false;
+    if (Model::Overlap::coupling != mc.coupling || Model::Overlap::precision != mc.precision)
+      return false;
   return c.normal == Model::Normal::name && c.damping == Model::Damping::name &&
          c.tangential == Model::Tangential::name && c.rolling == Model::Rolling::name &&
          c.overlap == Model::Overlap::name;
@@ -80,7 +81,8 @@ model::NormalLaw normal_law(std::string_view name) {
   return found;
 }
 
-SelectedModel select_model(const ModelChoice& choice, Coupling coupling, bool one_material) {
+SelectedModel select_model(const ModelChoice& choice, const MultiContactSettings& multi_contact,
+                           bool one_material) {
   for (const model::SlotNames& slot : model::slot_names()) {
     const std::string& name = slot.slot == "normal"       ? choice.normal
                               : slot.slot == "damping"    ? choice.damping
@@ -94,11 +96,12 @@ SelectedModel select_model(const ModelChoice& choice, Coupling coupling, bool on
     const auto take = [&]<class M>() {
       selected.evaluate =
           one_material ? &ContactForces<M, true>::evaluate : &ContactForces<M, false>::evaluate;
+      if constexpr (M::induced_overlap) selected.induced_overlaps = &M::Overlap::overlaps;
       selected.normal = model::law_of<typename M::Normal>();
       selected.history = {M::history_doubles > 0, M::induced_overlap};
       selected.one_material = one_material;
     };
-    ((!selected.evaluate && model::matches<Model>(choice, coupling)
+    ((!selected.evaluate && model::matches<Model>(choice, multi_contact)
           ? (take.template operator()<Model>(), 0)
           : 0),
      ...);

@@ -18,8 +18,11 @@ using Normals = TypeList<HertzNormal, HookeNormal>;
 using Dampings = TypeList<NoDamping, RestitutionDamping>;
 using Tangentials = TypeList<NoTangential, MindlinCoulomb>;
 using Rollings = TypeList<NoRolling, ConstantTorqueRolling>;
-using Overlaps = TypeList<GeometricOverlap, InducedOverlap<Coupling::lagged>,
-                          InducedOverlap<Coupling::iterated>>;
+using Overlaps =
+    TypeList<GeometricOverlap, InducedOverlap<Coupling::lagged, SumPrecision::double_precision>,
+             InducedOverlap<Coupling::iterated, SumPrecision::double_precision>,
+             InducedOverlap<Coupling::lagged, SumPrecision::mixed>,
+             InducedOverlap<Coupling::iterated, SumPrecision::mixed>>;
 
 using Models = ValidProduct<ContactModel, TypeList<>, Normals, Dampings, Tangentials, Rollings,
                             Overlaps>::type;
@@ -43,10 +46,12 @@ struct NormalLaw {
 
 namespace mcdem {
 
-// Everything decided once per run, in one dispatch: the slots, the coupling of an induced
-// overlap and whether every pair shares one material pick a compiled contact loop.
+// Everything decided once per run, in one dispatch: the slots, the coupling and precision of an
+// induced overlap and whether every pair shares one material pick a compiled contact loop.
 struct SelectedModel {
   ContactLoop evaluate = nullptr;
+  // The induced overlap's sums on their own (for the run's start); null for a geometric overlap.
+  MultiContactOverlaps induced_overlaps = nullptr;
   model::NormalLaw normal;
   ContactHistory history;
   bool one_material = false; // the loop reads one pair's constants instead of gathering them
@@ -54,7 +59,8 @@ struct SelectedModel {
 
 // Throws std::invalid_argument naming the slot and its choices for a name no policy has, or
 // both slots for a combination that is not compiled.
-SelectedModel select_model(const ModelChoice& choice, Coupling coupling, bool one_material);
+SelectedModel select_model(const ModelChoice& choice, const MultiContactSettings& multi_contact,
+                           bool one_material);
 model::NormalLaw normal_law(std::string_view name);
 
 } // namespace mcdem

@@ -184,6 +184,8 @@ TEST_F(BadInput, MultiContactSettings) {
                     "model.multi_contact.geometric_factor", "must not be negative");
   expect_refused_at(with("coupling = \"implicit\""), "coupling", "model.multi_contact.coupling",
                     "\"lagged\" or \"iterated\"");
+  expect_refused_at(with("precision = \"single\""), "precision", "model.multi_contact.precision",
+                    "\"double\" or \"mixed\"");
   expect_refused_at(with("gap = -0.001"), "gap", "model.multi_contact.gap", "must not be negative");
   expect_refused_at(with("tolerance = 1e-6"), "tolerance", "model.multi_contact.tolerance",
                     "iterated");

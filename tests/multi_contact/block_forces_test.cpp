@@ -18,7 +18,8 @@ using namespace mcdem;
 namespace {
 using AllEffects =
     ContactModel<model::HertzNormal, model::RestitutionDamping, model::MindlinCoulomb,
-                 model::ConstantTorqueRolling, model::InducedOverlap<Coupling::lagged>>;
+                 model::ConstantTorqueRolling,
+                 model::InducedOverlap<Coupling::lagged, SumPrecision::double_precision>>;
 } // namespace
 
 TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {

@@ -1,7 +1,7 @@
 // How the multiple-contact model couples contacts: γ = 0 is the classical model bit for bit, a
 // pair that does not touch becomes a contact through a third contact, the iterated mode reaches
 // its fixed point, lagged and iterated agree as dt → 0, and threads change nothing.
-#include "boussinesq_field.hpp"
+#include "reference_sums.hpp"
 #include "scenes.hpp"
 #include "support/model_choices.hpp"
 
@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <utility>
 
 using namespace mcdem;
 using namespace mcdem::testing;
@@ -52,12 +53,16 @@ TEST(Coupling, ZeroGeometricFactorIsTheClassicalModelBitForBit) {
   ModelChoice classical = support::model_with(true, true, false, false),
               multi = support::model_with(true, true, false, true);
   Simulation reference(compressed_lattice(6, classical, {}));
-  Simulation zero(compressed_lattice(6, multi, lagged(0.0, 0.05 * 0.01)));
   reference.run(300);
-  zero.run(300);
   ASSERT_GT(reference.rebuild_count(), 1u) << "the comparison should span a rebuild";
   ASSERT_GT(reference.contact_count(), 200u);
-  expect_identical_state(reference, zero);
+  for (const SumPrecision precision : {SumPrecision::double_precision, SumPrecision::mixed}) {
+    MultiContactSettings mc = lagged(0.0, 0.05 * 0.01);
+    mc.precision = precision;
+    Simulation zero(compressed_lattice(6, multi, mc));
+    zero.run(300);
+    expect_identical_state(reference, zero);
+  }
 }
 
 TEST(Coupling, APairAtASmallGapBecomesAContactThroughAThirdContact) {
@@ -130,53 +135,9 @@ TEST(Coupling, IteratedForcesSatisfyTheFixedPointOnADensePacking) {
   const NeighborList& list = sim.neighbor_list();
   const auto& rows = sim.contact_state().multi;
   const double gap = sim.multi_contact().gap;
-  std::vector<double> sums(rows.overlap.size(), 0.0), wall_sums(rows.wall_overlap.size(), 0.0);
-  struct Source {
-    Vec3 point, inward;
-    double force, patch;
-    std::int64_t entry;
-  };
+  const ReferenceSums reference = reference_sums(sim, rows);
+  const std::vector<double>&sums = reference.grain, &wall_sums = reference.wall;
   std::size_t contacts = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    std::vector<Source> sources;
-    std::vector<Source> targets;
-    const double ri = p.radius[i];
-    const auto lever = [&](double overlap) { return ri - 0.5 * std::max(overlap, 0.0); };
-    for (auto e = list.offsets[i]; e < list.offsets[i + 1]; ++e) {
-      if (!(rows.overlap[e] > -gap)) continue;
-      const double r_star = ri * p.radius[list.partners[e]] / (ri + p.radius[list.partners[e]]);
-      const Source c{lever(rows.overlap[e]) * rows.normal[e], -rows.normal[e],
-                     rows.elastic_force[e],
-                     std::sqrt(r_star * std::max(rows.effective_overlap[e], 0.0)),
-                     static_cast<std::int64_t>(e)};
-      targets.push_back(c);
-      if (c.force > 0) sources.push_back(c);
-    }
-    for (auto w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
-      if (!(rows.wall_overlap[w] > -gap)) continue;
-      const Vec3 outward = -sim.walls()[list.walls[w]].normal;
-      const Source c{lever(rows.wall_overlap[w]) * outward, -outward, rows.wall_elastic_force[w],
-                     std::sqrt(ri * std::max(rows.wall_effective_overlap[w], 0.0)),
-                     -1 - static_cast<std::int64_t>(w)};
-      targets.push_back(c);
-      if (c.force > 0) sources.push_back(c);
-    }
-    for (const Source& c : targets) {
-      double sum = 0;
-      for (const Source& k : sources) {
-        if (k.entry == c.entry) continue;
-        const Vec3 offset = c.point - k.point;
-        const double d = norm(offset), floored = std::max(d, k.patch);
-        const Vec3 w =
-            boussinesq_displacement(k.force, hydrogel_modulus, hydrogel_poisson, k.inward, offset);
-        sum += -1.125 * dot(w, c.inward) * d / floored;
-      }
-      if (c.entry >= 0)
-        sums[static_cast<std::size_t>(c.entry)] = sum;
-      else
-        wall_sums[static_cast<std::size_t>(-1 - c.entry)] = sum;
-    }
-  }
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (auto e = list.offsets[i]; e < list.offsets[i + 1]; ++e) {
       if (!(rows.overlap[e] > -gap)) continue;
@@ -224,9 +185,15 @@ TEST(Coupling, LaggedAndIteratedAgreeAsTheStepShrinks) {
 }
 
 TEST(Coupling, OneAndTwoThreadsGiveTheSameBits) {
-  for (Coupling coupling : {Coupling::lagged, Coupling::iterated}) {
+  // Mixed sums share every loop but the sums' arithmetic with double, so lagged covers them.
+  const std::pair<Coupling, SumPrecision> modes[] = {
+      {Coupling::lagged, SumPrecision::double_precision},
+      {Coupling::iterated, SumPrecision::double_precision},
+      {Coupling::lagged, SumPrecision::mixed}};
+  for (const auto& [coupling, precision] : modes) {
     MultiContactSettings mc = iterated(1.125, 5e-4, 1e-10);
     mc.coupling = coupling;
+    mc.precision = precision;
     mc.relaxation = coupling == Coupling::iterated ? 0.8 : 1.0;
     std::vector<Simulation> runs;
     for (int threads : test_threads::thread_counts) {

@@ -39,32 +39,38 @@ SimulationSetup base(double r) {
 
 TEST(DegenerateGeometry, CoincidentContactPointsAndCoincidentCentres) {
   const double r = 0.01, small = 0.002;
-  SimulationSetup s = base(r);
-  s.particles.add({{0, 0, 0}, {}, {}, r, hydrogel_density, 0, 1});
-  // Two small grains touching the big one at points 1e-12 m apart, and a third at exactly the
-  // same centre as the second.
-  s.particles.add({{0, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 2});
-  s.particles.add({{1e-12, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 3});
-  s.particles.add({{0, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 4});
-  Simulation sim(std::move(s));
-  expect_finite(sim);
-  EXPECT_GT(sim.last_report().multi.distance_floors, 0u);
-  EXPECT_GT(sim.last_report().multi.coincident_centres, 0u);
-  sim.run(20);
-  expect_finite(sim);
+  for (const SumPrecision precision : {SumPrecision::double_precision, SumPrecision::mixed}) {
+    SimulationSetup s = base(r);
+    s.multi_contact.precision = precision;
+    s.particles.add({{0, 0, 0}, {}, {}, r, hydrogel_density, 0, 1});
+    // Two small grains touching the big one at points 1e-12 m apart, and a third at exactly the
+    // same centre as the second.
+    s.particles.add({{0, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 2});
+    s.particles.add({{1e-12, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 3});
+    s.particles.add({{0, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 4});
+    Simulation sim(std::move(s));
+    expect_finite(sim);
+    EXPECT_GT(sim.last_report().multi.distance_floors, 0u);
+    EXPECT_GT(sim.last_report().multi.coincident_centres, 0u);
+    sim.run(20);
+    expect_finite(sim);
+  }
 }
 
 TEST(DegenerateGeometry, ContactPointNearTheCentreAndTheSingularDirection) {
   // A grain pushed 0.8 r into one floor and 0.3 r into a second, lower one: both contact points
   // lie on the axis below the centre, the second farther out, so u = −m_k exactly.
   const double r = 0.01;
-  SimulationSetup s = base(r);
-  s.particles.add({{0, 0, 0.2 * r}, {}, {}, r, hydrogel_density, 0, 1});
-  s.walls = {plane("upper_floor", {0, 0, 0}, {0, 0, 1}),
-             plane("lower_floor", {0, 0, -0.5 * r}, {0, 0, 1})};
-  Simulation sim(std::move(s));
-  expect_finite(sim);
-  EXPECT_GT(sim.last_report().multi.denominator_floors, 0u);
+  for (const SumPrecision precision : {SumPrecision::double_precision, SumPrecision::mixed}) {
+    SimulationSetup s = base(r);
+    s.multi_contact.precision = precision;
+    s.particles.add({{0, 0, 0.2 * r}, {}, {}, r, hydrogel_density, 0, 1});
+    s.walls = {plane("upper_floor", {0, 0, 0}, {0, 0, 1}),
+               plane("lower_floor", {0, 0, -0.5 * r}, {0, 0, 1})};
+    Simulation sim(std::move(s));
+    expect_finite(sim);
+    EXPECT_GT(sim.last_report().multi.denominator_floors, 0u);
+  }
 }
 
 TEST(DegenerateGeometry, OverlapBeyondTheRadius) {

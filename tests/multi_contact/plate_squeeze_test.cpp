@@ -57,17 +57,22 @@ double predicted_plate_force(const Squeeze& q, double gamma) {
 
 TEST(PlateSqueeze, IteratedPlateForceMatchesTheFixedPoint) {
   const Squeeze q;
-  for (double gamma : {0.8, 1.125, 1.4}) {
-    Simulation sim(squeezed_grain(q, iterated(gamma, 0.05 * q.radius, 1e-13), true));
-    const double engine = sim.walls()[1].force.z; // the grains push the top plate up
-    const double predicted = predicted_plate_force(q, gamma);
-    // The engine stops when a sweep changes δ_eff by < 1e-13 r; F ∝ δ^{3/2} turns that into a
-    // relative force error ~1e-13·r/δ·1.5 ≈ 3e-12; allow 1e-10.
-    EXPECT_NEAR(engine, predicted, 1e-10 * predicted) << "gamma " << gamma;
-    const double hertz = laws::Hertz::elastic_force(sim.materials().pair(0, 1).effective_modulus,
-                                                    std::sqrt(q.radius * q.overlap), q.overlap);
-    EXPECT_GT(engine, hertz * 1.001) << "the model must stiffen the grain";
-  }
+  for (const SumPrecision precision : {SumPrecision::double_precision, SumPrecision::mixed})
+    for (double gamma : {0.8, 1.125, 1.4}) {
+      MultiContactSettings mc = iterated(gamma, 0.05 * q.radius, 1e-13);
+      mc.precision = precision;
+      Simulation sim(squeezed_grain(q, mc, true));
+      const double engine = sim.walls()[1].force.z; // the grains push the top plate up
+      const double predicted = predicted_plate_force(q, gamma);
+      // Double: the engine stops when a sweep changes δ_eff by < 1e-13 r; F ∝ δ^{3/2} turns that
+      // into a relative force error ~1e-13·r/δ·1.5 ≈ 3e-12; allow 1e-10. Mixed: the induced
+      // overlap (a fifth of δ here) is within ~1e-6 of itself, so F within ~3e-7; allow 1e-6.
+      const double tolerance = precision == SumPrecision::mixed ? 1e-6 : 1e-10;
+      EXPECT_NEAR(engine, predicted, tolerance * predicted) << "gamma " << gamma;
+      const double hertz = laws::Hertz::elastic_force(sim.materials().pair(0, 1).effective_modulus,
+                                                      std::sqrt(q.radius * q.overlap), q.overlap);
+      EXPECT_GT(engine, hertz * 1.001) << "the model must stiffen the grain";
+    }
 }
 
 TEST(PlateSqueeze, LaggedConvergesToTheSameForceWhileTheGrainRests) {

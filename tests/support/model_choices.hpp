@@ -11,8 +11,7 @@ inline ModelChoice model_with(bool damping, bool tangential, bool rolling, bool 
   m.damping = damping ? model::RestitutionDamping::name : model::NoDamping::name;
   m.tangential = tangential ? model::MindlinCoulomb::name : model::NoTangential::name;
   m.rolling = rolling ? model::ConstantTorqueRolling::name : model::NoRolling::name;
-  m.overlap =
-      induced ? model::InducedOverlap<Coupling::lagged>::name : model::GeometricOverlap::name;
+  m.overlap = induced ? model::induced_overlap_name : model::GeometricOverlap::name;
   return m;
 }
 
