@@ -11,9 +11,8 @@ Cases: `hydrogel`, the first loading of cases/hydrogel-compression/multicontact.
 the plate 30.1 mm down in 0.3 s); `packing`, a dense polydisperse packing (radii 3:1) poured and
 settled by mcdem itself, then compressed slowly by a plate. Settings: the time step as a fraction
 of the safe bound (`mcdem check`), lagged coupling against iterated coupling at several
-tolerances and sweep caps, under-relaxation, the neighbour skin, a fixed candidate gap, and the
-classical model. mcdem computes in double precision only; it has no single-precision mode, so
-precision is not among the knobs.
+tolerances and sweep caps, under-relaxation, the precision of the induced sums (double or
+mixed), the neighbour skin, a fixed candidate gap, and the classical model.
 
 Errors against the reference: the peak plate force, the force-displacement curve (relative L2
 on the reference's displacement samples), the contact forces at the largest compression matched
@@ -30,7 +29,8 @@ accuracy_cost.csv, accuracy_cost.md and accuracy_cost.png; the runs themselves g
 --replot redraws the table and the figure. --quick runs tiny versions of both cases and exits
 non-zero when the pipeline is wrong: the reference against a rerun of itself must give zero
 error, every error must be finite, a time step four times finer must be at least twice as
-accurate, and the classical model must be far from the reference. Needs numpy, h5py, matplotlib.
+accurate, mixed-precision sums must be as accurate as double ones at the same dt, and the
+classical model must be far from the reference. Needs numpy, h5py, matplotlib.
 """
 import argparse
 import csv
@@ -64,6 +64,7 @@ class Setting:
     skin: float | None = None  # × mean radius; None: the engine's default (0.1)
     gap: float | None = None  # × mean radius, fixed; None: the engine's growing gap
     dt: float | None = None  # [s], instead of the fraction
+    precision: str = "double"  # of the induced sums: "double" or "mixed"
 
 
 @dataclasses.dataclass
@@ -129,6 +130,8 @@ def scene_for(case, setting, probe_rows=200):
                 mc[key] = getattr(setting, key)
         if setting.gap is not None:
             mc["gap"] = setting.gap * case.mean_radius
+        if setting.precision != "double":
+            mc["precision"] = setting.precision
     scene["time"] = {"dt": case.duration / steps, "steps": steps}
     # Frames at step 0 and the last step only: the loading ends at the largest compression.
     scene["output"] = {"every": max(1, steps // probe_rows),
@@ -189,6 +192,7 @@ def grid_for(quick, case_dt=None):
         return reference, [
             Setting("reference rerun", "reference", 1 / 8, "iterated", 1e-8, 500),
             Setting("dt 1/4 lagged", "dt, lagged", 1 / 4),
+            Setting("dt 1/4 lagged mixed", "dt, lagged, mixed", 1 / 4, precision="mixed"),
             Setting("dt 1 lagged", "dt, lagged", 1.0),
             Setting("dt 1/4 iterated 1e-4", "dt, iterated 1e-4", 1 / 4, "iterated", 1e-4),
             Setting("dt 1/4 skin 0.5", "skin", 1 / 4, skin=0.5),
@@ -198,6 +202,8 @@ def grid_for(quick, case_dt=None):
     reference = Setting("reference", "reference", fractions["1/16"], "iterated", 1e-8, 500)
     grid = [Setting(f"dt {n} lagged", "dt, lagged", fractions[n])
             for n in ("1", "1/2", "1/4", "1/8", "1/16")]
+    grid += [Setting(f"dt {n} lagged mixed", "dt, lagged, mixed", fractions[n],
+                     precision="mixed") for n in ("1", "1/4", "1/16")]
     if case_dt is not None:
         grid.append(Setting(f"case file: dt {case_dt:g} s lagged", "the case file's setting",
                             0.0, dt=case_dt))
@@ -206,6 +212,8 @@ def grid_for(quick, case_dt=None):
                      1e-8, 500) for n in ("1", "1/8")]
     grid += [Setting(f"dt {n} iterated 1e-4", "dt, iterated 1e-4", fractions[n], "iterated",
                      1e-4) for n in ("1", "1/2", "1/4", "1/8")]
+    grid += [Setting(f"dt {n} iterated 1e-4 mixed", "dt, iterated 1e-4, mixed", fractions[n],
+                     "iterated", 1e-4, precision="mixed") for n in ("1", "1/4")]
     grid += [Setting(f"dt 1/4 iterated {t:g}", "tolerance", 0.25, "iterated", t)
              for t in (1e-3, 1e-6)]
     # A fixed number of sweeps: the tolerance is out of reach, so the cap decides.
@@ -459,14 +467,15 @@ MEASURES = [("peak", "peak plate force"), ("curve", "force curve, relative L2"),
 def coupling_text(setting):
     if setting.coupling == "classical":
         return "classical model"
+    mixed = ", mixed sums" if setting.precision == "mixed" else ""
     if setting.coupling == "lagged":
-        return "lagged"
+        return "lagged" + mixed
     if setting.tolerance < 1e-10:
         return f"iterated, {setting.max_sweeps} sweeps"
     text = f"iterated to {setting.tolerance:g}"
     if setting.relaxation is not None:
         text += f", relaxation {setting.relaxation:g}"
-    return text
+    return text + mixed
 
 
 def record(case, case_results):
@@ -607,6 +616,7 @@ def write_outputs(study, out):
 
 FAMILY_STYLE = {
     "dt, lagged": ("tab:blue", "o"), "the case file's setting": ("tab:cyan", "h"),
+    "dt, lagged, mixed": ("navy", "p"), "dt, iterated 1e-4, mixed": ("darkred", "8"),
     "dt, iterated 1e-8": ("tab:red", "s"), "dt, iterated 1e-4": ("tab:orange", "D"),
     "tolerance": ("gold", "d"), "2 sweeps": ("tab:brown", "v"), "relaxation": ("tab:pink", "P"),
     "skin": ("tab:green", "^"), "gap (fixed)": ("tab:purple", "X"),
@@ -719,6 +729,13 @@ def check_quick(study):
         if fine and coarse and not fine["curve"] < 0.5 * coarse["curve"]:
             failures.append(f"{case['name']}: dt 1/4 (curve error {fine['curve']:.3g}) is not "
                             f"twice as accurate as dt 1 ({coarse['curve']:.3g})")
+        # Mixed sums round at 1e-6 of the induced overlaps, far below the time-step error: at the
+        # same dt the errors agree to a hundredth of themselves.
+        mixed = runs["dt 1/4 lagged mixed"]["errors"]
+        if mixed and fine and any(abs(mixed[m] - fine[m]) > 1e-2 * fine[m] + 1e-9
+                                  for m in ("peak", "curve", "contacts")):
+            failures.append(f"{case['name']}: mixed sums ({mixed}) are not as accurate as double "
+                            f"({fine}) at dt 1/4")
         # The model error dwarfs the numerical one: a classical run must be far off.
         model, same = runs["dt 1/4 classical"]["errors"], runs["dt 1/4 lagged"]["errors"]
         if model and same and not model["peak"] > 10 * same["peak"]:
@@ -798,8 +815,7 @@ def main():
              "context": "\n\n".join(notes + [
                  f"`{command}`, `--threads {args.threads}`: the whole study took {total:.0f} s "
                  f"(load average {load_before:.1f} at the start, {os.getloadavg()[0]:.1f} at the "
-                 f"end; CPU times are in accuracy_cost.csv). mcdem computes in double precision "
-                 f"only: it has no single-precision mode to trade."])}
+                 f"end; CPU times are in accuracy_cost.csv)."])}
     json.dump(study, open(saved, "w"), indent=1)
     write_outputs(study, out)
     print(open(os.path.join(out, "accuracy_cost.md")).read())
