@@ -1,7 +1,8 @@
 // What the multiple-contact model costs: time per step against the classical Hertz–Mindlin step
 // on the same settled dense packing, for the lagged mode and the iterated mode at two
-// tolerances. The modes run interleaved, repeat after repeat, so machine noise hits them alike;
-// the table gives medians and their ratios to the classical median.
+// tolerances, with the sums in double and in mixed precision. The modes run interleaved, repeat
+// after repeat, so machine noise hits them alike; the table gives medians and their ratios to the
+// classical median.
 //
 //   multi_contact_cost [grains] [steps per repeat] [repeats] [threads]
 #include "settled_packing.hpp"
@@ -28,9 +29,11 @@ struct Mode {
   double sweeps_per_step = 0.0;
 };
 
-Mode multi_contact_mode(std::string name, Coupling coupling, double tolerance) {
+Mode multi_contact_mode(std::string name, Coupling coupling, double tolerance,
+                        SumPrecision precision = SumPrecision::double_precision) {
   MultiContactSettings s;
   s.coupling = coupling;
+  s.precision = precision;
   s.tolerance = tolerance;
   s.gap = bench::benchmark_gap();
   return {std::move(name), support::model_with(true, true, false, true), s, {}, 0.0};
@@ -56,6 +59,10 @@ int main(int argc, char** argv) {
   modes.push_back(multi_contact_mode("multi-contact, lagged", Coupling::lagged, 0.0));
   modes.push_back(multi_contact_mode("multi-contact, iterated 1e-4", Coupling::iterated, 1e-4));
   modes.push_back(multi_contact_mode("multi-contact, iterated 1e-7", Coupling::iterated, 1e-7));
+  modes.push_back(multi_contact_mode("multi-contact, lagged, mixed", Coupling::lagged, 0.0,
+                                     SumPrecision::mixed));
+  modes.push_back(multi_contact_mode("multi-contact, iterated 1e-4, mixed", Coupling::iterated,
+                                     1e-4, SumPrecision::mixed));
 
   std::vector<Simulation> runs;
   for (const Mode& m : modes)

@@ -127,14 +127,21 @@ def machine():
     return f"{cores} cores of an {model}{memory}"
 
 
-def cut_scene(scene, steps, folder):
-    """A copy of a case scene that runs `steps` steps, its data path made absolute."""
+def case_copy(scene, folder, name, steps=None, precision=None):
+    """A copy of a case scene, its data path made absolute; cut to `steps` steps, or with the
+    induced sums in `precision`, when given."""
     text = scene.read_text()
     text = text.replace('file = "data/', f'file = "{CASE / "data"}/')
-    text, count = re.subn(r"^duration = .*$", f"steps = {steps}", text, flags=re.M)
-    if count != 1:
-        sys.exit(f"report: cannot cut {scene} to {steps} steps")
-    copy = Path(folder) / scene.name
+    if steps is not None:
+        text, count = re.subn(r"^duration = .*$", f"steps = {steps}", text, flags=re.M)
+        if count != 1:
+            sys.exit(f"report: cannot cut {scene} to {steps} steps")
+    if precision is not None:
+        text, count = re.subn(r"^(coupling = .*)$", rf'\1\nprecision = "{precision}"', text,
+                              flags=re.M)
+        if count != 1:
+            sys.exit(f"report: no coupling line in {scene} to add the precision to")
+    copy = Path(folder) / name
     copy.write_text(text)
     return copy
 
@@ -147,29 +154,37 @@ def plate_force_peak(probes):
 
 def hydrogel(mcdem, quick, folder, headline):
     rows = []
-    for name, label in (("classical.toml", "classical Hertz–Mindlin"),
-                        ("multicontact.toml", "multiple-contact, γ = 1.125, lagged")):
-        scene = cut_scene(CASE / name, 2000, folder) if quick else CASE / name
-        out = Path(folder) / name.replace(".toml", "")
+    for name, label, precision in (
+            ("classical.toml", "classical Hertz–Mindlin", None),
+            ("multicontact.toml", "multiple-contact, γ = 1.125, lagged", None),
+            ("multicontact.toml", "the same, mixed-precision sums", "mixed")):
+        copy = name.replace(".toml", f"-{precision}.toml" if precision else ".toml")
+        scene = (case_copy(CASE / name, folder, copy, 2000 if quick else None, precision)
+                 if quick or precision else CASE / name)
+        out = Path(folder) / copy.replace(".toml", "")
         start = time.monotonic()
         summary = run([mcdem, "run", scene, "--threads", "1", "--out", out])
         seconds = time.monotonic() - start
         steps = int(re.search(r"mcdem: (\d+) steps", summary).group(1))
         rows.append((label, steps, seconds, plate_force_peak(out / "probes.csv")))
     command = ("`build/mcdem run cases/hydrogel-compression/classical.toml --threads 1`, then "
-               "`multicontact.toml`" + (" (quick: cut to 2000 steps)" if quick else ""))
+               "`multicontact.toml`, then `multicontact.toml` with `precision = \"mixed\"`" +
+               (" (quick: cut to 2000 steps)" if quick else ""))
     text = ["## The hydrogel reference case", "",
             f"{command}; wall time of the whole command, one run each. 514 grains, the plate "
             "down 30.1 mm and back up twice (docs/model.md §5).", "",
             "| run | steps | wall time [s] | steps/s | peak plate force [N] | time ratio |",
             "|---|---|---|---|---|---|"]
-    (_, _, classical_seconds, classical_peak), (_, _, model_seconds, model_peak) = rows
+    (_, _, classical_seconds, classical_peak), (_, _, model_seconds, model_peak) = rows[:2]
+    mixed_seconds, mixed_peak = rows[2][2], rows[2][3]
     headline["hydrogel_forces"] = (f"peak plate force {classical_peak:.3f} N classical, "
                                    f"{model_peak:.3f} N multiple-contact: "
                                    f"**{model_peak / classical_peak:.2f} times**")
     headline["hydrogel_times"] = (f"{classical_seconds:.1f} s classical, {model_seconds:.1f} s "
                                   f"multiple-contact: {model_seconds / classical_seconds:.2f} "
-                                  "times")
+                                  f"times; with mixed-precision sums {mixed_seconds:.1f} s, "
+                                  f"{mixed_seconds / classical_seconds:.2f} times, peak force "
+                                  f"within {abs(mixed_peak / model_peak - 1):.1g} of double")
     for label, steps, seconds, peak in rows:
         text.append(f"| {label} | {steps} | {seconds:.1f} | {steps / seconds:.0f} | {peak:.3f} | "
                     f"{seconds / rows[0][2]:.2f} |")
@@ -353,7 +368,8 @@ def summary(headline):
             f"| two threads | {headline['threads']} |",
             "| multiple-contact step over the classical step | "
             f"lagged {ratios('multi-contact, lagged')}; "
-            f"iterated to 1e-4 {ratios('multi-contact, iterated 1e-4')} |",
+            f"iterated to 1e-4 {ratios('multi-contact, iterated 1e-4')}; "
+            f"lagged with mixed-precision sums {ratios('multi-contact, lagged, mixed')} |",
             "| against LAMMPS and LIGGGHTS, one core, 10⁵ grains | mcdem 2.36 and 2.61 times as "
             "fast as LAMMPS, 2.17 and 2.42 times as fast as LIGGGHTS (commit feb7a16, below) |",
             ""]
