@@ -551,7 +551,8 @@ def case_table(case):
 
 
 SUMMARY = ["reference", "case file: dt 1e-05 s lagged", "dt 1/16 lagged", "dt 1/4 lagged",
-           "dt 1/2 lagged", "dt 1 lagged", "dt 1/8 iterated 1e-8", "dt 1/8 iterated 1e-4",
+           "dt 1/2 lagged", "dt 1 lagged", "dt 1/16 lagged mixed", "dt 1/4 lagged mixed",
+           "dt 1 lagged mixed", "dt 1/8 iterated 1e-8", "dt 1/8 iterated 1e-4",
            "dt 1/4 iterated 1e-4", "dt 1 iterated 1e-4", "dt 1/4 iterated 1e-06", "dt 1 2 sweeps",
            "dt 1/4 gap 0.01", "dt 1 classical"]
 
