@@ -4,7 +4,8 @@
 #include "stage_arguments.hpp"
 #include "support/model_choices.hpp"
 
-#include "kernel/multi_contact.hpp"
+#include "kernel/model/normal.hpp"
+#include "kernel/multi_contact_coupling.hpp"
 #include "kernel/parallel.hpp"
 
 namespace {
@@ -26,8 +27,9 @@ void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling,
   mcdem::MultiContactReport report;
   const mcdem::MultiContactOverlaps overlaps =
       precision == mcdem::SumPrecision::mixed
-          ? &mcdem::multi_contact_overlaps<mcdem::SumPrecision::mixed>
-          : &mcdem::multi_contact_overlaps<mcdem::SumPrecision::double_precision>;
+          ? &mcdem::multi_contact_overlaps<mcdem::SumPrecision::mixed, mcdem::model::HertzNormal>
+          : &mcdem::multi_contact_overlaps<mcdem::SumPrecision::double_precision,
+                                           mcdem::model::HertzNormal>;
   for (auto _ : state) {
     overlaps(in, mc, rows, report);
     benchmark::ClobberMemory();

@@ -34,7 +34,8 @@ public:
     ContactReport report;
     if constexpr (Model::induced_overlap) {
       const MultiContactInputs in{p, walls, materials, list};
-      Model::Overlap::overlaps(in, settings.multi_contact, state.multi, report.multi);
+      Model::Overlap::template overlaps<typename Model::Normal>(in, settings.multi_contact,
+                                                                state.multi, report.multi);
     }
     MultiContactPass mc;
     if constexpr (Model::induced_overlap) mc = {&state.multi, settings.multi_contact.gap};

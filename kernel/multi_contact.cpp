@@ -3,7 +3,6 @@
 #include "aligned_vector.hpp"
 #include "contact_lever.hpp"
 #include "laws/boussinesq.hpp"
-#include "laws/hertz.hpp"
 #include "pair_geometry.hpp"
 #include "parallel.hpp"
 #include "tuning.hpp"
@@ -26,7 +25,6 @@ std::string to_string(SumPrecision precision) {
 namespace {
 
 enum TallySlot { coincident = 0, distance_floor = 1, denominator_floor = 2 };
-enum MaxSlot { residual = 0, induced = 1 };
 
 double effective_radius(double a, double b) {
   return a * b / (a + b);
@@ -307,93 +305,28 @@ void induced_sums(const MultiContactInputs& in, const MultiContactSettings& sett
   totals.merge(tally);
 }
 
-// δ_eff = δ_L + S_a + S_b (canonical order), relaxed towards that target, and its Hertz force.
-// Returns the largest change relative to the grain radius and the largest induced term.
-Tally effective_overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
-                         MultiContactRows& rows, bool relax) {
-  const Particles& p = in.particles;
-  const NeighborList& list = in.list;
-  const double gap = settings.gap;
-  const double omega = settings.relaxation;
-  return parallel_tally(p.size(), [&](std::size_t i, Tally& t) {
-    const double ri = p.radius[i];
-    const auto update = [&](double& effective, double& force, double target, double induced,
-                            double effective_modulus, double r_star) {
-      const double previous = effective;
-      effective = relax ? previous + omega * (target - previous) : target;
-      const double change = std::abs(effective - previous) / ri;
-      // A diverging sweep must not read as converged: a NaN change counts as infinite.
-      t.note_maximum(residual, change);
-      t.note_maximum(MaxSlot::induced, induced);
-      force = effective > 0.0 ? laws::Hertz::elastic_force(effective_modulus,
-                                                           std::sqrt(r_star * effective), effective)
-                              : 0.0;
-    };
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      if (!(rows.overlap[s] > -gap)) {
-        rows.effective_overlap[s] = rows.overlap[s];
-        rows.elastic_force[s] = 0.0;
-        continue;
-      }
-      const std::uint32_t j = list.partners[s];
-      const double own = rows.induced_sum[s], partner = rows.induced_sum[rows.mirror[s]];
-      const double induced = i < j ? own + partner : partner + own;
-      const double modulus = in.materials.pair(p.material[i], p.material[j]).effective_modulus;
-      update(rows.effective_overlap[s], rows.elastic_force[s], rows.overlap[s] + induced, induced,
-             modulus, effective_radius(ri, p.radius[j]));
-    }
-    for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
-      if (!(rows.wall_overlap[w] > -gap)) {
-        rows.wall_effective_overlap[w] = rows.wall_overlap[w];
-        rows.wall_elastic_force[w] = 0.0;
-        continue;
-      }
-      const TargetOverlap target = wall_target_overlap(rows, w);
-      const double modulus =
-          in.materials.pair(p.material[i], in.walls[list.walls[w]].material).effective_modulus;
-      update(rows.wall_effective_overlap[w], rows.wall_elastic_force[w], target.overlap,
-             target.induced, modulus, ri);
-    }
-  });
-}
-
 } // namespace
 
 template <SumPrecision precision>
-void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
-                            MultiContactRows& rows, MultiContactReport& report) {
+void induced_sums(const MultiContactInputs& in, const MultiContactSettings& settings,
+                  MultiContactRows& rows, bool with_geometry, MultiContactReport& report) {
   using Real = std::conditional_t<precision == SumPrecision::mixed, float, double>;
   Tally totals;
-  int sweeps = 0;
-  if (settings.coupling == Coupling::lagged) {
+  if (with_geometry)
     induced_sums<true, Real>(in, settings, rows, totals);
-    sweeps = 1;
-  } else {
-    const bool relax = settings.relaxation != 1.0;
-    Tally last;
-    do {
-      if (sweeps == 0)
-        induced_sums<true, Real>(in, settings, rows, totals);
-      else
-        induced_sums<false, Real>(in, settings, rows, totals);
-      last = effective_overlaps(in, settings, rows, relax);
-      ++sweeps;
-    } while (sweeps < settings.max_sweeps && !(last.maxima[residual] <= settings.tolerance));
-    report.residual = last.maxima[residual];
-    report.largest_induced = last.maxima[induced];
-  }
-  report.sweeps = sweeps;
-  report.coincident_centres = totals.counts[coincident];
-  report.distance_floors = totals.counts[distance_floor];
-  report.denominator_floors = totals.counts[denominator_floor];
+  else
+    induced_sums<false, Real>(in, settings, rows, totals);
+  report.coincident_centres += totals.counts[coincident];
+  report.distance_floors += totals.counts[distance_floor];
+  report.denominator_floors += totals.counts[denominator_floor];
 }
 
-template void multi_contact_overlaps<SumPrecision::double_precision>(const MultiContactInputs&,
-                                                                     const MultiContactSettings&,
-                                                                     MultiContactRows&,
-                                                                     MultiContactReport&);
-template void multi_contact_overlaps<SumPrecision::mixed>(const MultiContactInputs&,
-                                                          const MultiContactSettings&,
-                                                          MultiContactRows&, MultiContactReport&);
+template void induced_sums<SumPrecision::double_precision>(const MultiContactInputs&,
+                                                           const MultiContactSettings&,
+                                                           MultiContactRows&, bool,
+                                                           MultiContactReport&);
+template void induced_sums<SumPrecision::mixed>(const MultiContactInputs&,
+                                                const MultiContactSettings&, MultiContactRows&,
+                                                bool, MultiContactReport&);
 
 } // namespace mcdem

@@ -1,7 +1,7 @@
 #pragma once
 // Stage two, first half, of the multiple-contact model (docs/model.md §4): per grain, the induced
 // overlap sums Σ_{k≠c} δ_{k→c} over its own candidate contacts, then the effective overlap of
-// each contact from both grains' sums and its Hertz force. Each grain writes only its own rows;
+// each contact from both grains' sums and its elastic force. Each grain writes only its own rows;
 // the twin of a pair reads the partner's sum through the mirror index only after the sums stage
 // has finished, and computes δ_eff in canonical order so both sides agree exactly.
 #include "contact_state.hpp"
@@ -61,7 +61,8 @@ struct MultiContactInputs {
 };
 
 // A wall contact's target overlap; a pair's is summed in canonical order by the contact items
-// (kernel/contact_batch.hpp) and the sweeps (multi_contact.cpp), so both grains get the same bits.
+// (kernel/contact_batch.hpp) and the sweeps (multi_contact_coupling.hpp), so both grains get the
+// same bits.
 struct TargetOverlap {
   double overlap; // δ_L + S_a + S_b
   double induced; // S_a + S_b
@@ -71,17 +72,15 @@ inline TargetOverlap wall_target_overlap(const MultiContactRows& rows, std::uint
   return {rows.wall_overlap[entry] + rows.wall_induced_sum[entry], rows.wall_induced_sum[entry]};
 }
 
-// Stage one for this model (the geometry of every row entry, touching or not, from the current
-// positions) fused into the first sweep of sums, then:
-// Iterated: sweeps of sums and δ_eff until converged, leaving δ_eff and F_el in the rows.
-// Lagged: the sums from the last step's forces only; the force pass then sets δ_eff and F_el
-// as it goes, which saves a pass over the rows and a square root per contact.
-// The sums are computed in `precision`, the overlap slot's choice
-// (kernel/model/overlap_source.hpp); settings.precision is what the run asked for, which picked
-// that slot.
+// Stage one for this model (with_geometry: the geometry of every row entry, touching or not,
+// from the current positions) fused into a sweep of the sums S from the rows' elastic forces and
+// δ_eff, in `precision`; adds the floors and coincident centres it met to the report's counts.
+// The coupling's closure, and the force law that turns δ_eff into the sources' forces, are in
+// kernel/multi_contact_coupling.hpp.
 template <SumPrecision precision>
-void multi_contact_overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
-                            MultiContactRows& rows, MultiContactReport& report);
+void induced_sums(const MultiContactInputs& in, const MultiContactSettings& settings,
+                  MultiContactRows& rows, bool with_geometry, MultiContactReport& report);
+
 using MultiContactOverlaps = void (*)(const MultiContactInputs&, const MultiContactSettings&,
                                       MultiContactRows&, MultiContactReport&);
 

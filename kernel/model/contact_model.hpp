@@ -59,9 +59,7 @@ struct ContactModel {
   // The combinations a run may choose; the registry compiles only these, and refuses the others
   // naming both slots (kernel/model/registry.cpp).
   static constexpr bool rolling_without_tangential = Rolling::enabled && !Tangential::enabled;
-  static constexpr bool induced_without_support =
-      Overlap::induced && !Normal::supports_induced_overlap;
-  static constexpr bool valid = !rolling_without_tangential && !induced_without_support;
+  static constexpr bool valid = !rolling_without_tangential;
 
   static ContactForce evaluate(const ContactGeometry& g, const BodyMotion& a, const BodyMotion& b,
                                double effective_radius, double effective_mass,

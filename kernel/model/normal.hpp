@@ -28,9 +28,6 @@ struct NormalResponse {
 struct HertzNormal {
   static constexpr std::string_view name = "hertz";
   static constexpr Needs needs{};
-  // The induced overlaps of the multiple-contact model are derived for Hertz contacts, and its
-  // sums stage evaluates this law itself (kernel/multi_contact.cpp).
-  static constexpr bool supports_induced_overlap = true;
   static constexpr TimeStepBasis time_step_basis = TimeStepBasis::rayleigh_time;
 
   static NormalResponse respond(const PairConstants& pair, double effective_radius,
@@ -51,7 +48,6 @@ struct HertzNormal {
 struct HookeNormal {
   static constexpr std::string_view name = "hooke";
   static constexpr Needs needs{};
-  static constexpr bool supports_induced_overlap = false;
   static constexpr TimeStepBasis time_step_basis = TimeStepBasis::spring_period;
 
   static NormalResponse respond(const PairConstants& pair, double effective_radius,

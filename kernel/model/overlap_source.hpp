@@ -4,7 +4,7 @@
 // (kernel/multi_contact.hpp), with the coupling of its implicit equations closed either from
 // the previous step's forces (lagged) or by sweeps inside the step (iterated), and the sums
 // computed in double or mixed precision.
-#include "kernel/multi_contact.hpp"
+#include "kernel/multi_contact_coupling.hpp"
 
 #include <string_view>
 
@@ -25,9 +25,11 @@ template <Coupling closed_by, SumPrecision summed_in> struct InducedOverlap {
   static constexpr Coupling coupling = closed_by;
   static constexpr bool lagged = closed_by == Coupling::lagged;
   static constexpr SumPrecision precision = summed_in;
+  // The sums and, iterated, the sweeps whose forces come from the model's normal law.
+  template <class Normal>
   static void overlaps(const MultiContactInputs& in, const MultiContactSettings& settings,
                        MultiContactRows& rows, MultiContactReport& report) {
-    multi_contact_overlaps<summed_in>(in, settings, rows, report);
+    multi_contact_overlaps<summed_in, Normal>(in, settings, rows, report);
   }
 };
 

@@ -52,9 +52,8 @@ void refuse_combination(const ModelChoice& c) {
         "rolling = \"{}\" needs a tangential law (tangential = \"none\"): rolling resistance acts "
         "through the tangential contact",
         c.rolling));
-  throw std::invalid_argument(fmt::format(
-      "the {} overlap needs a normal law its sums are derived for; normal = \"{}\" is not one",
-      c.overlap, c.normal));
+  // Every other product of known names is compiled (ContactModel::valid).
+  throw std::invalid_argument(fmt::format("the combination {} is not compiled", c.describe()));
 }
 
 } // namespace
@@ -96,7 +95,8 @@ SelectedModel select_model(const ModelChoice& choice, const MultiContactSettings
     const auto take = [&]<class M>() {
       selected.evaluate =
           one_material ? &ContactForces<M, true>::evaluate : &ContactForces<M, false>::evaluate;
-      if constexpr (M::induced_overlap) selected.induced_overlaps = &M::Overlap::overlaps;
+      if constexpr (M::induced_overlap)
+        selected.induced_overlaps = &M::Overlap::template overlaps<typename M::Normal>;
       selected.normal = model::law_of<typename M::Normal>();
       selected.history = {M::history_doubles > 0, M::induced_overlap};
       selected.one_material = one_material;

@@ -1,6 +1,7 @@
 // A scene chooses its contact laws by name: the linear normal law runs from a scene and is
-// listed by `mcdem check`, its spring comes from [model] stiffness, and names or combinations the
-// registry does not compile are refused at the key that asked for them.
+// listed by `mcdem check`, its spring comes from [model] stiffness and takes the multiple-contact
+// model, and names or combinations the registry does not compile are refused at the key that
+// asked for them.
 #include "base_scene.hpp"
 #include "io/input_error.hpp"
 #include "io/scene.hpp"
@@ -66,9 +67,18 @@ TEST(ContactLawScene, NamesAndCombinationsOutsideTheRegistryAreRefused) {
       refusal(replaced(std::string(base_scene), "rolling = false", "stiffness = 2e3"));
   EXPECT_NE(stray_spring.find("model.stiffness"), std::string::npos) << stray_spring;
 
-  const std::string induced_hooke =
-      refusal(replaced(hooke_scene, "stiffness = 2e3 # [N/m]",
-                       "stiffness = 2e3\n\n[model.multi_contact]\ngeometric_factor = 1.1"));
-  EXPECT_NE(induced_hooke.find("induced overlap"), std::string::npos) << induced_hooke;
-  EXPECT_NE(induced_hooke.find("hooke"), std::string::npos) << induced_hooke;
+  const std::string rolling_alone =
+      refusal(replaced(std::string(base_scene), "friction = true\nrolling = false",
+                       "friction = false\nrolling = true"));
+  EXPECT_NE(rolling_alone.find("tangential"), std::string::npos) << rolling_alone;
+}
+
+TEST(ContactLawScene, TheSpringTakesTheMultipleContactModel) {
+  ScratchFolder folder;
+  const Scene scene = read_scene(folder.write(
+      "scene.toml", replaced(hooke_scene, "stiffness = 2e3 # [N/m]",
+                             "stiffness = 2e3\n\n[model.multi_contact]\ngeometric_factor = 1.1")));
+  EXPECT_EQ(scene.setup.model.normal, "hooke");
+  EXPECT_TRUE(scene.setup.model.induced_overlap());
+  EXPECT_EQ(scene.setup.multi_contact.geometric_factor, 1.1);
 }

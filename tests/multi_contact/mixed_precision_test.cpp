@@ -28,9 +28,10 @@ SumsInBoth sums_in_both(const Simulation& sim) {
   MultiContactSettings settings = sim.multi_contact();
   settings.coupling = Coupling::lagged;
   SumsInBoth out{sim.contact_state().multi, sim.contact_state().multi, {}, {}};
-  multi_contact_overlaps<SumPrecision::double_precision>(in, settings, out.in_double,
-                                                         out.double_report);
-  multi_contact_overlaps<SumPrecision::mixed>(in, settings, out.mixed, out.mixed_report);
+  multi_contact_overlaps<SumPrecision::double_precision, model::HertzNormal>(
+      in, settings, out.in_double, out.double_report);
+  multi_contact_overlaps<SumPrecision::mixed, model::HertzNormal>(in, settings, out.mixed,
+                                                                  out.mixed_report);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include "support/model_choices.hpp"
 
 #include "kernel/laws/hertz.hpp"
+#include "kernel/model/registry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -73,6 +74,27 @@ TEST(PlateSqueeze, IteratedPlateForceMatchesTheFixedPoint) {
                                                       std::sqrt(q.radius * q.overlap), q.overlap);
       EXPECT_GT(engine, hertz * 1.001) << "the model must stiffen the grain";
     }
+}
+
+TEST(PlateSqueeze, ASpringGrainReachesTheLinearFixedPoint) {
+  // With the linear law the fixed point F = k (δ_L + c F) of the same squeeze has the closed form
+  // F = k δ_L / (1 − k c): the sweeps take their forces from the run's normal law.
+  const Squeeze q;
+  const double k = 200.0; // [N/m]: k c ≈ 0.24, a contraction
+  SimulationSetup s = squeezed_grain(q, iterated(1.125, 0.05 * q.radius, 1e-13), true);
+  const model::NormalLaw hooke = normal_law(model::HookeNormal::name);
+  s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.9, 0.0,
+                                          {hooke.name, hooke.damping_factor, k});
+  s.model.normal = model::HookeNormal::name;
+  s.model.normal_stiffness = k;
+  Simulation sim(std::move(s));
+  const double nu = hydrogel_poisson, lever = q.radius - 0.5 * q.overlap;
+  const double c =
+      1.125 * (1 + nu) * (3 - 2 * nu) / (4 * std::numbers::pi * hydrogel_modulus * lever);
+  const double predicted = k * q.overlap / (1 - k * c);
+  // δ_eff converged to 1e-13 r, 2e-12 of δ; allow 1e-10.
+  EXPECT_NEAR(sim.walls()[1].force.z, predicted, 1e-10 * predicted);
+  EXPECT_GT(sim.walls()[1].force.z, 1.2 * k * q.overlap) << "the model must stiffen the grain";
 }
 
 TEST(PlateSqueeze, LaggedConvergesToTheSameForceWhileTheGrainRests) {

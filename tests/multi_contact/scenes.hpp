@@ -11,10 +11,11 @@ inline constexpr double hydrogel_modulus = 23.3e3, hydrogel_poisson = 0.5;
 inline constexpr double hydrogel_density = 11.5;
 
 inline MaterialTable grain_and_plate_materials(double grain_modulus, double grain_poisson,
-                                               double restitution, double friction) {
+                                               double restitution, double friction,
+                                               const NormalLawConstants& law = {}) {
   return MaterialTable(
       {{"grain", grain_modulus, grain_poisson, hydrogel_density}, {"plate", 50e6, 0.5, 1000.0}},
-      {{0, 0, restitution, friction, 0.0}, {0, 1, restitution, friction, 0.0}});
+      {{0, 0, restitution, friction, 0.0}, {0, 1, restitution, friction, 0.0}}, law);
 }
 
 inline Wall plane(const char* name, Vec3 point, Vec3 normal, WallMotion motion = {}) {
