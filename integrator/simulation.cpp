@@ -3,6 +3,7 @@
 #include "blow_up.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/space_filling_order.hpp"
+#include "kernel/stage_timer.hpp"
 #include "velocity_verlet.hpp"
 
 #include <algorithm>
@@ -140,6 +141,7 @@ SimulationState Simulation::state() const {
 }
 
 void Simulation::evaluate_forces() {
+  const StageScope stage(Stage::contact_forces);
   report_ = selected_.evaluate(particles_, walls_, materials_, list_, state_, force_settings_,
                                recording_ ? &record_ : nullptr);
   if (recording_) record_.step = step_;
@@ -162,8 +164,11 @@ void Simulation::step() {
   drift(particles_, dt);
   ++step_;
   time_ = static_cast<double>(step_) * dt;
-  for (Wall& w : walls_)
-    w.move_to(time_);
+  if (!walls_.empty()) {
+    const StageScope stage(Stage::walls);
+    for (Wall& w : walls_)
+      w.move_to(time_);
+  }
   check_stability();
   if (rebuild_pending_ || needs_rebuild()) rebuild();
   evaluate_forces();
@@ -176,6 +181,7 @@ void Simulation::run(std::uint64_t steps) {
 }
 
 bool Simulation::needs_rebuild() const {
+  const StageScope stage(Stage::neighbour);
   const double limit = 0.5 * skin_;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (norm(walls_[w].point - wall_points_at_rebuild_[w]) > limit) return true;
@@ -189,6 +195,7 @@ bool Simulation::needs_rebuild() const {
 }
 
 void Simulation::check_stability() const {
+  const StageScope stage(Stage::integration);
   const Particles& p = particles_;
   const double dt = force_settings_.dt;
   // A grain that crosses half its radius in one step has outrun every contact that should have
@@ -214,6 +221,7 @@ void Simulation::check_stability() const {
 }
 
 void Simulation::rebuild() {
+  const StageScope stage(Stage::neighbour);
   const std::vector<std::uint32_t> order = space_filling_order(particles_);
   particles_.permute(order);
   NeighborList fresh =

@@ -1,10 +1,12 @@
 #include "velocity_verlet.hpp"
 
 #include "kernel/parallel.hpp"
+#include "kernel/stage_timer.hpp"
 
 namespace mcdem {
 
 void half_kick(Particles& p, double dt) {
+  const StageScope stage(Stage::integration);
   const double h = 0.5 * dt;
   parallel_for(p.size(), [&](std::size_t i) {
     const double a = h * p.inv_mass[i], b = h * p.inv_inertia[i];
@@ -14,6 +16,7 @@ void half_kick(Particles& p, double dt) {
 }
 
 void drift(Particles& p, double dt) {
+  const StageScope stage(Stage::integration);
   parallel_for(p.size(), [&](std::size_t i) {
     p.x[i] += dt * p.vx[i], p.y[i] += dt * p.vy[i], p.z[i] += dt * p.vz[i];
   });

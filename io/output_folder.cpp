@@ -4,8 +4,10 @@
 #include "hdf5_file.hpp"
 #include "hdf5_frames.hpp"
 #include "input_error.hpp"
+#include "run_summary.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <string>
@@ -18,9 +20,10 @@ constexpr const char* probes_name = "probes.csv";
 
 bool is_run_file(const std::string& name) {
   const auto starts = [&](std::string_view prefix) { return name.starts_with(prefix); };
-  return name == probes_name || name == frames_file_name || name == xdmf_file_name ||
-         name == checkpoint_file_name || name == std::string(checkpoint_file_name) + ".tmp" ||
-         starts("probes-until-step-") || starts("frames-until-step-") ||
+  return name == probes_name || name == summary_file_name || name == frames_file_name ||
+         name == xdmf_file_name || name == checkpoint_file_name ||
+         name == std::string(checkpoint_file_name) + ".tmp" || starts("probes-until-step-") ||
+         starts("summary-until-step-") || starts("frames-until-step-") ||
          starts("checkpoint-until-step-");
 }
 
@@ -44,6 +47,17 @@ std::string checkpoint_step(const std::filesystem::path& checkpoint) {
   } catch (const hdf5::Hdf5Error&) {
     return "unknown";
   }
+}
+
+// The last step a run summary names, as text for a file name; "unknown" when it cannot be read.
+std::string summary_step(const std::filesystem::path& summary) {
+  try {
+    const toml::table table = toml::parse_file(summary.string());
+    if (const auto step = table["run"]["last_step"].value<std::int64_t>())
+      return std::to_string(*step);
+  } catch (const toml::parse_error&) {
+  }
+  return "unknown";
 }
 
 } // namespace
@@ -101,6 +115,15 @@ std::filesystem::path rename_probes_aside(const std::filesystem::path& directory
   if (!std::filesystem::exists(probes)) return {};
   const auto kept = unused_name(directory, fmt::format("probes-until-step-{}", step), ".csv");
   std::filesystem::rename(probes, kept);
+  return kept;
+}
+
+std::filesystem::path rename_summary_aside(const std::filesystem::path& directory) {
+  const auto summary = directory / summary_file_name;
+  if (!std::filesystem::exists(summary)) return {};
+  const auto kept =
+      unused_name(directory, fmt::format("summary-until-step-{}", summary_step(summary)), ".toml");
+  std::filesystem::rename(summary, kept);
   return kept;
 }
 

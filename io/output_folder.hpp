@@ -10,8 +10,8 @@
 
 namespace mcdem::io {
 
-// The files of an earlier run found in `directory` (probes, frames, checkpoint and the files a
-// restart sets aside).
+// The files of an earlier run found in `directory` (probes, summary, frames, checkpoint and the
+// files a restart sets aside).
 std::vector<std::filesystem::path> run_files_in(const std::filesystem::path& directory);
 
 // Throws InputError naming the files when `directory` holds another run's files.
@@ -33,6 +33,10 @@ std::filesystem::path copy_later_frames_aside(const std::filesystem::path& direc
 // (empty when there was no probes file).
 std::filesystem::path rename_probes_aside(const std::filesystem::path& directory,
                                           std::uint64_t step);
+
+// Renames summary.toml, which describes the run a restart continues, after the last step it
+// names, and returns the new name (empty when there was no summary).
+std::filesystem::path rename_summary_aside(const std::filesystem::path& directory);
 
 // Before a restart from `restart_file`: renames the folder's checkpoint.h5 when it is another
 // file (a later checkpoint, say), which the restart's own checkpoints would replace, and returns

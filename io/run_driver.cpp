@@ -6,10 +6,12 @@
 #include "integrator/blow_up.hpp"
 #include "interrupt.hpp"
 #include "kernel/parallel.hpp"
+#include "kernel/stage_timer.hpp"
 #include "memory_limit.hpp"
 #include "output_folder.hpp"
 #include "probes.hpp"
 #include "progress.hpp"
+#include "run_summary.hpp"
 #include "scene.hpp"
 #include "scene_fingerprint.hpp"
 #include "start_warnings.hpp"
@@ -19,7 +21,6 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <system_error>
@@ -234,6 +235,17 @@ std::string shell_word(const std::string& word) {
   return quoted + "'";
 }
 
+// Ends a run, however it ended: writes its summary beside the probes and prints where its time
+// went. A summary that cannot be written is said and costs the run nothing else.
+void finish_run_summary(const RunSummary& summary, const std::filesystem::path& file) {
+  try {
+    write_run_summary(file, summary);
+  } catch (const std::runtime_error& error) {
+    fmt::print(stderr, "mcdem: warning: {}\n", error.what());
+  }
+  fmt::print("{}", timing_breakdown(summary));
+}
+
 } // namespace
 
 ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOptions& options,
@@ -283,6 +295,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const std::uint64_t checkpoint_every = scene.output.checkpoint.every;
   const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
   const std::filesystem::path probes_file = directory / "probes.csv";
+  const std::filesystem::path summary_file = directory / summary_file_name;
   const Vec3 gravity = scene.setup.gravity;
   std::optional<Simulation> started;
   std::optional<FrameWriter> frames;
@@ -321,6 +334,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     }
     if (restart_state) {
       rename_probes_aside(directory, started->step_count());
+      rename_summary_aside(directory);
       rename_other_checkpoint_aside(directory, *options.restart);
     }
     probes.emplace(probes_file, scene.output.probes, started->walls());
@@ -346,7 +360,13 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   EnergyBudget budget(simulation, gravity);
   ProgressLine progress(steps, stderr_is_terminal());
   const InterruptGuard interrupt;
-  const auto start = std::chrono::steady_clock::now();
+  StageClock& clock = StageClock::of_this_thread();
+  clock.restart();
+  const std::uint64_t rebuilds_before = simulation.rebuild_count();
+  const auto summary = [&](const char* ending) {
+    return summarise_run(simulation, scene_file.string(), ending, first, rebuilds_before,
+                         clock.times());
+  };
   bool checkpoint_written = false;
   try {
     const bool frames_need_record = frames && frames->needs_contact_record();
@@ -355,20 +375,26 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       simulation.record_contacts(frames_need_record && frame_step);
       simulation.step();
       budget.after_step(simulation);
-      probes->accumulate(simulation.last_report());
-      if (step % every == 0 || step == steps) {
-        probes->write_row(simulation);
-        budget.check(simulation);
+      const bool probe_step = step % every == 0 || step == steps;
+      {
+        const StageScope stage(Stage::output);
+        probes->accumulate(simulation.last_report());
+        if (probe_step) probes->write_row(simulation);
+        if (frames && frame_step) frames->write(simulation);
+        if (checkpoint_every != 0 && step % checkpoint_every == 0) {
+          write_checkpoint(checkpoint_file, simulation, fingerprint);
+          checkpoint_written = true;
+        }
       }
-      if (frames && frame_step) frames->write(simulation);
-      if (checkpoint_every != 0 && step % checkpoint_every == 0) {
-        write_checkpoint(checkpoint_file, simulation, fingerprint);
-        checkpoint_written = true;
-      }
+      if (probe_step) budget.check(simulation);
       progress.update(step, simulation.time());
       if (InterruptGuard::requested() && step < steps) {
-        write_checkpoint(checkpoint_file, simulation, fingerprint);
+        {
+          const StageScope stage(Stage::output);
+          write_checkpoint(checkpoint_file, simulation, fingerprint);
+        }
         progress.finish();
+        finish_run_summary(summary("interrupted"), summary_file);
         fmt::print(stderr,
                    "mcdem: stopped by signal {} after step {}; continue with\nmcdem run {} "
                    "--out {} --restart {}\n",
@@ -379,6 +405,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     }
   } catch (const BlowUp& blow_up) {
     progress.finish();
+    finish_run_summary(summary("unstable"), summary_file);
     fmt::print(stderr, "mcdem: {}\nmcdem: the probes up to the last interval are in {}\n",
                blow_up.what(), probes_file.string());
     return ExitStatus::unstable;
@@ -388,10 +415,10 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     return ExitStatus::refused;
   }
   progress.finish();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::uint64_t ran = steps > first ? steps - first : 0;
-  std::vector<std::string> written{probes_file.string()};
+  const RunSummary done = summary("done");
+  const double seconds = done.seconds();
+  const std::uint64_t ran = done.steps();
+  std::vector<std::string> written{probes_file.string(), summary_file.string()};
   if (frames) {
     written.push_back((directory / frames_file_name).string());
     written.push_back((directory / xdmf_file_name).string());
@@ -401,6 +428,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
              "wrote {}\n",
              ran, simulation.time(), seconds, static_cast<double>(ran) / seconds, thread_count(),
              fmt::join(written, ", "));
+  finish_run_summary(done, summary_file);
   return ExitStatus::done;
 }
 

@@ -15,6 +15,7 @@
 #include "pair_geometry.hpp"
 #include "parallel.hpp"
 #include "particles.hpp"
+#include "stage_timer.hpp"
 #include "tuning.hpp"
 #include "walls.hpp"
 
@@ -33,6 +34,7 @@ public:
                                 ContactForceRecord* record) {
     ContactReport report;
     if constexpr (Model::induced_overlap) {
+      const StageScope stage(Stage::multi_contact);
       const MultiContactInputs in{p, walls, materials, list};
       multi_contact_overlaps(in, settings.multi_contact, state.multi, report.multi);
     }
@@ -70,7 +72,10 @@ public:
       report.multi.residual = tally.maxima[residual];
       report.multi.largest_induced = tally.maxima[induced];
     }
-    total_wall_loads(p, walls, list, state);
+    if (!walls.empty()) {
+      const StageScope stage(Stage::walls);
+      total_wall_loads(p, walls, list, state);
+    }
     return report;
   }
 

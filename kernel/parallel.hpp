@@ -1,7 +1,8 @@
 #pragma once
 // The one place that knows about OpenMP. Every parallel loop in the engine gives each index to
 // exactly one thread and lets it write only what that index owns, so results never depend on the
-// thread count or the schedule.
+// thread count or the schedule. Each loop is timed for the stage breakdown (stage_timer.hpp).
+#include "stage_timer.hpp"
 #include "tuning.hpp"
 
 #include <array>
@@ -42,12 +43,52 @@ inline int thread_count() {
 #endif
 }
 
+// Notes one parallel loop's time and when each of its threads finished on the driving thread's
+// StageClock. A loop inside another parallel region belongs to that region and is not timed.
+class LoopTimer {
+public:
+  LoopTimer() {
+#ifdef _OPENMP
+    if (omp_get_level() > 0) return;
+#endif
+    clock_ = &StageClock::of_this_thread();
+    start_ = clock_->loop_started(static_cast<std::size_t>(thread_count()));
+  }
+  ~LoopTimer() {
+    if (clock_) clock_->loop_finished(start_, team_);
+  }
+  LoopTimer(const LoopTimer&) = delete;
+  LoopTimer& operator=(const LoopTimer&) = delete;
+
+  // By each thread of the loop once its share is done.
+  void thread_finished() {
+    if (!clock_) return;
+#ifdef _OPENMP
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    if (thread == 0) team_ = static_cast<std::size_t>(omp_get_num_threads());
+#else
+    const std::size_t thread = 0;
+#endif
+    clock_->thread_finished(thread, start_);
+  }
+
+private:
+  StageClock* clock_ = nullptr;
+  StageClock::Clock::time_point start_;
+  std::size_t team_ = 1;
+};
+
 template <class Body> void parallel_for(std::size_t count, Body&& body) {
   const auto n = static_cast<long long>(count);
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-#pragma omp parallel for schedule(static) if (parallel)
-  for (long long index = 0; index < n; ++index)
-    body(static_cast<std::size_t>(index));
+  LoopTimer timer;
+#pragma omp parallel if (parallel)
+  {
+#pragma omp for schedule(static) nowait
+    for (long long index = 0; index < n; ++index)
+      body(static_cast<std::size_t>(index));
+    timer.thread_finished();
+  }
 }
 
 // The largest value of f(index): max is exact and order-free, so the reduction is deterministic.
@@ -55,10 +96,15 @@ template <class Value> double parallel_max(std::size_t count, Value&& value) {
   const auto n = static_cast<long long>(count);
   double largest = 0.0;
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-#pragma omp parallel for schedule(static) reduction(max : largest) if (parallel)
-  for (long long index = 0; index < n; ++index) {
-    const double v = value(static_cast<std::size_t>(index));
-    if (v > largest) largest = v;
+  LoopTimer timer;
+#pragma omp parallel if (parallel)
+  {
+#pragma omp for schedule(static) reduction(max : largest) nowait
+    for (long long index = 0; index < n; ++index) {
+      const double v = value(static_cast<std::size_t>(index));
+      if (v > largest) largest = v;
+    }
+    timer.thread_finished();
   }
   return largest;
 }
@@ -112,6 +158,7 @@ Tally parallel_tally_ranges(std::size_t count, std::size_t range, Body&& body) {
   std::vector<Slot> slots(static_cast<std::size_t>(thread_count()));
   const auto ranges = static_cast<long long>((count + range - 1) / range);
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
+  LoopTimer timer;
 #pragma omp parallel if (parallel)
   {
 #ifdef _OPENMP
@@ -119,11 +166,12 @@ Tally parallel_tally_ranges(std::size_t count, std::size_t range, Body&& body) {
 #else
     Tally& mine = slots[0].tally;
 #endif
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (long long r = 0; r < ranges; ++r) {
       const std::size_t first = static_cast<std::size_t>(r) * range;
       body(first, first + range < count ? first + range : count, mine);
     }
+    timer.thread_finished();
   }
   Tally total;
   for (const auto& slot : slots)

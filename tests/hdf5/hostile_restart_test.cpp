@@ -73,7 +73,7 @@ protected:
 TEST_F(HostileRestart, ANewRunIntoAFolderOfAnotherRunIsRefusedUnlessToldToOverwrite) {
   expect_refused_untouched("run long.toml --out out --threads 1",
                            "holds the files of another run (checkpoint.h5, frames.h5, "
-                           "frames.xdmf, probes.csv)");
+                           "frames.xdmf, probes.csv and 1 more)");
   const Outcome overwritten = run_mcdem(folder, "run long.toml --out out --threads 1 --overwrite");
   ASSERT_EQ(overwritten.status, 0) << overwritten.err;
   const h5::Handle frames = h5::open_file(out / "frames.h5", false);

@@ -131,8 +131,9 @@ TEST(Run, FramesOpenInH5pyAndTheXdmfNamesWhatTheFileHolds) {
   EXPECT_EQ(check_frames(out), 0) << contents(out.string() + ".check");
   // The summary names every file the run wrote, and no checkpoint, which it did not write.
   const std::string log = contents(out.string() + ".log");
-  EXPECT_NE(log.find(fmt::format("wrote {}, {}, {}\n", (out / "probes.csv").string(),
-                                 (out / "frames.h5").string(), (out / "frames.xdmf").string())),
+  EXPECT_NE(log.find(fmt::format("wrote {}, {}, {}, {}\n", (out / "probes.csv").string(),
+                                 (out / "summary.toml").string(), (out / "frames.h5").string(),
+                                 (out / "frames.xdmf").string())),
             std::string::npos)
       << log;
   EXPECT_EQ(log.find("checkpoint"), std::string::npos) << log;

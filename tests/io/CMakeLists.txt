@@ -9,7 +9,8 @@ mcdem_add_test_suite(io_tests
   pack_test.cpp
   particle_files_test.cpp
   probes_test.cpp
-  progress_test.cpp)
+  progress_test.cpp
+  run_summary_test.cpp)
 target_link_libraries(io_tests PRIVATE mcdem::io)
 add_dependencies(io_tests mcdem)
 target_compile_definitions(io_tests PRIVATE MCDEM_EXECUTABLE="$<TARGET_FILE:mcdem>"

@@ -1,0 +1,95 @@
+// The stage clock: nested stages are charged exclusively, so the stages add up to the time
+// that passed and no more; a parallel loop notes its time and the thread that finished last.
+#include "kernel/parallel.hpp"
+#include "kernel/stage_timer.hpp"
+#include "support/thread_count.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+using namespace mcdem;
+using namespace std::chrono_literals;
+
+namespace {
+
+double seconds_between(StageClock::Clock::time_point from, StageClock::Clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
+}
+
+const StageTime& of(const StageTimes& times, Stage stage) {
+  return times[static_cast<std::size_t>(stage)];
+}
+
+} // namespace
+
+TEST(StageClock, NestedStagesAreChargedOnceAndAddUpToTheTimeThatPassed) {
+  StageClock& clock = StageClock::of_this_thread();
+  const auto before = StageClock::Clock::now();
+  clock.restart();
+  const auto started = StageClock::Clock::now();
+  {
+    const StageScope forces(Stage::contact_forces);
+    std::this_thread::sleep_for(10ms);
+    {
+      const StageScope sums(Stage::multi_contact);
+      std::this_thread::sleep_for(20ms);
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  const auto ending = StageClock::Clock::now();
+  const StageTimes times = clock.times();
+  const auto after = StageClock::Clock::now();
+  double sum = 0.0;
+  for (const StageTime& t : times)
+    sum += t.seconds;
+  // Charged twice, the 20 ms of the inner stage would push the sum past the time that passed.
+  EXPECT_LE(sum, seconds_between(before, after));
+  EXPECT_GE(sum, seconds_between(started, ending));
+  // A sleep lasts at least as long as asked.
+  EXPECT_GE(of(times, Stage::contact_forces).seconds, 0.020);
+  EXPECT_GE(of(times, Stage::multi_contact).seconds, 0.020);
+  for (Stage idle : {Stage::neighbour, Stage::integration, Stage::walls, Stage::output})
+    EXPECT_EQ(of(times, idle).seconds, 0.0) << stage_key(idle);
+  EXPECT_EQ(of(times, Stage::multi_contact).in_loops, 0.0); // no parallel loop ran in it
+}
+
+TEST(StageClock, AParallelLoopNotesItsTimeAndTheThreadThatFinishedLast) {
+  const test_threads::ScopedThreadCount two(2);
+  StageClock& clock = StageClock::of_this_thread();
+  clock.restart();
+  {
+    const StageScope stage(Stage::integration);
+    // Static schedule: index 0 is the first thread's, which alone sleeps.
+    parallel_for(64, [](std::size_t index) {
+      if (index == 0) std::this_thread::sleep_for(100ms);
+    });
+  }
+  const StageTime t = of(clock.times(), Stage::integration);
+  EXPECT_GE(t.in_loops, 0.100);
+  EXPECT_LE(t.in_loops, t.seconds);
+  EXPECT_GE(t.slowest_thread, 0.100);
+  EXPECT_LE(t.slowest_thread, t.in_loops);
+#ifdef _OPENMP
+  // The other thread is done at once: the mean is near half the slowest, the imbalance near
+  // 100 %. It is over 50 % unless that thread took over a third of the 100 ms for nothing.
+  EXPECT_GT(t.imbalance(), 0.5);
+#endif
+}
+
+TEST(StageClock, ALoopInsideAParallelLoopIsNotTimedAgain) {
+  const test_threads::ScopedThreadCount two(2);
+  StageClock& clock = StageClock::of_this_thread();
+  clock.restart();
+  {
+    const StageScope stage(Stage::neighbour);
+    parallel_for(2, [](std::size_t) {
+      parallel_for(2, [](std::size_t) { std::this_thread::sleep_for(20ms); });
+    });
+  }
+  const StageTime t = of(clock.times(), Stage::neighbour);
+  // Timed again, the inner loops would add their 40 ms to the outer loop's time.
+  EXPECT_GE(t.in_loops, 0.040);
+  EXPECT_LE(t.in_loops, t.seconds);
+}
