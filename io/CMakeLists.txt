@@ -29,6 +29,7 @@ add_library(mcdem_io
   start_warnings.cpp
   text_lines.cpp
   toml_table.cpp
+  wait_policy.cpp
   xdmf.cpp)
 add_library(mcdem::io ALIAS mcdem_io)
 target_link_libraries(mcdem_io PUBLIC mcdem::integrator mcdem::packing tomlplusplus::tomlplusplus fmt::fmt)

@@ -4,6 +4,7 @@
 #include "io/run_driver.hpp"
 
 #include "io/memory_limit.hpp"
+#include "io/wait_policy.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -124,6 +125,7 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
 
 int main(int argc, char** argv) {
   using mcdem::io::ExitStatus;
+  mcdem::io::choose_wait_policy(argv);
   CLI::App app{"mcdem: discrete-element simulation of dense packings of elastic spheres"};
   app.set_version_flag("--version", "mcdem " MCDEM_VERSION);
   app.require_subcommand(1);

@@ -10,7 +10,8 @@ mcdem_add_test_suite(io_tests
   particle_files_test.cpp
   probes_test.cpp
   progress_test.cpp
-  run_summary_test.cpp)
+  run_summary_test.cpp
+  wait_policy_test.cpp)
 target_link_libraries(io_tests PRIVATE mcdem::io)
 add_dependencies(io_tests mcdem)
 target_compile_definitions(io_tests PRIVATE MCDEM_EXECUTABLE="$<TARGET_FILE:mcdem>"
