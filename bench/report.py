@@ -254,7 +254,10 @@ def stage_tables(stages, quick, headline):
              f"{load:.2f} before it, this script's own runs included: two threads need "
              "the second core free of other jobs).",
              "", "| grains | 1 thread [ms] | 2 threads [ms] | speed-up |", "|---|---|---|---|",
-             f"| {int(size):,} | {one:.3g} | {two:.3g} | {one / two:.2f} |".replace(",", " "), ""]
+             f"| {int(size):,} | {one:.3g} | {two:.3g} | {one / two:.2f} |".replace(",", " "), "",
+             "More threads, the time of `mcdem run` by stage, runs beside other jobs and the "
+             "thread binding: [scaling.md](scaling.md) (`bench/scaling.py`, "
+             "`bench/fair_share.py`).", ""]
 
     # What each effect costs: the contact evaluation on the same fixed state.
     filter_effects = f"contact_forces/.*/grains:({grains})/threads:1"

@@ -210,6 +210,8 @@ void describe_output(const Scene& scene, const std::filesystem::path& directory,
   else
     fmt::print(out, "checkpoints    on SIGINT or SIGTERM only, to {}\n",
                (directory / checkpoint_file_name).string());
+  fmt::print(out, "summary        time by stage at the end, to {}\n",
+             (directory / summary_file_name).string());
   if (restart_state) {
     fmt::print(out, "restart        from step {} (t = {:.6g} s) of {}, {} steps left\n",
                restart_state->step, restart_state->time, options.restart->string(),

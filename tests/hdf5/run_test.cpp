@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <chrono>
 #include <csignal>
@@ -167,8 +168,14 @@ TEST(Run, SigintWritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
   ASSERT_TRUE(std::filesystem::exists(parts / "checkpoint.h5"));
   EXPECT_FALSE(std::filesystem::exists(parts / "checkpoint.h5.tmp"));
   EXPECT_EQ(check_frames(parts), 0) << contents(parts.string() + ".check");
+  // The interrupted run says where its time went, up to the step it stopped after.
+  const toml::table stopped = toml::parse_file((parts / "summary.toml").string());
+  EXPECT_EQ(stopped["run"]["ending"].value_or(std::string()), "interrupted");
+  const std::int64_t last = stopped["run"]["last_step"].value_or(std::int64_t{0});
+  EXPECT_GT(last, 0);
   ASSERT_EQ(run_mcdem(scene_file, parts, (parts / "checkpoint.h5").string()), done)
       << contents(parts.string() + ".log");
+  EXPECT_TRUE(std::filesystem::exists(parts / fmt::format("summary-until-step-{}.toml", last)));
   ASSERT_EQ(run_mcdem(scene_file, whole), done);
   EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
 }
