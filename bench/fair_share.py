@@ -4,9 +4,9 @@
     bench/fair_share.py SCENE [--mcdem build/mcdem] [--steps 300] [--rounds 3] [--threads 2]
                               [--env KEY=VALUE ...]
 
-Runs SCENE for --steps steps with --threads threads and with one thread, alone (alternating,
-fastest of --rounds), and then again while a second --threads-thread `mcdem run` of the same
-scene runs beside it (started first and kept running until the measured run ends). Each time is
+Runs SCENE for --steps steps with --threads threads and with one thread, alone, and then again
+while a second --threads-thread `mcdem run` of the same scene runs beside it (started first and
+kept running until the last measured run ends); each alternating, fastest of --rounds. Each time is
 the time of the steps from the run's summary.toml. Prints a table of the times and throughputs
 and the two figures of merit: the loaded --threads run against its solo throughput (0.5 is its
 fair share of the cores when the other job uses them as well as it does) and against one thread
@@ -97,21 +97,26 @@ def main():
                     out = scratch / f"solo{threads}"
                     solo[threads].append(
                         seconds_of(start(args.mcdem, measured, threads, out, env), out))
-            loaded = {}
-            for threads in solo:
-                load_out = scratch / "load"
-                load = start(args.mcdem, load_scene, args.threads, load_out, env)
-                wait_until_stepping(load_out, load)
-                out = scratch / f"loaded{threads}"
-                loaded[threads] = seconds_of(start(args.mcdem, measured, threads, out, env), out)
-                load.send_signal(signal.SIGKILL)
-                load.wait()
+            load_out = scratch / "load"
+            load = start(args.mcdem, load_scene, args.threads, load_out, env)
+            wait_until_stepping(load_out, load)
+            loaded = {threads: [] for threads in solo}
+            for _ in range(args.rounds):
+                for threads in solo:
+                    out = scratch / f"loaded{threads}"
+                    loaded[threads].append(
+                        seconds_of(start(args.mcdem, measured, threads, out, env), out))
+            if load.poll() is not None:
+                sys.exit("the load job ended before the measured runs did: raise its steps")
+            load.send_signal(signal.SIGKILL)
+            load.wait()
         finally:
             measured.unlink(missing_ok=True)
             load_scene.unlink(missing_ok=True)
 
     _, steps, grains = solo[1][0]
     best = {threads: min(s for s, _, _ in runs) for threads, runs in solo.items()}
+    best_loaded = {threads: min(s for s, _, _ in runs) for threads, runs in loaded.items()}
     rate = lambda seconds: steps * grains / seconds / 1e6
     print(f"{grains} grains, {steps} steps; {' '.join(args.env) or 'environment as given'}; "
           f"load average before: {load_before:.2f}")
@@ -121,11 +126,12 @@ def main():
         print(f"| {threads} thread(s) alone, fastest of {args.rounds} | {best[threads]:.3f} | "
               f"{rate(best[threads]):.2f} | 1 |")
     for threads in solo:
-        s = loaded[threads][0]
-        print(f"| {threads} thread(s) beside a {args.threads}-thread job | {s:.3f} | "
+        s = best_loaded[threads]
+        print(f"| {threads} thread(s) beside a {args.threads}-thread job, fastest of "
+              f"{args.rounds} | {s:.3f} | "
               f"{rate(s):.2f} | {best[threads] / s:.3f} |")
-    share = best[args.threads] / loaded[args.threads][0]
-    against_one = loaded[1][0] / loaded[args.threads][0]
+    share = best[args.threads] / best_loaded[args.threads]
+    against_one = best_loaded[1] / best_loaded[args.threads]
     print(f"\n{args.threads} threads loaded / alone: {share:.3f} (at least 0.45 wanted); "
           f"{args.threads} threads loaded / 1 thread loaded (in speed): {against_one:.3f} "
           f"(at least 1 wanted)")
