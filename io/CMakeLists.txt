@@ -22,12 +22,14 @@ add_library(mcdem_io
   probes.cpp
   progress.cpp
   run_driver.cpp
+  run_summary.cpp
   scene.cpp
   scene_checks.cpp
   scene_fingerprint.cpp
   start_warnings.cpp
   text_lines.cpp
   toml_table.cpp
+  wait_policy.cpp
   xdmf.cpp)
 add_library(mcdem::io ALIAS mcdem_io)
 target_link_libraries(mcdem_io PUBLIC mcdem::integrator mcdem::packing tomlplusplus::tomlplusplus fmt::fmt)
