@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <unistd.h>
 
 namespace mcdem::io::testing {
 
@@ -13,8 +14,10 @@ class ScratchFolder {
 public:
   ScratchFolder() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    // The process id keeps two checkouts' test runs on one machine out of each other's folders.
     path_ = std::filesystem::temp_directory_path() /
-            (std::string("mcdem_io_") + info->test_suite_name() + "_" + info->name());
+            (std::string("mcdem_io_") + info->test_suite_name() + "_" + info->name() + "_" +
+             std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

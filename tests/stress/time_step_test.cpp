@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 using namespace mcdem;
 using namespace mcdem::stress;
@@ -66,7 +67,8 @@ std::string scene_text(const std::string& particles, const std::string& dt, int 
 class Folder {
 public:
   explicit Folder(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() / ("mcdem_stress_" + name)) {
+      : path_(std::filesystem::temp_directory_path() /
+              ("mcdem_stress_" + name + "_" + std::to_string(::getpid()))) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
