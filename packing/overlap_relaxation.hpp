@@ -7,12 +7,14 @@
 // For a static packing this converges far sooner than inertial DEM, whose step must resolve the
 // contact oscillation and whose damping removes energy only at a restitution-given rate.
 //
-// Grains and walls share one material, so E* is the same for every contact and drops out of the
-// minimum: the positions found are the static equilibrium of any Hertz material. Each grain gets
-// a fictitious mass proportional to its radius, which makes every grain's contact frequency the
-// same (Hertz stiffness grows like r at a given δ/r), so a small grain does not set the step of
-// all. The result is the same for any thread count: each grain sums its own forces in the order
-// of its neighbour row, and the global sums go through fixed blocks.
+// The forces are the engine's: its contact loop (kernel/contact_loop.hpp) with the Hertz normal
+// law and no damping, friction or rolling, on one material for grains and walls. E* is then the
+// same for every contact and drops out of the minimum: the positions found are the static
+// equilibrium of any Hertz material. Each grain gets a fictitious mass proportional to its
+// radius, which makes every grain's contact frequency the same (Hertz stiffness grows like r at
+// a given δ/r), so a small grain does not set the step of all. The result is the same for any
+// thread count: the loop's forces are, and the sums over the grains run in grain order.
+#include "kernel/materials.hpp"
 #include "kernel/particles.hpp"
 #include "kernel/walls.hpp"
 
@@ -44,9 +46,10 @@ struct RelaxationReport {
   double mean_overlap = 0.0; // δ / r̄ over touching pairs
 };
 
-// Moves the grains (velocities are used as FIRE's and left at zero, forces left as the last
-// evaluation's, memory reordered along a space-filling curve at the start).
+// Moves the grains, which with the walls are all of material 0, `material` (velocities are used as
+// FIRE's and left at zero, forces left as the last evaluation's, memory reordered along a
+// space-filling curve at the start).
 RelaxationReport relax_overlaps(Particles& particles, const std::vector<Wall>& walls,
-                                const RelaxationSettings& settings);
+                                const Material& material, const RelaxationSettings& settings);
 
 } // namespace mcdem

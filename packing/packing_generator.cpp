@@ -257,7 +257,8 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
         (stage == 1 ? first_skin : std::clamp(skin_per_overlap * last_overlap, skin, first_skin)) *
         mean_radius(particles);
     relaxation.force_tolerance = std::max(stage_tolerance, recipe.force_tolerance);
-    RelaxationReport report = relax_overlaps(particles, box_walls(box), relaxation);
+    RelaxationReport report =
+        relax_overlaps(particles, box_walls(box), recipe.material, relaxation);
     last_overlap = report.loose ? 0.0 : report.mean_overlap;
     const double error = std::abs(last_overlap - recipe.overlap);
     done = report.converged && error <= accepted_error * recipe.overlap;
@@ -266,7 +267,8 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
       // Close enough to converge fully; the tighter balance moves the overlaps a little, so
       // look again.
       relaxation.force_tolerance = recipe.force_tolerance;
-      const RelaxationReport tight = relax_overlaps(particles, box_walls(box), relaxation);
+      const RelaxationReport tight =
+          relax_overlaps(particles, box_walls(box), recipe.material, relaxation);
       report.iterations += tight.iterations, report.rebuilds += tight.rebuilds;
       report.residual = tight.residual, report.converged = tight.converged;
       report.loose = tight.loose;

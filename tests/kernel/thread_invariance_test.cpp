@@ -1,7 +1,9 @@
 // Results must not depend on the thread count: every parallel loop gives each index to one
 // thread that writes only what it owns (kernel/parallel.hpp). A dense polydisperse packing in a
 // box of walls, with gravity, damping and friction, run through neighbour rebuilds and
-// reorders, must give the same bits at 1, 2 and 4 threads.
+// reorders, must give the same bits at 1, 2 and 4 threads, on either normal law.
+#include "integrator/time_step.hpp"
+#include "kernel/model/registry.hpp"
 #include "support/model_choices.hpp"
 #include "support/random_packing.hpp"
 #include "support/thread_count.hpp"
@@ -44,7 +46,11 @@ Outcome run_dense_packing(int threads, ModelChoice effects, double rolling_frict
   scene.skin_in_radii = 0.2; // the dense packing expands: still a rebuild every few steps
   SimulationSetup setup =
       support::packing_setup(support::PackingOptions::dense(grain_count, 7), scene);
-  setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.5, rolling_friction}});
+  const model::NormalLaw law = normal_law(effects.normal);
+  setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.5, rolling_friction}},
+                                  {law.name, law.damping_factor, effects.normal_stiffness});
+  setup.dt = scene.dt_fraction_of_safe *
+             time_step_bound(setup.particles, setup.materials, law.time_step_basis).safe_dt;
   setup.multi_contact = multi_contact;
   Simulation sim(std::move(setup));
   sim.run(effects.induced_overlap() ? multi_contact_steps : steps);
@@ -87,6 +93,16 @@ TEST(ThreadInvariance, DensePackingWithFrictionIsBitIdenticalAt124Threads) {
 
 TEST(ThreadInvariance, DensePackingWithRollingResistanceIsBitIdenticalAt124Threads) {
   check_invariance(support::model_with(true, true, true, false), 0.05);
+}
+
+// The linear normal law goes through the same loop with a stiffness of its own: 2.5e3 N/m is about
+// the Hertz tangent stiffness 2 E* √(R* δ) at this packing's mean overlap of 0.1 r̄, so the run
+// expands and rebuilds like the Hertz ones.
+TEST(ThreadInvariance, DensePackingOnTheHookeLawIsBitIdenticalAt124Threads) {
+  ModelChoice hooke = support::model_with(true, true, false, false);
+  hooke.normal = model::HookeNormal::name;
+  hooke.normal_stiffness = 2.5e3;
+  check_invariance(hooke, 0.0);
 }
 
 // The multiple-contact model's items write δ_eff and the force to both entries of a pair inside a

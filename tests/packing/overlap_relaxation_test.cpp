@@ -19,6 +19,8 @@ Wall plane(const char* name, Vec3 point, Vec3 normal) {
   return w;
 }
 
+const Material glass{"glass", 63e9, 0.22, 2500.0};
+
 Particles pair_at(double left, double right, double radius) {
   Particles p;
   p.add({{left, 0.0, 0.0}, {}, {}, radius, 1000.0, 0, 1});
@@ -39,7 +41,7 @@ TEST(OverlapRelaxation, TwoGrainsBetweenWallsShareTheSqueezeEvenly) {
   RelaxationSettings settings;
   settings.skin = 0.2 * r;
   settings.force_tolerance = 1e-10;
-  const RelaxationReport report = relax_overlaps(p, walls, settings);
+  const RelaxationReport report = relax_overlaps(p, walls, glass, settings);
   ASSERT_TRUE(report.converged);
   const double wall_overlap = 0.1 * r / (2.0 + std::cbrt(2.0));
   const std::size_t left = p.tag[0] == 1 ? 0 : 1, right = 1 - left;
@@ -56,7 +58,7 @@ TEST(OverlapRelaxation, ALooseGrainIsLeftWhereItIs) {
   Particles p = pair_at(2.0 * r, 5.0 * r, r);
   RelaxationSettings settings;
   settings.skin = 0.2 * r;
-  const RelaxationReport report = relax_overlaps(p, walls, settings);
+  const RelaxationReport report = relax_overlaps(p, walls, glass, settings);
   EXPECT_TRUE(report.converged);
   EXPECT_TRUE(report.loose);
   const std::size_t first = p.tag[0] == 1 ? 0 : 1;
