@@ -30,15 +30,12 @@ constexpr std::uint64_t delay_iterations = 5;
 // box before FIRE has learnt its step.
 constexpr double largest_move = 0.1;
 // The contact sums come from the loop's record of every contact (kernel/contact_force_record.hpp),
-// which is costly (recording every eighth evaluation made the first minimisation of 10⁴ grains
-// three times slower; every 64th costs a few per cent): it is taken when the residual may have
-// reached the tolerance, and at least every this many iterations, so that the mean contact force
-// that estimates the residual in between stays current.
+// which costs several force evaluations (its memory is new each time: recording every eighth
+// evaluation made the first minimisation of 10⁴ grains three times slower). Between records the
+// residual is estimated with the last recorded mean contact force; an estimate at the tolerance is
+// checked by evaluating the same positions again with the record. This many iterations at most go
+// between records, so that the estimate stays close.
 constexpr std::uint64_t record_interval = 64;
-// An evaluation is recorded when the residual estimated with the last recorded mean contact force
-// is within this factor of the tolerance: FIRE's residual falls unevenly, and a record that does
-// not end the minimisation is wasted.
-constexpr double record_margin = 1.1;
 
 // The engine's contact model reduced to its elastic normal law: the energy minimised is that of
 // the Hertz contacts, with nothing that dissipates or remembers.
@@ -163,7 +160,7 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
   double step = first_step, mixing = mixing_start;
   std::uint64_t descending = 0; // iterations since the power last turned negative
   const double half_skin_squared = 0.25 * settings.skin * settings.skin;
-  for (;; ++report.iterations) {
+  for (;;) {
     const bool recorded = since_record == 0;
     if (sums.contacts == 0) contacts = ContactSums{}; // no record needed to know there are none
     if (sums.contacts == 0 || (recorded && contacts.largest_overlap <= settings.loose_overlap)) {
@@ -171,12 +168,15 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
       report.residual = 0.0;
       break;
     }
-    // Exact when recorded; between records, an estimate that only decides when to record.
     report.residual =
         std::sqrt(sums.force_squared / static_cast<double>(n)) / contacts.mean_contact_force();
-    if (recorded && report.residual <= settings.force_tolerance) {
-      report.converged = true;
-      break;
+    if (report.residual <= settings.force_tolerance) {
+      if (recorded) {
+        report.converged = true;
+        break;
+      }
+      sums = evaluate(true); // the same positions give the same forces, to the bit
+      continue;
     }
     if (report.iterations >= settings.max_iterations) break;
 
@@ -223,10 +223,10 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
       return dx * dx + dy * dy + dz * dz;
     });
     if (moved > half_skin_squared) rebuild();
+    ++report.iterations;
     // The last evaluation before the iteration limit is recorded, so the report is exact.
-    const bool record_next = ++since_record >= record_interval ||
-                             report.residual <= record_margin * settings.force_tolerance ||
-                             report.iterations + 1 >= settings.max_iterations;
+    const bool record_next =
+        ++since_record >= record_interval || report.iterations >= settings.max_iterations;
     sums = evaluate(record_next);
   }
   report.coordination = 2.0 * contacts.pair_contacts / static_cast<double>(n);
