@@ -38,9 +38,17 @@ public:
     }
     MultiContactPass mc;
     if constexpr (Model::induced_overlap) mc = {&state.multi, settings.multi_contact.gap};
-    // Each block records its own contacts; joined in block order they are in grain order.
-    std::vector<ContactForceRecord> block_records;
-    if (record) block_records.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
+    // Each block records its own contacts; joined in block order they are in grain order. Kept
+    // from one recorded evaluation to the next, which then writes into memory already mapped
+    // instead of faulting in fresh pages (several force evaluations' worth on 10⁴ grains). The
+    // workers reach the calling thread's copy through the reference.
+    static thread_local std::vector<ContactForceRecord> kept_block_records;
+    std::vector<ContactForceRecord>& block_records = kept_block_records;
+    if (record) {
+      block_records.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
+      for (ContactForceRecord& block_record : block_records)
+        block_record.clear();
+    }
     const Tally tally = parallel_tally_ranges(
         p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
           static thread_local ContactBatch batch;
