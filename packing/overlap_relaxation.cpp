@@ -122,7 +122,7 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
   }
   const MaterialTable materials({material}, {});
   // One material; the coupling is read only with an induced overlap.
-  const SelectedModel model = select_model(elastic_hertz(), Coupling::lagged, true);
+  const SelectedModel model = select_model(elastic_hertz(), MultiContactSettings{}, true);
   // Masses are the law's force at unit radius and overlap times r: a grain's acceleration is
   // then δ √(R* δ) / r whatever the material, the units the steps above are in.
   const double mass_per_radius =
