@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "blow_up.hpp"
+#include "kernel/first_touch.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/space_filling_order.hpp"
 #include "velocity_verlet.hpp"
@@ -214,13 +215,15 @@ void Simulation::check_stability() const {
 }
 
 void Simulation::rebuild() {
-  const std::vector<std::uint32_t> order = space_filling_order(particles_);
+  const AlignedVector<std::uint32_t> order = space_filling_order(particles_);
   particles_.permute(order);
   NeighborList fresh =
       build_neighbor_list(particles_, walls_, skin_ + force_settings_.multi_contact.gap, grid_);
   state_.rebuild(list_, fresh, order, selected_.history);
   list_ = std::move(fresh);
-  x_at_rebuild_ = particles_.x, y_at_rebuild_ = particles_.y, z_at_rebuild_ = particles_.z;
+  copy_in_parallel(x_at_rebuild_, particles_.x);
+  copy_in_parallel(y_at_rebuild_, particles_.y);
+  copy_in_parallel(z_at_rebuild_, particles_.z);
   wall_points_at_rebuild_.clear();
   for (const Wall& w : walls_)
     wall_points_at_rebuild_.push_back(w.point);
@@ -229,12 +232,11 @@ void Simulation::rebuild() {
 }
 
 std::uint64_t Simulation::contact_count() const {
-  std::uint64_t grains = 0, walls = 0;
-  for (auto c : state_.grain_contacts)
-    grains += c;
-  for (auto c : state_.wall_contacts)
-    walls += c;
-  return grains / 2 + walls;
+  const Tally touching = parallel_tally(state_.grain_contacts.size(), [&](std::size_t i, Tally& t) {
+    t.counts[0] += state_.grain_contacts[i];
+    t.counts[1] += state_.wall_contacts[i];
+  });
+  return touching.counts[0] / 2 + touching.counts[1];
 }
 
 MemoryUse Simulation::memory() const {

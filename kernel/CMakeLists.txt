@@ -1,9 +1,11 @@
 add_library(mcdem_kernel
+  bounding_box.cpp
   cell_grid.cpp
   contact_batch.cpp
   contact_blocks.cpp
   contact_state.cpp
   contact_tensors.cpp
+  key_order.cpp
   materials.cpp
   model/model_choice.cpp
   model/registry.cpp
@@ -11,7 +13,8 @@ add_library(mcdem_kernel
   neighbor_list.cpp
   particles.cpp
   space_filling_order.cpp
-  walls.cpp)
+  walls.cpp
+  wall_loads.cpp)
 add_library(mcdem::kernel ALIAS mcdem_kernel)
 target_include_directories(mcdem_kernel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcdem_kernel PUBLIC OpenMP::OpenMP_CXX fmt::fmt mcdem_warnings

@@ -1,8 +1,19 @@
 #pragma once
 // Particle and contact arrays start on a cache line, so vector loads never straddle two lines
 // and per-thread blocks of an array never share a line at their start.
+//
+// First touch: an operating system places a page of memory on the socket of the thread that
+// first writes it, so a large array must be first written by the threads that use it, each its
+// own static range of the parallel loops (kernel/parallel.hpp). vector(n) and resize(n) therefore
+// leave elements of a trivially copyable type (numbers, Vec3) unwritten here, so the pages stay
+// untouched, and the large arrays are filled by a parallel loop afterwards
+// (kernel/first_touch.hpp); a serial fill, assign(n, value) or vector(n, value), would place the
+// whole array on the socket of the calling thread. Give resize a value where the new elements
+// are read before they are written.
 #include <cstddef>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace mcdem {
@@ -19,6 +30,16 @@ template <class T> struct CacheAlignedAllocator {
   }
   void deallocate(T* pointer, std::size_t) noexcept {
     ::operator delete (pointer, std::align_val_t{cache_line_bytes});
+  }
+  // Writes nothing for a trivially copyable type, whose objects the allocation creates
+  // (see first touch above).
+  template <class U>
+  void construct(U* pointer) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    if constexpr (!(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>))
+      ::new (static_cast<void*>(pointer)) U;
+  }
+  template <class U, class... Args> void construct(U* pointer, Args&&... args) {
+    ::new (static_cast<void*>(pointer)) U(std::forward<Args>(args)...);
   }
   template <class U> bool operator==(const CacheAlignedAllocator<U>&) const noexcept {
     return true;

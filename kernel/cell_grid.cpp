@@ -1,8 +1,13 @@
 #include "cell_grid.hpp"
 
+#include "bounding_box.hpp"
+#include "first_touch.hpp"
+#include "key_order.hpp"
+#include "parallel.hpp"
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <limits>
 
 namespace mcdem {
 
@@ -20,18 +25,9 @@ std::array<int, 3> CellGrid::cell_of(const Vec3& p) const {
 
 void CellGrid::build(const Particles& particles, double min_cell_size) {
   const std::size_t n = particles.size();
-  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-          std::numeric_limits<double>::max()};
-  Vec3 hi = -lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo = {std::min(lo.x, particles.x[i]), std::min(lo.y, particles.y[i]),
-          std::min(lo.z, particles.z[i])};
-    hi = {std::max(hi.x, particles.x[i]), std::max(hi.y, particles.y[i]),
-          std::max(hi.z, particles.z[i])};
-  }
-  if (n == 0) lo = hi = {};
-  origin_ = lo;
-  const Vec3 extent = hi - lo;
+  const BoundingBox box = n == 0 ? BoundingBox{} : bounding_box(particles);
+  origin_ = box.lo;
+  const Vec3 extent = box.hi - box.lo;
   const double max_cells = 2.0 * static_cast<double>(n) + 64.0;
   cell_size_ = min_cell_size;
   for (;;) {
@@ -43,19 +39,24 @@ void CellGrid::build(const Particles& particles, double min_cell_size) {
     cell_size_ *= 1.25;
   }
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
-  cell_start_.assign(cells + 1, 0);
   AlignedVector<std::uint32_t> cell_index(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     const auto c = cell_of(particles.position(i));
     cell_index[i] = static_cast<std::uint32_t>(linear(c[0], c[1], c[2]));
-    ++cell_start_[cell_index[i] + 1];
-  }
-  for (std::size_t c = 0; c < cells; ++c)
-    cell_start_[c + 1] += cell_start_[c];
-  sorted_.resize(n);
-  AlignedVector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    sorted_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+  });
+  // Sorted by cell, a cell's grains in index order: what a serial counting sort gives.
+  KeyOrder by_cell = order_by_key(cell_index, static_cast<unsigned>(std::bit_width(cells - 1)));
+  AlignedVector<std::uint32_t>().swap(cell_index);
+  sorted_ = std::move(by_cell.index);
+  // Cell c starts at the first sorted grain of a cell ≥ c; each c is written by one position.
+  const AlignedVector<std::uint32_t>& cell = by_cell.key;
+  resize_for_parallel_fill(cell_start_, cells + 1);
+  parallel_for(n + 1, [&](std::size_t k) {
+    const std::size_t from = k == 0 ? 0 : cell[k - 1] + 1;
+    const std::size_t to = k == n ? cells : cell[k];
+    for (std::size_t c = from; c <= to; ++c)
+      cell_start_[c] = static_cast<std::uint32_t>(k);
+  });
 }
 
 } // namespace mcdem

@@ -56,7 +56,7 @@ struct KeptPairs {
   void resize(std::size_t size) {
     for (auto* v : {&sx, &sy, &sz, &ra, &rb, &dvx, &dvy, &dvz, &wax, &way, &waz, &wbx, &wby, &wbz,
                     &inverse_mass_a, &inverse_mass_b})
-      v->resize(size);
+      v->resize(size, 0.0);
   }
 };
 
@@ -114,13 +114,13 @@ struct ContactBatch {
     if (forces.touching.size() >= size) return;
     for (auto* v : {&forces.touching, &forces.coincident, &overlaps.touches, &kept.grain,
                     &kept.partner, &kept.slot, &kept.entry})
-      v->resize(size);
-    kept.spring.resize(size);
+      v->resize(size, {});
+    kept.spring.resize(size, {});
     for (auto* v : {&forces.fx, &forces.fy, &forces.fz, &forces.tx, &forces.ty, &forces.tz,
                     &forces.px, &forces.py, &forces.pz, &forces.rx, &forces.ry, &forces.rz,
                     &forces.normal_force, &overlaps.overlap_change, &overlaps.induced,
                     &overlaps.effective, &overlaps.elastic, &kept.effective, &kept.elastic})
-      v->resize(size);
+      v->resize(size, {});
     kept.pairs.resize(size);
   }
 

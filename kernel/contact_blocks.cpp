@@ -1,6 +1,7 @@
 #include "contact_blocks.hpp"
 
 #include "parallel.hpp"
+#include "prefix_sum.hpp"
 
 #include <algorithm>
 
@@ -20,12 +21,12 @@ std::uint32_t entries_evaluated_by_partners(const NeighborList& list, std::size_
 
 AlignedVector<std::uint32_t> spring_offsets(const NeighborList& list) {
   const std::size_t n = list.size();
-  AlignedVector<std::uint32_t> offsets(n + 1, 0);
+  AlignedVector<std::uint32_t> offsets(n + 1);
+  offsets[0] = 0;
   parallel_for(n, [&](std::size_t i) {
     offsets[i + 1] = list.offsets[i + 1] - list.offsets[i] - entries_evaluated_by_partners(list, i);
   });
-  for (std::size_t k = 1; k <= n; ++k)
-    offsets[k] += offsets[k - 1];
+  inclusive_scan_in_parallel(offsets);
   return offsets;
 }
 

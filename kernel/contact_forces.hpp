@@ -16,6 +16,7 @@
 #include "parallel.hpp"
 #include "particles.hpp"
 #include "tuning.hpp"
+#include "wall_loads.hpp"
 #include "walls.hpp"
 
 #include <algorithm>
@@ -254,24 +255,6 @@ private:
     p.tx[i] = torque.x, p.ty[i] = torque.y, p.tz[i] = torque.z;
     state.grain_contacts[i] = sums.touching_grains;
     state.wall_contacts[i] = touching_walls;
-  }
-
-  // Serial, in grain order, so the totals are the same for any thread count.
-  static void total_wall_loads(const Particles& p, std::vector<Wall>& walls,
-                               const NeighborList& list, const ContactState& state) {
-    for (Wall& wall : walls)
-      wall.force = wall.torque = Vec3{};
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (state.wall_contacts[i] == 0) continue;
-      for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
-        Wall& wall = walls[list.walls[w]];
-        const Vec3 on_wall = -state.wall_forces[w];
-        const double h = wall.signed_distance(p.position(i));
-        const Vec3 contact_point = p.position(i) - 0.5 * (p.radius[i] + h) * wall.normal;
-        wall.force += on_wall;
-        wall.torque += cross(contact_point - wall.point, on_wall);
-      }
-    }
   }
 };
 

@@ -1,36 +1,42 @@
 #include "contact_state.hpp"
 
+#include "first_touch.hpp"
 #include "parallel.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace mcdem {
 
 namespace {
-// Where old grain q's row holds old partner p, or none.
-std::int64_t find_entry(const AlignedVector<std::uint32_t>& offsets,
-                        const AlignedVector<std::uint32_t>& entries, std::uint32_t q,
-                        std::uint32_t p, bool sorted) {
-  if (offsets.empty() || q + 1 >= offsets.size()) return -1;
+// Entries are 32-bit like the list's offsets; half the bytes of a signed 64-bit index, and a
+// rebuild holds one per entry of the new list.
+constexpr std::uint32_t no_entry = std::numeric_limits<std::uint32_t>::max();
+using OldEntries = AlignedVector<std::uint32_t>;
+
+// Where old grain q's row holds old partner p, or no_entry.
+std::uint32_t find_entry(const AlignedVector<std::uint32_t>& offsets,
+                         const AlignedVector<std::uint32_t>& entries, std::uint32_t q,
+                         std::uint32_t p, bool sorted) {
+  if (offsets.empty() || q + 1 >= offsets.size()) return no_entry;
   const auto first = entries.begin() + offsets[q];
   const auto last = entries.begin() + offsets[q + 1];
   const auto it = sorted ? std::lower_bound(first, last, p) : std::find(first, last, p);
-  if (it == last || *it != p) return -1;
-  return it - entries.begin();
+  if (it == last || *it != p) return no_entry;
+  return static_cast<std::uint32_t>(it - entries.begin());
 }
 
-template <class T>
-void carry(AlignedVector<T>& values, const std::vector<std::int64_t>& old_entry, bool wanted) {
+template <class T> void carry(AlignedVector<T>& values, const OldEntries& old_entry, bool wanted) {
   if (!wanted) {
     AlignedVector<T>().swap(values);
     return;
   }
-  AlignedVector<T> carried(old_entry.size(), T{});
+  AlignedVector<T> carried;
+  resize_for_parallel_fill(carried, old_entry.size());
   const bool have_old = !values.empty();
-  if (have_old)
-    parallel_for(old_entry.size(), [&](std::size_t s) {
-      if (old_entry[s] >= 0) carried[s] = values[static_cast<std::size_t>(old_entry[s])];
-    });
+  parallel_for(old_entry.size(), [&](std::size_t s) {
+    carried[s] = have_old && old_entry[s] != no_entry ? values[old_entry[s]] : T{};
+  });
   values.swap(carried);
 }
 
@@ -40,24 +46,26 @@ void carry(AlignedVector<T>& values, const std::vector<std::int64_t>& old_entry,
 // grain of the pair the lower index (ξ_ba = −ξ_ab).
 AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
                                   const AlignedVector<std::uint32_t>& old_offsets,
-                                  const std::vector<std::int64_t>& old_entry,
-                                  const NeighborList& old_list, const NeighborList& new_list,
+                                  const OldEntries& old_entry, const NeighborList& old_list,
+                                  const NeighborList& new_list,
                                   const AlignedVector<std::uint32_t>& new_offsets,
-                                  const std::vector<std::uint32_t>& new_to_old) {
-  AlignedVector<Vec3> carried(new_offsets.back(), Vec3{});
-  if (springs.empty()) return carried;
+                                  const AlignedVector<std::uint32_t>& new_to_old) {
+  AlignedVector<Vec3> carried;
+  resize_for_parallel_fill(carried, new_offsets.back());
+  // Grain i's slots are new_offsets[i] .. new_offsets[i+1], each written once below.
   parallel_for(new_list.size(), [&](std::size_t i) {
     for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
-      if (old_entry[s] < 0) continue;
       const std::size_t slot = spring_slot(new_list, new_offsets, i, s);
       if (slot == no_spring) continue;
+      carried[slot] = Vec3{};
+      if (springs.empty() || old_entry[s] == no_entry) continue;
       const std::uint32_t j = new_list.partners[s];
       const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
       const std::uint32_t old_lower = std::min(old_i, old_j), old_upper = std::max(old_i, old_j);
-      const auto lower_entry =
-          static_cast<std::uint32_t>(old_i < old_j ? old_entry[s]
-                                                   : find_entry(old_list.offsets, old_list.partners,
-                                                                old_lower, old_upper, true));
+      const std::uint32_t lower_entry =
+          old_i < old_j
+              ? old_entry[s]
+              : find_entry(old_list.offsets, old_list.partners, old_lower, old_upper, true);
       const Vec3& old = springs[spring_slot(old_list, old_offsets, old_lower, lower_entry)];
       const bool swapped = (i < j) != (old_i < old_j);
       carried[slot] = swapped ? -old : old;
@@ -68,11 +76,10 @@ AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
 } // namespace
 
 void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new_list,
-                           const std::vector<std::uint32_t>& new_to_old,
+                           const AlignedVector<std::uint32_t>& new_to_old,
                            const ContactHistory& kept) {
   const std::size_t n = new_list.size();
-  std::vector<std::int64_t> old_grain_entry(new_list.partners.size(), -1);
-  std::vector<std::int64_t> old_wall_entry(new_list.walls.size(), -1);
+  OldEntries old_grain_entry(new_list.partners.size()), old_wall_entry(new_list.walls.size());
   parallel_for(n, [&](std::size_t p) {
     const std::uint32_t q = new_to_old[p];
     for (std::uint32_t s = new_list.offsets[p]; s < new_list.offsets[p + 1]; ++s)
@@ -91,9 +98,9 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
     AlignedVector<Vec3>().swap(grain_springs);
   items = std::move(new_items);
   carry(wall_springs, old_wall_entry, kept.springs);
-  wall_forces.assign(new_list.walls.size(), Vec3{});
-  grain_contacts.assign(n, 0);
-  wall_contacts.assign(n, 0);
+  assign_in_parallel(wall_forces, new_list.walls.size(), Vec3{});
+  assign_in_parallel(grain_contacts, n, 0u);
+  assign_in_parallel(wall_contacts, n, 0u);
 
   const bool mc = kept.induced_overlap;
   // The forces and effective overlaps seed the next step's sums (lagged) or sweeps (iterated).
@@ -103,11 +110,11 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
   carry(multi.wall_elastic_force, old_wall_entry, mc);
   if (mc) {
     multi.mirror = mirror_entries(new_list);
-    multi.normal.assign(new_list.partners.size(), Vec3{});
-    multi.overlap.assign(new_list.partners.size(), 0.0);
-    multi.induced_sum.assign(new_list.partners.size(), 0.0);
-    multi.wall_overlap.assign(new_list.walls.size(), 0.0);
-    multi.wall_induced_sum.assign(new_list.walls.size(), 0.0);
+    assign_in_parallel(multi.normal, new_list.partners.size(), Vec3{});
+    assign_in_parallel(multi.overlap, new_list.partners.size(), 0.0);
+    assign_in_parallel(multi.induced_sum, new_list.partners.size(), 0.0);
+    assign_in_parallel(multi.wall_overlap, new_list.walls.size(), 0.0);
+    assign_in_parallel(multi.wall_induced_sum, new_list.walls.size(), 0.0);
   } else {
     multi = MultiContactRows{};
   }

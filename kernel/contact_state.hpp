@@ -49,7 +49,7 @@ struct ContactState {
   // Sizes the arrays for a new list and carries every per-entry value of a pair that is in both
   // lists; new_to_old maps the new grain indices to those of the old list.
   void rebuild(const NeighborList& old_list, const NeighborList& new_list,
-               const std::vector<std::uint32_t>& new_to_old, const ContactHistory& kept);
+               const AlignedVector<std::uint32_t>& new_to_old, const ContactHistory& kept);
   // Lays the items and the grain springs out for `list` (kernel/contact_blocks.hpp) without
   // values: for a state restored from a checkpoint, whose springs are already in that layout.
   void index_springs(const NeighborList& list, const ContactHistory& kept);

@@ -56,7 +56,7 @@ struct GrainContacts {
     if (px.size() < padded)
       for (auto* v :
            {&px, &py, &pz, &mx, &my, &mz, &source_scale, &inverse_floor, &is_target, &sum})
-        v->resize(padded);
+        v->resize(padded, 0.0);
     // Padding lanes keep the points and normals an earlier grain left there: no target, so the
     // sums' select drops their terms, finite or not, and only is_target needs a store.
     for (std::size_t k = contacts; k < padded; ++k)

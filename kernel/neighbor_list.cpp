@@ -1,6 +1,8 @@
 #include "neighbor_list.hpp"
 
+#include "first_touch.hpp"
 #include "parallel.hpp"
+#include "prefix_sum.hpp"
 
 #include <algorithm>
 
@@ -13,10 +15,7 @@ std::size_t NeighborList::bytes() const {
 
 namespace {
 double largest_radius(const Particles& particles) {
-  double r = 0.0;
-  for (double ri : particles.radius)
-    r = std::max(r, ri);
-  return r;
+  return parallel_max(particles.size(), [&](std::size_t i) { return particles.radius[i]; });
 }
 
 template <class Visit>
@@ -37,11 +36,6 @@ void visit_walls(const Particles& p, const std::vector<Wall>& walls, std::size_t
     if (p.radius[i] - walls[w].signed_distance(p.position(i)) > -margin)
       visit(static_cast<std::uint32_t>(w));
 }
-
-void scan(AlignedVector<std::uint32_t>& offsets) {
-  for (std::size_t k = 1; k < offsets.size(); ++k)
-    offsets[k] += offsets[k - 1];
-}
 } // namespace
 
 NeighborList build_neighbor_list(const Particles& particles, const std::vector<Wall>& walls,
@@ -49,8 +43,9 @@ NeighborList build_neighbor_list(const Particles& particles, const std::vector<W
   const std::size_t n = particles.size();
   grid.build(particles, 2.0 * largest_radius(particles) + margin);
   NeighborList list;
-  list.offsets.assign(n + 1, 0);
-  list.wall_offsets.assign(n + 1, 0);
+  resize_for_parallel_fill(list.offsets, n + 1);
+  resize_for_parallel_fill(list.wall_offsets, n + 1);
+  list.offsets[0] = list.wall_offsets[0] = 0;
   parallel_for(n, [&](std::size_t i) {
     std::uint32_t count = 0, wall_count = 0;
     visit_partners(particles, grid, i, margin, [&](std::uint32_t) { ++count; });
@@ -58,8 +53,8 @@ NeighborList build_neighbor_list(const Particles& particles, const std::vector<W
     list.offsets[i + 1] = count;
     list.wall_offsets[i + 1] = wall_count;
   });
-  scan(list.offsets);
-  scan(list.wall_offsets);
+  inclusive_scan_in_parallel(list.offsets);
+  inclusive_scan_in_parallel(list.wall_offsets);
   list.partners.resize(list.offsets[n]);
   list.walls.resize(list.wall_offsets[n]);
   parallel_for(n, [&](std::size_t i) {

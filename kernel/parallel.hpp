@@ -137,4 +137,25 @@ template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
                                [&](std::size_t first, std::size_t, Tally& t) { body(first, t); });
 }
 
+// Ranges of this many indices give each thread one range of [0, count): for a stage whose ranges
+// each keep a running state (a prefix sum, a histogram). Below minimum_parallel_count there is one
+// range. Where the cuts fall follows the thread count, so such a stage must give the same result
+// for any cut (integer counts, a stable order).
+inline std::size_t range_per_thread(std::size_t count) {
+  const std::size_t ranges =
+      count >= minimum_parallel_count() ? static_cast<std::size_t>(thread_count()) : 1;
+  return count == 0 ? 1 : (count + ranges - 1) / ranges;
+}
+
+// body(first, last) for [0, count) cut into ranges of `range` indices, in parallel.
+template <class Body> void parallel_for_ranges(std::size_t count, std::size_t range, Body&& body) {
+  const auto ranges = static_cast<long long>((count + range - 1) / range);
+  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
+#pragma omp parallel for schedule(static) if (parallel)
+  for (long long r = 0; r < ranges; ++r) {
+    const std::size_t first = static_cast<std::size_t>(r) * range;
+    body(first, first + range < count ? first + range : count);
+  }
+}
+
 } // namespace mcdem

@@ -1,5 +1,8 @@
 #include "particles.hpp"
 
+#include "first_touch.hpp"
+#include "parallel.hpp"
+
 #include <numbers>
 
 namespace mcdem {
@@ -23,21 +26,27 @@ void Particles::add(const ParticleInit& init) {
 }
 
 namespace {
+// Each thread writes the static range of the new order it owns; the array an earlier component
+// gave up is the next one's scratch, so a reorder holds one spare array, not a second set.
 template <class T>
-void permute_array(AlignedVector<T>& values, const std::vector<std::uint32_t>& new_to_old) {
-  AlignedVector<T> permuted(values.size());
-  for (std::size_t k = 0; k < new_to_old.size(); ++k)
-    permuted[k] = values[new_to_old[k]];
-  values.swap(permuted);
+void permute_array(AlignedVector<T>& values, const AlignedVector<std::uint32_t>& new_to_old,
+                   AlignedVector<T>& scratch) {
+  if (scratch.size() != values.size()) resize_for_parallel_fill(scratch, values.size());
+  const T* in = values.data();
+  T* out = scratch.data();
+  parallel_for(new_to_old.size(), [&](std::size_t k) { out[k] = in[new_to_old[k]]; });
+  values.swap(scratch);
 }
 } // namespace
 
-void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
+void Particles::permute(const AlignedVector<std::uint32_t>& new_to_old) {
+  AlignedVector<double> scratch;
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                   &inv_mass, &inv_inertia})
-    permute_array(*a, new_to_old);
-  permute_array(material, new_to_old);
-  permute_array(tag, new_to_old);
+    permute_array(*a, new_to_old, scratch);
+  AlignedVector<std::uint32_t> index_scratch;
+  permute_array(material, new_to_old, index_scratch);
+  permute_array(tag, new_to_old, index_scratch);
 }
 
 std::size_t Particles::bytes() const {

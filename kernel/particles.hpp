@@ -41,7 +41,7 @@ public:
   double inertia(std::size_t i) const { return 1.0 / inv_inertia[i]; }
 
   // new_to_old[k] is the index that becomes index k.
-  void permute(const std::vector<std::uint32_t>& new_to_old);
+  void permute(const AlignedVector<std::uint32_t>& new_to_old);
   std::size_t bytes() const;
 };
 

@@ -1,13 +1,18 @@
 #include "space_filling_order.hpp"
 
+#include "bounding_box.hpp"
+#include "key_order.hpp"
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace mcdem {
 
 namespace {
-std::uint64_t spread_bits(std::uint64_t v) {
+constexpr unsigned quantisation_bits = 10; // 1024 steps per axis
+
+std::uint32_t spread_bits(std::uint32_t v) {
   v &= 0x3ff;
   v = (v | (v << 16)) & 0x30000ff;
   v = (v | (v << 8)) & 0x300f00f;
@@ -17,32 +22,24 @@ std::uint64_t spread_bits(std::uint64_t v) {
 }
 } // namespace
 
-std::vector<std::uint32_t> space_filling_order(const Particles& p) {
+AlignedVector<std::uint32_t> space_filling_order(const Particles& p) {
   const std::size_t n = p.size();
-  double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-                  std::numeric_limits<double>::max()};
-  double hi[3] = {-lo[0], -lo[1], -lo[2]};
+  const BoundingBox box = bounding_box(p);
+  const double lo[3] = {box.lo.x, box.lo.y, box.lo.z}, hi[3] = {box.hi.x, box.hi.y, box.hi.z};
   const AlignedVector<double>* coords[3] = {&p.x, &p.y, &p.z};
-  for (int a = 0; a < 3; ++a)
-    for (double v : *coords[a])
-      lo[a] = std::min(lo[a], v), hi[a] = std::max(hi[a], v);
-  std::vector<std::uint64_t> keys(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t code = 0;
+  AlignedVector<std::uint32_t> codes(n);
+  parallel_for(n, [&](std::size_t i) {
+    std::uint32_t code = 0;
     for (int a = 0; a < 3; ++a) {
       const double span = hi[a] - lo[a];
       const double unit = span > 0.0 ? ((*coords[a])[i] - lo[a]) / span : 0.0;
       const double clamped = std::isfinite(unit) ? std::clamp(unit, 0.0, 1.0) : 0.0;
-      const auto q = static_cast<std::uint64_t>(clamped * 1023.0);
+      const auto q = static_cast<std::uint32_t>(clamped * 1023.0);
       code |= spread_bits(q) << a;
     }
-    keys[i] = (code << 32) | i;
-  }
-  std::sort(keys.begin(), keys.end());
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t k = 0; k < n; ++k)
-    order[k] = static_cast<std::uint32_t>(keys[k] & 0xffffffffu);
-  return order;
+    codes[i] = code;
+  });
+  return order_by_key(codes, 3 * quantisation_bits).index;
 }
 
 } // namespace mcdem

@@ -6,10 +6,9 @@
 #include "particles.hpp"
 
 #include <cstdint>
-#include <vector>
 
 namespace mcdem {
 
-std::vector<std::uint32_t> space_filling_order(const Particles& particles);
+AlignedVector<std::uint32_t> space_filling_order(const Particles& particles);
 
 } // namespace mcdem

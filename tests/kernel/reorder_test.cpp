@@ -24,7 +24,7 @@ support::Packing scrambled_packing(std::size_t count) {
   o.seed = 21;
   support::Packing packing = support::random_packing(o);
   // Lattice order is already nearly spatial; reverse-interleave it so the order has work to do.
-  std::vector<std::uint32_t> scramble(count);
+  AlignedVector<std::uint32_t> scramble(count);
   for (std::size_t k = 0; k < count; ++k)
     scramble[k] = static_cast<std::uint32_t>((k * 7919) % count);
   packing.particles.permute(scramble);
@@ -34,10 +34,10 @@ support::Packing scrambled_packing(std::size_t count) {
 
 TEST(SpaceFillingOrder, IsAPermutation) {
   const support::Packing packing = scrambled_packing(1000);
-  std::vector<std::uint32_t> order = space_filling_order(packing.particles);
+  AlignedVector<std::uint32_t> order = space_filling_order(packing.particles);
   ASSERT_EQ(order.size(), packing.particles.size());
   std::sort(order.begin(), order.end());
-  std::vector<std::uint32_t> identity(order.size());
+  AlignedVector<std::uint32_t> identity(order.size());
   std::iota(identity.begin(), identity.end(), 0u);
   EXPECT_EQ(order, identity);
 }
@@ -74,7 +74,7 @@ TEST(Particles, PermuteMovesEveryFieldTogether) {
     p.tx[k] = 13 * v, p.ty[k] = 14 * v, p.tz[k] = 15 * v;
   }
   const Particles original = p;
-  const std::vector<std::uint32_t> new_to_old{3, 0, 4, 2, 1};
+  const AlignedVector<std::uint32_t> new_to_old{3, 0, 4, 2, 1};
   p.permute(new_to_old);
   for (std::size_t k = 0; k < 5; ++k) {
     const std::size_t o = new_to_old[k];
@@ -98,7 +98,7 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   const ContactHistory springs{true, false};
   CellGrid grid;
   const NeighborList old_list = build_neighbor_list(p, packing.walls, margin, grid);
-  std::vector<std::uint32_t> identity(p.size());
+  AlignedVector<std::uint32_t> identity(p.size());
   std::iota(identity.begin(), identity.end(), 0u);
   ContactState state;
   state.rebuild(NeighborList{}, old_list, identity, springs);
@@ -131,7 +131,7 @@ TEST(ContactState, RebuildCarriesSpringsOfPersistingPairsAcrossAReorder) {
   std::map<std::uint32_t, std::size_t> old_index;
   for (std::size_t i = 0; i < p.size(); ++i)
     old_index[p.tag[i]] = i;
-  const std::vector<std::uint32_t> order = space_filling_order(p);
+  const AlignedVector<std::uint32_t> order = space_filling_order(p);
   p.permute(order);
   const NeighborList new_list = build_neighbor_list(p, packing.walls, margin, grid);
   state.rebuild(old_list, new_list, order, springs);
