@@ -6,6 +6,7 @@ mcdem_add_test_suite(kernel_tests
   neighbor_list_test.cpp
   neutral_effects_test.cpp
   packing_test.cpp
+  parallel_rebuild_test.cpp
   reorder_test.cpp
   serial_environment.cpp
   thread_invariance_test.cpp
