@@ -16,3 +16,11 @@ target_link_libraries(machine_bounds PRIVATE mcdem_kernel benchmark::benchmark_m
 # What the multiple-contact model costs against the classical step, as a table of ratios.
 add_executable(multi_contact_cost multi_contact_cost.cpp)
 target_link_libraries(multi_contact_cost PRIVATE mcdem_bench_support)
+
+# Peak resident memory per grain of a run through two rebuilds, and the engine's arrays per grain.
+add_executable(memory_per_grain memory_per_grain.cpp)
+target_link_libraries(memory_per_grain PRIVATE mcdem_packing)
+
+# What slabs along x of a packing file would exchange per step (docs/beyond-one-machine.md).
+add_executable(slab_exchange slab_exchange.cpp)
+target_link_libraries(slab_exchange PRIVATE mcdem::io)

@@ -24,13 +24,14 @@ Simulation::Simulation(SimulationSetup setup)
       model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
       selected_(select_model_for(model_, setup.multi_contact.coupling, materials_)),
       skin_(setup.skin) {
+  const bool record_first = setup.record_first_evaluation;
   if (!model_.induced_overlap()) force_settings_.multi_contact.gap = 0.0;
   for (Wall& w : walls_)
     w.move_to(0.0);
   rebuild();
   if (model_.induced_overlap() && force_settings_.multi_contact.coupling == Coupling::lagged)
     start_lagging_from_the_fixed_point();
-  recording_ = true;
+  recording_ = record_first;
   evaluate_forces();
   recording_ = false;
 }

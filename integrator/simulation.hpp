@@ -27,6 +27,10 @@ struct SimulationSetup {
   MultiContactSettings multi_contact; // used with an induced overlap
   double dt = 0.0;
   double skin = 0.0; // [m]; the list is rebuilt when anything has moved half of it
+  // The construction's force evaluation fills contact_record(). Off, a run whose outputs never
+  // read it saves the record's peak: about a hundred bytes per contact, twice over while the
+  // loop's per-block records are joined.
+  bool record_first_evaluation = true;
 };
 
 struct MemoryUse {
@@ -66,8 +70,9 @@ public:
   std::uint64_t contact_count() const;
 
   // While on, each force evaluation records every contact's forces
-  // (kernel/contact_force_record.hpp) for the outputs. The construction's evaluation is always
-  // recorded; turning recording off frees the record, about a hundred bytes per contact.
+  // (kernel/contact_force_record.hpp) for the outputs. The construction's evaluation is recorded
+  // unless the setup says otherwise; turning recording off frees the record, about a hundred
+  // bytes per contact.
   void record_contacts(bool on) {
     recording_ = on;
     if (!on) record_ = ContactForceRecord{};

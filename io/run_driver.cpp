@@ -284,6 +284,9 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
   const std::filesystem::path probes_file = directory / "probes.csv";
   const Vec3 gravity = scene.setup.gravity;
+  // The first frame is the only reader of the construction's contact record.
+  scene.setup.record_first_evaluation =
+      frame_settings.enabled && frame_settings.fields.needs_contact_record();
   std::optional<Simulation> started;
   std::optional<FrameWriter> frames;
   std::optional<ProbeWriter> probes;

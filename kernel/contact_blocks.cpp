@@ -40,8 +40,13 @@ std::size_t spring_slot(const NeighborList& list, const AlignedVector<std::uint3
 }
 
 ContactItems contact_items(const NeighborList& list, bool with_entries) {
+  return contact_items(list, with_entries, spring_offsets(list));
+}
+
+ContactItems contact_items(const NeighborList& list, bool with_entries,
+                           AlignedVector<std::uint32_t> offsets) {
   ContactItems items;
-  items.offsets = spring_offsets(list);
+  items.offsets = std::move(offsets);
   const std::size_t count = items.offsets.back();
   items.grain.resize(count), items.partner.resize(count);
   if (with_entries) items.entry.resize(count);

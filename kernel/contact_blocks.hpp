@@ -45,5 +45,8 @@ struct ContactItems {
 };
 
 ContactItems contact_items(const NeighborList& list, bool with_entries);
+// The same, given spring_offsets(list).
+ContactItems contact_items(const NeighborList& list, bool with_entries,
+                           AlignedVector<std::uint32_t> offsets);
 
 } // namespace mcdem

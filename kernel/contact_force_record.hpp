@@ -32,12 +32,21 @@ struct ContactForceRecord {
   std::vector<GrainContactRecord> grain_contacts; // in memory order of a, then of b
   std::vector<WallContactRecord> wall_contacts;   // in memory order of the grain, then row order
 
-  void clear() { grain_contacts.clear(), wall_contacts.clear(); }
-  void append(const ContactForceRecord& block) {
-    grain_contacts.insert(grain_contacts.end(), block.grain_contacts.begin(),
-                          block.grain_contacts.end());
-    wall_contacts.insert(wall_contacts.end(), block.wall_contacts.begin(),
-                         block.wall_contacts.end());
+  // The records of consecutive blocks of grains, in order. Sized once, and each block is freed
+  // as soon as it is copied, so the join adds the record's size once and no growth slack.
+  void join(std::vector<ContactForceRecord>& blocks) {
+    std::size_t grains = 0, walls = 0;
+    for (const ContactForceRecord& block : blocks)
+      grains += block.grain_contacts.size(), walls += block.wall_contacts.size();
+    grain_contacts.clear(), wall_contacts.clear();
+    grain_contacts.reserve(grains), wall_contacts.reserve(walls);
+    for (ContactForceRecord& block : blocks) {
+      grain_contacts.insert(grain_contacts.end(), block.grain_contacts.begin(),
+                            block.grain_contacts.end());
+      wall_contacts.insert(wall_contacts.end(), block.wall_contacts.begin(),
+                           block.wall_contacts.end());
+      block = ContactForceRecord{};
+    }
   }
 };
 

@@ -61,11 +61,7 @@ public:
             finish_grain(i, block[i - first], p, walls, materials, list, state, settings,
                          block_record, t);
         });
-    if (record) {
-      record->clear();
-      for (const ContactForceRecord& block_record : block_records)
-        record->append(block_record);
-    }
+    if (record) record->join(block_records);
     report.coincident_centres = tally.counts[coincident];
     if constexpr (Model::Overlap::lagged) {
       report.multi.residual = tally.maxima[residual];

@@ -43,7 +43,8 @@ template <class T> void carry(AlignedVector<T>& values, const OldEntries& old_en
 // A spring is ξ of its pair in canonical order (the lower index first,
 // kernel/model/contact_model.hpp), and the lower grain's entry always holds a current copy (its
 // grain evaluates the pair). Every new slot gets that copy, and −ξ when the reorder gives the other
-// grain of the pair the lower index (ξ_ba = −ξ_ab).
+// grain of the pair the lower index (ξ_ba = −ξ_ab). Without old_entry (the classical model keeps
+// no other value per entry) each slot finds its old entry here instead.
 AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
                                   const AlignedVector<std::uint32_t>& old_offsets,
                                   const OldEntries& old_entry, const NeighborList& old_list,
@@ -58,13 +59,17 @@ AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
       const std::size_t slot = spring_slot(new_list, new_offsets, i, s);
       if (slot == no_spring) continue;
       carried[slot] = Vec3{};
-      if (springs.empty() || old_entry[s] == no_entry) continue;
+      if (springs.empty()) continue;
       const std::uint32_t j = new_list.partners[s];
       const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
+      const std::uint32_t entry =
+          old_entry.empty() ? find_entry(old_list.offsets, old_list.partners, old_i, old_j, true)
+                            : old_entry[s];
+      if (entry == no_entry) continue;
       const std::uint32_t old_lower = std::min(old_i, old_j), old_upper = std::max(old_i, old_j);
       const std::uint32_t lower_entry =
           old_i < old_j
-              ? old_entry[s]
+              ? entry
               : find_entry(old_list.offsets, old_list.partners, old_lower, old_upper, true);
       const Vec3& old = springs[spring_slot(old_list, old_offsets, old_lower, lower_entry)];
       const bool swapped = (i < j) != (old_i < old_j);
@@ -79,30 +84,45 @@ void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new
                            const AlignedVector<std::uint32_t>& new_to_old,
                            const ContactHistory& kept) {
   const std::size_t n = new_list.size();
-  OldEntries old_grain_entry(new_list.partners.size()), old_wall_entry(new_list.walls.size());
+  const bool mc = kept.induced_overlap;
+  // What the next evaluation recomputes goes first, so that it is not held beside the new arrays
+  // (the peak of a rebuild, docs/performance.md).
+  AlignedVector<std::uint32_t>().swap(multi.mirror);
+  for (auto* per_entry :
+       {&multi.overlap, &multi.induced_sum, &multi.wall_overlap, &multi.wall_induced_sum})
+    AlignedVector<double>().swap(*per_entry);
+  AlignedVector<Vec3>().swap(multi.normal);
+  AlignedVector<Vec3>().swap(wall_forces);
+  const AlignedVector<std::uint32_t> old_item_offsets = std::move(items.offsets);
+  items = ContactItems{};
+
+  // The multiple-contact rows carry four arrays by entry and keep the old entry of each new one;
+  // the classical model carries only the springs, which look theirs up as they go.
+  OldEntries old_grain_entry(mc ? new_list.partners.size() : 0);
+  OldEntries old_wall_entry(new_list.walls.size());
   parallel_for(n, [&](std::size_t p) {
     const std::uint32_t q = new_to_old[p];
-    for (std::uint32_t s = new_list.offsets[p]; s < new_list.offsets[p + 1]; ++s)
-      old_grain_entry[s] = find_entry(old_list.offsets, old_list.partners, q,
-                                      new_to_old[new_list.partners[s]], true);
+    if (mc)
+      for (std::uint32_t s = new_list.offsets[p]; s < new_list.offsets[p + 1]; ++s)
+        old_grain_entry[s] = find_entry(old_list.offsets, old_list.partners, q,
+                                        new_to_old[new_list.partners[s]], true);
     for (std::uint32_t s = new_list.wall_offsets[p]; s < new_list.wall_offsets[p + 1]; ++s)
       old_wall_entry[s] =
           find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
   });
 
-  ContactItems new_items = contact_items(new_list, kept.induced_overlap);
+  AlignedVector<std::uint32_t> new_offsets = spring_offsets(new_list);
   if (kept.springs)
-    grain_springs = carry_springs(grain_springs, items.offsets, old_grain_entry, old_list, new_list,
-                                  new_items.offsets, new_to_old);
+    grain_springs = carry_springs(grain_springs, old_item_offsets, old_grain_entry, old_list,
+                                  new_list, new_offsets, new_to_old);
   else
     AlignedVector<Vec3>().swap(grain_springs);
-  items = std::move(new_items);
+  items = contact_items(new_list, mc, std::move(new_offsets));
   carry(wall_springs, old_wall_entry, kept.springs);
   assign_in_parallel(wall_forces, new_list.walls.size(), Vec3{});
   assign_in_parallel(grain_contacts, n, 0u);
   assign_in_parallel(wall_contacts, n, 0u);
 
-  const bool mc = kept.induced_overlap;
   // The forces and effective overlaps seed the next step's sums (lagged) or sweeps (iterated).
   carry(multi.effective_overlap, old_grain_entry, mc);
   carry(multi.elastic_force, old_grain_entry, mc);
