@@ -568,6 +568,7 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
 
   SimulationSetup& setup = scene.setup;
   double radius_sum = 0.0;
+  setup.particles.reserve(particles.grains.records.size());
   for (const ParticleRecord& r : particles.grains.records) {
     setup.particles.add(r.init);
     radius_sum += r.init.radius;

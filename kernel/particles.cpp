@@ -25,6 +25,14 @@ void Particles::add(const ParticleInit& init) {
   tag.push_back(init.tag);
 }
 
+void Particles::reserve(std::size_t count) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &inv_mass, &inv_inertia})
+    a->reserve(count);
+  material.reserve(count);
+  tag.reserve(count);
+}
+
 namespace {
 // Each thread writes the static range of the new order it owns; the array an earlier component
 // gave up is the next one's scratch, so a reorder holds one spare array, not a second set.

@@ -31,6 +31,9 @@ public:
 
   std::size_t size() const { return x.size(); }
   void add(const ParticleInit& init);
+  // Room for `count` grains, so that adding them one by one leaves no growth slack (up to half
+  // of every array otherwise).
+  void reserve(std::size_t count);
 
   Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
   Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
