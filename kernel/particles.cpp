@@ -1,6 +1,5 @@
 #include "particles.hpp"
 
-#include "first_touch.hpp"
 #include "parallel.hpp"
 
 #include <numbers>
@@ -34,27 +33,25 @@ void Particles::reserve(std::size_t count) {
 }
 
 namespace {
-// Each thread writes the static range of the new order it owns; the array an earlier component
-// gave up is the next one's scratch, so a reorder holds one spare array, not a second set.
+// Each thread writes the static range of the new order that it owns, into a fresh array: its
+// pages are first touched there (kernel/aligned_vector.hpp), where the input's serial writes
+// placed the old ones. One array at a time, so a reorder holds one spare array.
 template <class T>
-void permute_array(AlignedVector<T>& values, const AlignedVector<std::uint32_t>& new_to_old,
-                   AlignedVector<T>& scratch) {
-  if (scratch.size() != values.size()) resize_for_parallel_fill(scratch, values.size());
+void permute_array(AlignedVector<T>& values, const AlignedVector<std::uint32_t>& new_to_old) {
+  AlignedVector<T> permuted(values.size());
   const T* in = values.data();
-  T* out = scratch.data();
+  T* out = permuted.data();
   parallel_for(new_to_old.size(), [&](std::size_t k) { out[k] = in[new_to_old[k]]; });
-  values.swap(scratch);
+  values.swap(permuted);
 }
 } // namespace
 
 void Particles::permute(const AlignedVector<std::uint32_t>& new_to_old) {
-  AlignedVector<double> scratch;
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                   &inv_mass, &inv_inertia})
-    permute_array(*a, new_to_old, scratch);
-  AlignedVector<std::uint32_t> index_scratch;
-  permute_array(material, new_to_old, index_scratch);
-  permute_array(tag, new_to_old, index_scratch);
+    permute_array(*a, new_to_old);
+  permute_array(material, new_to_old);
+  permute_array(tag, new_to_old);
 }
 
 std::size_t Particles::bytes() const {
