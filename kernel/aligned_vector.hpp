@@ -10,29 +10,15 @@
 // (kernel/first_touch.hpp); a serial fill, assign(n, value) or vector(n, value), would place the
 // whole array on the socket of the calling thread. Give resize a value where the new elements
 // are read before they are written.
-//
-// Large blocks are mapped from the operating system and unmapped when freed. Through malloc they
-// would be heap memory once its adaptive threshold has grown past them (glibc raises it to the
-// size of each mapped block freed), and freed heap memory stays resident: a rebuild, which holds
-// the old and the new list side by side, would leave the process at its highest footprint for
-// good, and reuse pages that one thread first touched for another thread's range. (Not under
-// AddressSanitizer, which checks only what malloc hands out.)
 #include <cstddef>
-#include <limits>
 #include <new>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
-#if defined(__unix__) && !defined(__SANITIZE_ADDRESS__)
-#include <sys/mman.h>
-#endif
-
 namespace mcdem {
 
 inline constexpr std::size_t cache_line_bytes = 64;
-// Blocks from this size on (an array of 32 768 doubles) get a mapping of their own.
-inline constexpr std::size_t mapped_block_bytes = std::size_t{256} << 10;
 
 template <class T> struct CacheAlignedAllocator {
   using value_type = T;
@@ -40,25 +26,9 @@ template <class T> struct CacheAlignedAllocator {
   template <class U> constexpr CacheAlignedAllocator(const CacheAlignedAllocator<U>&) noexcept {}
 
   T* allocate(std::size_t count) {
-    if (count > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_alloc();
-    const std::size_t bytes = count * sizeof(T);
-#if defined(__unix__) && !defined(__SANITIZE_ADDRESS__)
-    if (bytes >= mapped_block_bytes) {
-      void* block =
-          mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-      if (block == MAP_FAILED) throw std::bad_alloc();
-      return static_cast<T*>(block); // page-aligned
-    }
-#endif
-    return static_cast<T*>(::operator new (bytes, std::align_val_t{cache_line_bytes}));
+    return static_cast<T*>(::operator new (count * sizeof(T), std::align_val_t{cache_line_bytes}));
   }
-  void deallocate(T* pointer, std::size_t count) noexcept {
-#if defined(__unix__) && !defined(__SANITIZE_ADDRESS__)
-    if (count * sizeof(T) >= mapped_block_bytes) {
-      munmap(pointer, count * sizeof(T));
-      return;
-    }
-#endif
+  void deallocate(T* pointer, std::size_t) noexcept {
     ::operator delete (pointer, std::align_val_t{cache_line_bytes});
   }
   // Writes nothing for a trivially copyable type, whose objects the allocation creates
