@@ -17,6 +17,7 @@
 #include "particles.hpp"
 #include "stage_timer.hpp"
 #include "tuning.hpp"
+#include "wall_loads.hpp"
 #include "walls.hpp"
 
 #include <algorithm>
@@ -41,17 +42,9 @@ public:
     }
     MultiContactPass mc;
     if constexpr (Model::induced_overlap) mc = {&state.multi, settings.multi_contact.gap};
-    // Each block records its own contacts; joined in block order they are in grain order. Kept
-    // from one recorded evaluation to the next, which then writes into memory already mapped
-    // instead of faulting in fresh pages (several force evaluations' worth on 10⁴ grains). The
-    // workers reach the calling thread's copy through the reference.
-    static thread_local std::vector<ContactForceRecord> kept_block_records;
-    std::vector<ContactForceRecord>& block_records = kept_block_records;
-    if (record) {
-      block_records.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
-      for (ContactForceRecord& block_record : block_records)
-        block_record.clear();
-    }
+    // Each block records its own contacts; joined in block order they are in grain order.
+    std::vector<ContactForceRecord> block_records;
+    if (record) block_records.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
     const Tally tally = parallel_tally_ranges(
         p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
           static thread_local ContactBatch batch;
@@ -71,11 +64,7 @@ public:
             finish_grain(i, block[i - first], p, walls, materials, list, state, settings,
                          block_record, t);
         });
-    if (record) {
-      record->clear();
-      for (const ContactForceRecord& block_record : block_records)
-        record->append(block_record);
-    }
+    if (record) record->join(block_records);
     report.coincident_centres = tally.counts[coincident];
     if constexpr (Model::Overlap::lagged) {
       report.multi.residual = tally.maxima[residual];
@@ -268,24 +257,6 @@ private:
     p.tx[i] = torque.x, p.ty[i] = torque.y, p.tz[i] = torque.z;
     state.grain_contacts[i] = sums.touching_grains;
     state.wall_contacts[i] = touching_walls;
-  }
-
-  // Serial, in grain order, so the totals are the same for any thread count.
-  static void total_wall_loads(const Particles& p, std::vector<Wall>& walls,
-                               const NeighborList& list, const ContactState& state) {
-    for (Wall& wall : walls)
-      wall.force = wall.torque = Vec3{};
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (state.wall_contacts[i] == 0) continue;
-      for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
-        Wall& wall = walls[list.walls[w]];
-        const Vec3 on_wall = -state.wall_forces[w];
-        const double h = wall.signed_distance(p.position(i));
-        const Vec3 contact_point = p.position(i) - 0.5 * (p.radius[i] + h) * wall.normal;
-        wall.force += on_wall;
-        wall.torque += cross(contact_point - wall.point, on_wall);
-      }
-    }
   }
 };
 

@@ -72,8 +72,8 @@ template <class Real> struct GrainContacts {
     if (sources.size() < contacts) sources.resize(contacts);
     if (px.size() < padded) {
       for (auto* v : {&px, &py, &pz, &mx, &my, &mz, &source_scale, &inverse_floor, &is_target})
-        v->resize(padded);
-      sum.resize(padded);
+        v->resize(padded, Real(0));
+      sum.resize(padded, 0.0);
     }
     // Padding lanes keep the points and normals an earlier grain left there: no target, so the
     // sums' select drops their terms, finite or not, and only is_target needs a store.

@@ -1,5 +1,7 @@
 #include "particles.hpp"
 
+#include "parallel.hpp"
+
 #include <numbers>
 
 namespace mcdem {
@@ -22,17 +24,29 @@ void Particles::add(const ParticleInit& init) {
   tag.push_back(init.tag);
 }
 
+void Particles::reserve(std::size_t count) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &inv_mass, &inv_inertia})
+    a->reserve(count);
+  material.reserve(count);
+  tag.reserve(count);
+}
+
 namespace {
+// Each thread writes the static range of the new order that it owns, into a fresh array: its
+// pages are first touched there (kernel/aligned_vector.hpp), where the input's serial writes
+// placed the old ones. One array at a time, so a reorder holds one spare array.
 template <class T>
-void permute_array(AlignedVector<T>& values, const std::vector<std::uint32_t>& new_to_old) {
+void permute_array(AlignedVector<T>& values, const AlignedVector<std::uint32_t>& new_to_old) {
   AlignedVector<T> permuted(values.size());
-  for (std::size_t k = 0; k < new_to_old.size(); ++k)
-    permuted[k] = values[new_to_old[k]];
+  const T* in = values.data();
+  T* out = permuted.data();
+  parallel_for(new_to_old.size(), [&](std::size_t k) { out[k] = in[new_to_old[k]]; });
   values.swap(permuted);
 }
 } // namespace
 
-void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
+void Particles::permute(const AlignedVector<std::uint32_t>& new_to_old) {
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                   &inv_mass, &inv_inertia})
     permute_array(*a, new_to_old);

@@ -133,7 +133,7 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
   // stay near it in memory, and reordering at every rebuild would cost more than the force
   // evaluations between rebuilds while the first overlaps are pushed apart.
   p.permute(space_filling_order(p));
-  std::vector<std::uint32_t> unchanged_order(n);
+  AlignedVector<std::uint32_t> unchanged_order(n);
   std::iota(unchanged_order.begin(), unchanged_order.end(), 0u);
   CellGrid grid;
   NeighborList list;
