@@ -25,22 +25,12 @@ void expect_finite(const Simulation& sim) {
     EXPECT_TRUE(std::isfinite(w.force.x + w.force.y + w.force.z));
 }
 
-SimulationSetup base(double r) {
-  SimulationSetup s;
-  s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.9, 0.3);
-  s.model = support::model_with(true, true, false, true);
-  s.multi_contact = iterated(1.125, 0.05 * r, 1e-10);
-  s.dt = 1e-6;
-  s.skin = 0.1 * r;
-  return s;
-}
-
 } // namespace
 
 TEST(DegenerateGeometry, CoincidentContactPointsAndCoincidentCentres) {
   const double r = 0.01, small = 0.002;
   for (const SumPrecision precision : {SumPrecision::double_precision, SumPrecision::mixed}) {
-    SimulationSetup s = base(r);
+    SimulationSetup s = singular_geometry_scene(r);
     s.multi_contact.precision = precision;
     s.particles.add({{0, 0, 0}, {}, {}, r, hydrogel_density, 0, 1});
     // Two small grains touching the big one at points 1e-12 m apart, and a third at exactly the
@@ -62,7 +52,7 @@ TEST(DegenerateGeometry, ContactPointNearTheCentreAndTheSingularDirection) {
   // lie on the axis below the centre, the second farther out, so u = −m_k exactly.
   const double r = 0.01;
   for (const SumPrecision precision : {SumPrecision::double_precision, SumPrecision::mixed}) {
-    SimulationSetup s = base(r);
+    SimulationSetup s = singular_geometry_scene(r);
     s.multi_contact.precision = precision;
     s.particles.add({{0, 0, 0.2 * r}, {}, {}, r, hydrogel_density, 0, 1});
     s.walls = {plane("upper_floor", {0, 0, 0}, {0, 0, 1}),
@@ -76,7 +66,7 @@ TEST(DegenerateGeometry, ContactPointNearTheCentreAndTheSingularDirection) {
 TEST(DegenerateGeometry, OverlapBeyondTheRadius) {
   // δ_L = 1.9 r: the contact point sits 0.05 r from the centre.
   const double r = 0.01;
-  SimulationSetup s = base(r);
+  SimulationSetup s = singular_geometry_scene(r);
   s.particles.add({{0, 0, -0.9 * r}, {}, {}, r, hydrogel_density, 0, 1});
   s.particles.add({{0, 0, 1.1 * r - 1e-4}, {}, {}, r, hydrogel_density, 0, 2});
   s.walls = {plane("floor", {0, 0, 0}, {0, 0, 1})};

@@ -121,12 +121,7 @@ TEST(MixedPrecisionSums, TheFloorsFireForTheSameTermsAsInDouble) {
   // float, and far inside the patch), and a grain pushed 0.8 r into one floor and 0.3 r into a
   // lower one, so that u = −m_k exactly.
   const double r = 0.01, small = 0.002;
-  SimulationSetup s;
-  s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.9, 0.3);
-  s.model = support::model_with(true, true, false, true);
-  s.multi_contact = iterated(1.125, 0.05 * r, 1e-10);
-  s.dt = 1e-6;
-  s.skin = 0.1 * r;
+  SimulationSetup s = singular_geometry_scene(r);
   s.particles.add({{0, 0, 0}, {}, {}, r, hydrogel_density, 0, 1});
   s.particles.add({{0, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 2});
   s.particles.add({{1e-12, 0, r + small - 5e-4}, {}, {}, small, hydrogel_density, 0, 3});

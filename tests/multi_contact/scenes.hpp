@@ -44,6 +44,18 @@ inline MultiContactSettings iterated(double gamma, double gap, double tolerance)
   return s;
 }
 
+// The set-up, without grains or walls, of the scenes whose geometry makes the point-force
+// picture singular: frictional hydrogel grains of radius about r, iterated coupling.
+inline SimulationSetup singular_geometry_scene(double r) {
+  SimulationSetup s;
+  s.materials = grain_and_plate_materials(hydrogel_modulus, hydrogel_poisson, 0.9, 0.3);
+  s.model = support::model_with(true, true, false, true);
+  s.multi_contact = iterated(1.125, 0.05 * r, 1e-10);
+  s.dt = 1e-6;
+  s.skin = 0.1 * r;
+  return s;
+}
+
 // A deterministic polydisperse lattice packing in a box of six walls, compressed so that grains
 // overlap their lattice neighbours by about `squeeze` of a radius: dense from the first step.
 inline SimulationSetup dense_lattice(int per_side, double radius, double squeeze,
