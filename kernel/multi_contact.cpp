@@ -26,10 +26,6 @@ namespace {
 
 enum TallySlot { coincident = 0, distance_floor = 1, denominator_floor = 2 };
 
-double effective_radius(double a, double b) {
-  return a * b / (a + b);
-}
-
 } // namespace
 
 namespace {

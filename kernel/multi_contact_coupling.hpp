@@ -7,6 +7,7 @@
 // largest change of δ_eff over the grain's radius is below the tolerance.
 #include "materials.hpp"
 #include "multi_contact.hpp"
+#include "pair_geometry.hpp"
 #include "parallel.hpp"
 
 #include <cmath>
@@ -48,9 +49,8 @@ Tally effective_overlaps(const MultiContactInputs& in, const MultiContactSetting
       const std::uint32_t j = list.partners[s];
       const double own = rows.induced_sum[s], partner = rows.induced_sum[rows.mirror[s]];
       const double induced = i < j ? own + partner : partner + own;
-      const double rj = p.radius[j];
       update(rows.effective_overlap[s], rows.elastic_force[s], rows.overlap[s] + induced, induced,
-             in.materials.pair(p.material[i], p.material[j]), ri * rj / (ri + rj));
+             in.materials.pair(p.material[i], p.material[j]), effective_radius(ri, p.radius[j]));
     }
     for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
       if (!(rows.wall_overlap[w] > -gap)) {

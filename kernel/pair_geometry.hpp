@@ -13,6 +13,11 @@ struct PairGeometry {
   bool coincident_centres;
 };
 
+// R* = r_a r_b / (r_a + r_b), the radius of the Hertz contact of two spheres.
+inline double effective_radius(double a, double b) {
+  return a * b / (a + b);
+}
+
 // Pairs farther apart than reach = r_a + r_b + margin are rejected without a square root.
 inline bool pair_within(const Vec3& separation, double reach) {
   return squared_norm(separation) < reach * reach;
