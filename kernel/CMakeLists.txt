@@ -9,6 +9,11 @@ add_library(mcdem_kernel
   materials.cpp
   model/model_choice.cpp
   model/registry.cpp
+  model/loops/geometric.cpp
+  model/loops/lagged_double.cpp
+  model/loops/iterated_double.cpp
+  model/loops/lagged_mixed.cpp
+  model/loops/iterated_mixed.cpp
   multi_contact.cpp
   neighbor_list.cpp
   particles.cpp

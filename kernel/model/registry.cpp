@@ -1,6 +1,6 @@
 #include "registry.hpp"
 
-#include "kernel/contact_forces.hpp"
+#include "compiled_loops.hpp"
 
 #include <fmt/format.h>
 
@@ -30,19 +30,6 @@ void require_known(std::string_view slot, const std::string& name,
   if (std::find(names.begin(), names.end(), name) == names.end())
     throw std::invalid_argument(
         fmt::format("the {} law \"{}\" is not one of {}", slot, name, listed(names)));
-}
-
-template <class Model> bool matches(const ModelChoice& c, const MultiContactSettings& mc) {
-  if constexpr (Model::induced_overlap)
-    if (Model::Overlap::coupling != mc.coupling || Model::Overlap::precision != mc.precision)
-      return false;
-  return c.normal == Model::Normal::name && c.damping == Model::Damping::name &&
-         c.tangential == Model::Tangential::name && c.rolling == Model::Rolling::name &&
-         c.overlap == Model::Overlap::name;
-}
-
-template <class Normal> NormalLaw law_of() {
-  return {Normal::name, &Normal::damping_factor, &Normal::elastic_energy, Normal::time_step_basis};
 }
 
 // Why a combination of known names is not compiled, in the words of ContactModel's rules.
@@ -91,22 +78,11 @@ SelectedModel select_model(const ModelChoice& choice, const MultiContactSettings
     model::require_known(slot.slot, name, slot.names);
   }
   SelectedModel selected;
-  [&]<class... Model>(model::TypeList<Model...>) {
-    const auto take = [&]<class M>() {
-      selected.evaluate =
-          one_material ? &ContactForces<M, true>::evaluate : &ContactForces<M, false>::evaluate;
-      if constexpr (M::induced_overlap)
-        selected.induced_overlaps = &M::Overlap::template overlaps<typename M::Normal>;
-      selected.normal = model::law_of<typename M::Normal>();
-      selected.history = {M::history_doubles > 0, M::induced_overlap};
-      selected.one_material = one_material;
-    };
-    ((!selected.evaluate && model::matches<Model>(choice, multi_contact)
-          ? (take.template operator()<Model>(), 0)
-          : 0),
-     ...);
-  }(model::Models{});
-  if (!selected.evaluate) model::refuse_combination(choice);
+  const bool found = [&]<class... Overlap>(model::TypeList<Overlap...>) {
+    return (model::select_with_overlap<Overlap>(choice, multi_contact, one_material, selected) ||
+            ...);
+  }(model::Overlaps{});
+  if (!found) model::refuse_combination(choice);
   return selected;
 }
 

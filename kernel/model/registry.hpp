@@ -2,7 +2,8 @@
 // The only place that lists the compiled contact models. Each slot's policies are a type list;
 // the models are their product, less the combinations a model rejects (ContactModel::valid),
 // and a run's choice is matched against each policy's `name`. Adding a law to a slot is one
-// header and one entry in its list here (docs/architecture.md, "Adding a contact law").
+// header and one entry in its list here, and for an overlap policy a file in kernel/model/loops/
+// that instantiates its loops (docs/architecture.md, "Adding a contact law").
 #include "contact_model.hpp"
 #include "kernel/contact_loop.hpp"
 #include "model_choice.hpp"
