@@ -223,12 +223,13 @@ void Simulation::check_stability() const {
 
 void Simulation::rebuild() {
   const StageScope stage(Stage::neighbour);
+  // The old list and contact state give way to what they carry before the new list is built.
+  CarriedHistory history = state_.release(std::move(list_), selected_.history);
+  list_ = NeighborList{};
   const AlignedVector<std::uint32_t> order = space_filling_order(particles_);
   particles_.permute(order);
-  NeighborList fresh =
-      build_neighbor_list(particles_, walls_, skin_ + force_settings_.multi_contact.gap, grid_);
-  state_.rebuild(list_, fresh, order, selected_.history);
-  list_ = std::move(fresh);
+  list_ = build_neighbor_list(particles_, walls_, skin_ + force_settings_.multi_contact.gap, grid_);
+  state_.rebuild(std::move(history), list_, order, selected_.history);
   copy_in_parallel(x_at_rebuild_, particles_.x);
   copy_in_parallel(y_at_rebuild_, particles_.y);
   copy_in_parallel(z_at_rebuild_, particles_.z);

@@ -2,6 +2,7 @@
 
 #include "first_touch.hpp"
 #include "parallel.hpp"
+#include "prefix_sum.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -40,104 +41,170 @@ template <class T> void carry(AlignedVector<T>& values, const OldEntries& old_en
   values.swap(carried);
 }
 
-// A spring is ξ of its pair in canonical order (the lower index first,
-// kernel/model/contact_model.hpp), and the lower grain's entry always holds a current copy (its
-// grain evaluates the pair). Every new slot gets that copy, and −ξ when the reorder gives the other
-// grain of the pair the lower index (ξ_ba = −ξ_ab). Without old_entry (the classical model keeps
-// no other value per entry) each slot finds its old entry here instead.
-AlignedVector<Vec3> carry_springs(const AlignedVector<Vec3>& springs,
-                                  const AlignedVector<std::uint32_t>& old_offsets,
-                                  const OldEntries& old_entry, const NeighborList& old_list,
-                                  const NeighborList& new_list,
-                                  const AlignedVector<std::uint32_t>& new_offsets,
-                                  const AlignedVector<std::uint32_t>& new_to_old) {
-  AlignedVector<Vec3> carried;
-  resize_for_parallel_fill(carried, new_offsets.back());
-  // Grain i's slots are new_offsets[i] .. new_offsets[i+1], each written once below.
-  parallel_for(new_list.size(), [&](std::size_t i) {
-    for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
-      const std::size_t slot = spring_slot(new_list, new_offsets, i, s);
-      if (slot == no_spring) continue;
-      carried[slot] = Vec3{};
-      if (springs.empty()) continue;
-      const std::uint32_t j = new_list.partners[s];
-      const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
-      const std::uint32_t entry =
-          old_entry.empty() ? find_entry(old_list.offsets, old_list.partners, old_i, old_j, true)
-                            : old_entry[s];
-      if (entry == no_entry) continue;
-      const std::uint32_t old_lower = std::min(old_i, old_j), old_upper = std::max(old_i, old_j);
-      const std::uint32_t lower_entry =
-          old_i < old_j
-              ? entry
-              : find_entry(old_list.offsets, old_list.partners, old_lower, old_upper, true);
-      const Vec3& old = springs[spring_slot(old_list, old_offsets, old_lower, lower_entry)];
-      const bool swapped = (i < j) != (old_i < old_j);
-      carried[slot] = swapped ? -old : old;
-    }
-  });
-  return carried;
+// Whether a value has a bit set: a pair whose carried values are all +0 is left out, and gets
+// exactly those zeros back (−0 is kept).
+template <class T> bool has_bits(const T& value) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(&value);
+  for (std::size_t k = 0; k < sizeof(T); ++k)
+    if (bytes[k] != 0) return true;
+  return false;
+}
+
+// Where the carried pair of old grains a and b is, or no_entry.
+std::uint32_t carried_pair(const CarriedHistory& h, std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t lower = std::min(a, b), upper = std::max(a, b);
+  return find_entry(h.offsets, h.upper, lower, upper, true);
 }
 } // namespace
 
-void ContactState::rebuild(const NeighborList& old_list, const NeighborList& new_list,
+// A spring is ξ of its pair in canonical order (the lower index first,
+// kernel/model/contact_model.hpp), and the lower grain's entry always holds a current copy (its
+// grain evaluates the pair): that copy is carried. The multiple-contact values of both twins
+// are carried, each to the new entry of the same direction.
+CarriedHistory ContactState::release(NeighborList old_list, const ContactHistory& kept) {
+  CarriedHistory h;
+  const std::size_t n = old_list.size();
+  const bool springs = kept.springs && !grain_springs.empty();
+  const bool mc = kept.induced_overlap && !multi.effective_overlap.empty();
+  // Calls visit(s, spring) for each entry s of old grain q's row towards a higher grain, with the
+  // spring its slot holds (the lower grain evaluates the pair, so the slot exists), and counts
+  // the entries that carry something.
+  const auto carried_entries = [&](std::size_t q, auto&& visit) {
+    std::size_t slot = springs ? items.offsets[q] : 0;
+    std::uint32_t count = 0;
+    for (std::uint32_t s = old_list.offsets[q]; s < old_list.offsets[q + 1]; ++s) {
+      const std::uint32_t p = old_list.partners[s];
+      const bool evaluated = !evaluated_by_partner(q, p);
+      if (p > q) {
+        const Vec3 spring = springs ? grain_springs[slot] : Vec3{};
+        bool any = has_bits(spring);
+        if (mc) {
+          const std::uint32_t twin = multi.mirror[s];
+          any = any || has_bits(multi.effective_overlap[s]) ||
+                has_bits(multi.effective_overlap[twin]) || has_bits(multi.elastic_force[s]) ||
+                has_bits(multi.elastic_force[twin]);
+        }
+        if (any) visit(s, spring), ++count;
+      }
+      slot += evaluated;
+    }
+    return count;
+  };
+  if (n > 0 && (springs || mc)) {
+    resize_for_parallel_fill(h.offsets, n + 1);
+    h.offsets[0] = 0;
+    parallel_for(n, [&](std::size_t q) {
+      h.offsets[q + 1] = carried_entries(q, [](std::uint32_t, const Vec3&) {});
+    });
+    inclusive_scan_in_parallel(h.offsets);
+    const std::size_t pairs = h.offsets[n];
+    resize_for_parallel_fill(h.upper, pairs);
+    if (springs) resize_for_parallel_fill(h.springs, pairs);
+    if (mc)
+      for (auto* v : {&h.lower_effective, &h.upper_effective, &h.lower_force, &h.upper_force})
+        resize_for_parallel_fill(*v, pairs);
+    parallel_for(n, [&](std::size_t q) {
+      std::uint32_t c = h.offsets[q];
+      carried_entries(q, [&](std::uint32_t s, const Vec3& spring) {
+        h.upper[c] = old_list.partners[s];
+        if (springs) h.springs[c] = spring;
+        if (mc) {
+          const std::uint32_t twin = multi.mirror[s];
+          h.lower_effective[c] = multi.effective_overlap[s];
+          h.upper_effective[c] = multi.effective_overlap[twin];
+          h.lower_force[c] = multi.elastic_force[s];
+          h.upper_force[c] = multi.elastic_force[twin];
+        }
+        ++c;
+      });
+    });
+  }
+  h.wall_offsets = std::move(old_list.wall_offsets);
+  h.walls = std::move(old_list.walls);
+  if (kept.springs) h.wall_springs = std::move(wall_springs);
+  if (kept.induced_overlap) {
+    h.wall_effective = std::move(multi.wall_effective_overlap);
+    h.wall_force = std::move(multi.wall_elastic_force);
+  }
+  AlignedVector<Vec3>().swap(grain_springs);
+  AlignedVector<Vec3>().swap(wall_springs);
+  AlignedVector<Vec3>().swap(wall_forces);
+  items = ContactItems{};
+  multi = MultiContactRows{};
+  return h;
+}
+
+void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
                            const AlignedVector<std::uint32_t>& new_to_old,
                            const ContactHistory& kept) {
+  const CarriedHistory& h = history;
   const std::size_t n = new_list.size();
   const bool mc = kept.induced_overlap;
-  // What the next evaluation recomputes goes first, so that it is not held beside the new arrays
-  // (the peak of a rebuild, docs/performance.md).
-  AlignedVector<std::uint32_t>().swap(multi.mirror);
-  for (auto* per_entry :
-       {&multi.overlap, &multi.induced_sum, &multi.wall_overlap, &multi.wall_induced_sum})
-    AlignedVector<double>().swap(*per_entry);
-  AlignedVector<Vec3>().swap(multi.normal);
-  AlignedVector<Vec3>().swap(wall_forces);
-  const AlignedVector<std::uint32_t> old_item_offsets = std::move(items.offsets);
-  items = ContactItems{};
-
-  // The multiple-contact rows carry four arrays by entry and keep the old entry of each new one;
-  // the classical model carries only the springs, which look theirs up as they go.
-  OldEntries old_grain_entry(mc ? new_list.partners.size() : 0);
   OldEntries old_wall_entry(new_list.walls.size());
   parallel_for(n, [&](std::size_t p) {
     const std::uint32_t q = new_to_old[p];
-    if (mc)
-      for (std::uint32_t s = new_list.offsets[p]; s < new_list.offsets[p + 1]; ++s)
-        old_grain_entry[s] = find_entry(old_list.offsets, old_list.partners, q,
-                                        new_to_old[new_list.partners[s]], true);
     for (std::uint32_t s = new_list.wall_offsets[p]; s < new_list.wall_offsets[p + 1]; ++s)
-      old_wall_entry[s] =
-          find_entry(old_list.wall_offsets, old_list.walls, q, new_list.walls[s], false);
+      old_wall_entry[s] = find_entry(h.wall_offsets, h.walls, q, new_list.walls[s], false);
   });
 
   AlignedVector<std::uint32_t> new_offsets = spring_offsets(new_list);
-  if (kept.springs)
-    grain_springs = carry_springs(grain_springs, old_item_offsets, old_grain_entry, old_list,
-                                  new_list, new_offsets, new_to_old);
-  else
+  if (kept.springs) {
+    resize_for_parallel_fill(grain_springs, new_offsets.back());
+    // Every new slot gets its pair's spring, and −ξ when the reorder gives the other grain of the
+    // pair the lower index (ξ_ba = −ξ_ab). Grain i's slots are written by grain i only.
+    parallel_for(n, [&](std::size_t i) {
+      std::size_t slot = new_offsets[i];
+      for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
+        const std::uint32_t j = new_list.partners[s];
+        if (evaluated_by_partner(i, j)) continue;
+        const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
+        const std::uint32_t c = h.springs.empty() ? no_entry : carried_pair(h, old_i, old_j);
+        const bool swapped = (i < j) != (old_i < old_j);
+        grain_springs[slot++] = c == no_entry ? Vec3{} : swapped ? -h.springs[c] : h.springs[c];
+      }
+    });
+  } else {
     AlignedVector<Vec3>().swap(grain_springs);
-  items = contact_items(new_list, mc, std::move(new_offsets));
+  }
+  wall_springs = std::move(history.wall_springs);
   carry(wall_springs, old_wall_entry, kept.springs);
+  if (mc) {
+    // The forces and effective overlaps seed the next step's sums (lagged) or sweeps (iterated).
+    resize_for_parallel_fill(multi.effective_overlap, new_list.partners.size());
+    resize_for_parallel_fill(multi.elastic_force, new_list.partners.size());
+    const bool have_old = !h.lower_effective.empty();
+    parallel_for(n, [&](std::size_t i) {
+      for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
+        const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[new_list.partners[s]];
+        const std::uint32_t c = have_old ? carried_pair(h, old_i, old_j) : no_entry;
+        const bool lower = old_i < old_j;
+        multi.effective_overlap[s] = c == no_entry ? 0.0
+                                     : lower       ? h.lower_effective[c]
+                                                   : h.upper_effective[c];
+        multi.elastic_force[s] = c == no_entry ? 0.0 : lower ? h.lower_force[c] : h.upper_force[c];
+      }
+    });
+    multi.wall_effective_overlap = std::move(history.wall_effective);
+    multi.wall_elastic_force = std::move(history.wall_force);
+    carry(multi.wall_effective_overlap, old_wall_entry, true);
+    carry(multi.wall_elastic_force, old_wall_entry, true);
+  }
+  // Everything carried is in place: the history goes before the items are made (the peak).
+  history = CarriedHistory{};
+  items = contact_items(new_list, mc, std::move(new_offsets));
   assign_in_parallel(wall_forces, new_list.walls.size(), Vec3{});
   assign_in_parallel(grain_contacts, n, 0u);
   assign_in_parallel(wall_contacts, n, 0u);
-
-  // The forces and effective overlaps seed the next step's sums (lagged) or sweeps (iterated).
-  carry(multi.effective_overlap, old_grain_entry, mc);
-  carry(multi.elastic_force, old_grain_entry, mc);
-  carry(multi.wall_effective_overlap, old_wall_entry, mc);
-  carry(multi.wall_elastic_force, old_wall_entry, mc);
-  if (mc) {
-    multi.mirror = mirror_entries(new_list);
-    assign_in_parallel(multi.normal, new_list.partners.size(), Vec3{});
-    assign_in_parallel(multi.overlap, new_list.partners.size(), 0.0);
-    assign_in_parallel(multi.induced_sum, new_list.partners.size(), 0.0);
-    assign_in_parallel(multi.wall_overlap, new_list.walls.size(), 0.0);
-    assign_in_parallel(multi.wall_induced_sum, new_list.walls.size(), 0.0);
-  } else {
+  if (!mc) {
     multi = MultiContactRows{};
+    return;
   }
+  multi.mirror = mirror_entries(new_list);
+  assign_in_parallel(multi.normal, new_list.partners.size(), Vec3{});
+  assign_in_parallel(multi.overlap, new_list.partners.size(), 0.0);
+  assign_in_parallel(multi.induced_sum, new_list.partners.size(), 0.0);
+  assign_in_parallel(multi.wall_overlap, new_list.walls.size(), 0.0);
+  assign_in_parallel(multi.wall_induced_sum, new_list.walls.size(), 0.0);
 }
 
 void ContactState::index_springs(const NeighborList& list, const ContactHistory& kept) {

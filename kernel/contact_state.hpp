@@ -7,6 +7,7 @@
 // (kernel/contact_blocks.hpp), and keeps a spring only for the entries it evaluates; read a
 // pair's spring at the lower grain's entry through grain_spring_slot().
 #include "aligned_vector.hpp"
+#include "carried_history.hpp"
 #include "contact_blocks.hpp"
 #include "neighbor_list.hpp"
 #include "vec3.hpp"
@@ -46,10 +47,18 @@ struct ContactState {
   MultiContactRows multi;
   ContactItems items; // the entries the contact loop evaluates, in slot order
 
+  // Takes out what a rebuild carries (kernel/carried_history.hpp) and frees the rest of the
+  // state; the old list is freed with it.
+  CarriedHistory release(NeighborList old_list, const ContactHistory& kept);
   // Sizes the arrays for a new list and carries every per-entry value of a pair that is in both
   // lists; new_to_old maps the new grain indices to those of the old list.
-  void rebuild(const NeighborList& old_list, const NeighborList& new_list,
+  void rebuild(CarriedHistory history, const NeighborList& new_list,
                const AlignedVector<std::uint32_t>& new_to_old, const ContactHistory& kept);
+  // Both in one, for callers that keep the old list anyway.
+  void rebuild(const NeighborList& old_list, const NeighborList& new_list,
+               const AlignedVector<std::uint32_t>& new_to_old, const ContactHistory& kept) {
+    rebuild(release(old_list, kept), new_list, new_to_old, kept);
+  }
   // Lays the items and the grain springs out for `list` (kernel/contact_blocks.hpp) without
   // values: for a state restored from a checkpoint, whose springs are already in that layout.
   void index_springs(const NeighborList& list, const ContactHistory& kept);
