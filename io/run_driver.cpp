@@ -5,6 +5,7 @@
 #include "input_error.hpp"
 #include "integrator/blow_up.hpp"
 #include "interrupt.hpp"
+#include "kernel/pair_geometry.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/stage_timer.hpp"
 #include "memory_limit.hpp"
@@ -129,8 +130,7 @@ public:
       for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
         const std::uint32_t j = list.partners[s];
         if (j < i) continue;
-        stored(p.material[i], p.material[j],
-               p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]),
+        stored(p.material[i], p.material[j], effective_radius(p.radius[i], p.radius[j]),
                p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i)));
       }
       for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {

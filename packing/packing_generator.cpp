@@ -309,9 +309,8 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
     std::fill(v->begin(), v->end(), 0.0);
   for (std::size_t k = 0; k < particles.size(); ++k)
     particles.tag[k] = static_cast<std::uint32_t>(k + 1);
-  const double modulus = effective_modulus(recipe.material, recipe.material);
   result.elastic_energy =
-      8.0 / 15.0 * modulus * measure_contacts(particles, result.walls).hertz_energy_factor;
+      hertz_energy(particles, result.walls, effective_modulus(recipe.material, recipe.material));
   result.particles = std::move(particles);
   result.box_low = box.low, result.box_high = box.high;
   std::ostringstream line;

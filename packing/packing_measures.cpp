@@ -1,7 +1,9 @@
 #include "packing_measures.hpp"
 
 #include "kernel/cell_grid.hpp"
+#include "kernel/laws/hertz.hpp"
 #include "kernel/neighbor_list.hpp"
+#include "kernel/pair_geometry.hpp"
 #include "kernel/parallel.hpp"
 
 #include <algorithm>
@@ -31,18 +33,32 @@ ContactMeasures measure_contacts(const Particles& p, const std::vector<Wall>& wa
       ++m.touching_pairs;
       overlap_sum += relative;
       m.largest_overlap = std::max(m.largest_overlap, relative);
-      m.hertz_energy_factor +=
-          std::sqrt(p.radius[i] * p.radius[j] / reach) * std::pow(overlap, 2.5);
     }
-    for (std::uint32_t s = list.wall_offsets[i]; s < list.wall_offsets[i + 1]; ++s) {
-      const double overlap = p.radius[i] - walls[list.walls[s]].signed_distance(p.position(i));
-      ++m.wall_contacts;
-      m.hertz_energy_factor += std::sqrt(p.radius[i]) * std::pow(overlap, 2.5);
-    }
+    m.wall_contacts += list.wall_offsets[i + 1] - list.wall_offsets[i];
   }
   m.coordination = 2.0 * static_cast<double>(m.touching_pairs) / static_cast<double>(n);
   if (m.touching_pairs > 0) m.mean_overlap = overlap_sum / static_cast<double>(m.touching_pairs);
   return m;
+}
+
+double hertz_energy(const Particles& p, const std::vector<Wall>& walls, double effective_modulus) {
+  CellGrid grid;
+  const NeighborList list = build_neighbor_list(p, walls, 0.0, grid);
+  double energy = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      const std::uint32_t j = list.partners[s];
+      if (j < i) continue;
+      const double overlap = p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i));
+      energy += laws::Hertz::elastic_energy(effective_modulus,
+                                            effective_radius(p.radius[i], p.radius[j]), overlap);
+    }
+    for (std::uint32_t s = list.wall_offsets[i]; s < list.wall_offsets[i + 1]; ++s) {
+      const double overlap = p.radius[i] - walls[list.walls[s]].signed_distance(p.position(i));
+      energy += laws::Hertz::elastic_energy(effective_modulus, p.radius[i], overlap);
+    }
+  }
+  return energy;
 }
 
 namespace {

@@ -20,12 +20,14 @@ struct ContactMeasures {
   double coordination = 0.0; // 2 · touching pairs / grains: grain contacts per grain
   // Over touching pairs, δ / r̄ with r̄ = (r_i + r_j)/2 the pair's mean radius.
   double mean_overlap = 0.0, largest_overlap = 0.0;
-  // Σ √R* δ^{5/2} over grain and wall contacts: times (8/15) E* it is the stored Hertz energy
-  // of a packing whose grains and walls share one material.
-  double hertz_energy_factor = 0.0;
 };
 
 ContactMeasures measure_contacts(const Particles& particles, const std::vector<Wall>& walls);
+
+// The Hertz energy stored in the contacts of grains and walls that share one material of
+// effective modulus E* [J] (laws/hertz.hpp).
+double hertz_energy(const Particles& particles, const std::vector<Wall>& walls,
+                    double effective_modulus);
 
 // Σ (4/3)π r³ over the box volume (overlaps are not subtracted: at δ/r ~ 1e-3 they remove about
 // 1e-5 of the grain volume).

@@ -37,10 +37,6 @@ const GeneratedPacking& small_packing() {
   return packing;
 }
 
-double elastic_energy(const Particles& p, const std::vector<Wall>& walls, const Material& m) {
-  return 8.0 / 15.0 * effective_modulus(m, m) * measure_contacts(p, walls).hertz_energy_factor;
-}
-
 std::string box_walls_toml(const GeneratedPacking& g) {
   std::string text;
   const Vec3 lo = g.box_low, hi = g.box_high;
@@ -238,7 +234,8 @@ TEST(Pack, IsDenseWithTheRequestedOverlaps) {
 
 TEST(Pack, IsAtRestUnderFriction) {
   const GeneratedPacking& g = small_packing();
-  const double elastic = elastic_energy(g.particles, g.walls, small_recipe().material);
+  const Material& glass = small_recipe().material;
+  const double elastic = hertz_energy(g.particles, g.walls, effective_modulus(glass, glass));
   EXPECT_GT(elastic, 0.0);
   // What the settling left, measured before it zeroed the velocities: far below the stored
   // energy (2e-6 of it measured).
