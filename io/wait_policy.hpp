@@ -6,7 +6,8 @@
 // Threads that sleep at once (OMP_WAIT_POLICY=passive) give the core back. libgomp reads its
 // settings once, when it is loaded, before main runs; so the executable chooses the policy by
 // running itself again with it set, unless the user chose one (OMP_WAIT_POLICY or
-// GOMP_SPINCOUNT). docs/scaling.md has the measurements behind the choice.
+// GOMP_SPINCOUNT), and with the processors a thread binding (OMP_PROC_BIND) had narrowed to its
+// first place handed back. docs/scaling.md has the measurements behind the choice.
 namespace mcdem::io {
 
 // Returns only when the policy is the one chosen (or the user's), or when running again failed

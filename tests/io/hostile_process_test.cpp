@@ -73,6 +73,20 @@ TEST(HostileCommandLine, MoreThreadsThanCoresAreClampedWithANotice) {
   EXPECT_NE(run.out.find(fmt::format("on {} threads", cores)), std::string::npos) << run.out;
 }
 
+// Bound threads (the binding docs/scaling.md recommends) keep every core: libgomp binds the first
+// thread to one core before main, and the executable running itself again (io/wait_policy.hpp)
+// had inherited that one core, so such runs went on one thread.
+TEST(HostileCommandLine, ThreadsBoundToCoresKeepEveryCore) {
+  if (omp_get_num_procs() < 2) GTEST_SKIP() << "needs two cores";
+  ScratchFolder folder;
+  folder.write("scene.toml", base_scene);
+  const Outcome run =
+      run_mcdem(folder, "run scene.toml --threads 2", "OMP_PROC_BIND=close OMP_PLACES=cores");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.err.find("more than"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("on 2 threads"), std::string::npos) << run.out;
+}
+
 TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
   SKIP_UNDER_SANITIZERS();
   ScratchFolder folder;

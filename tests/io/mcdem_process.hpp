@@ -25,12 +25,14 @@ inline std::string contents(const std::filesystem::path& file) {
   return s.str();
 }
 
-// `mcdem ARGUMENTS` run from the folder; stdout and stderr go to files in it.
-inline Outcome run_mcdem(const ScratchFolder& folder, const std::string& arguments) {
+// `mcdem ARGUMENTS` run from the folder, with the variables of `environment` (NAME=value ...)
+// set; stdout and stderr go to files in it.
+inline Outcome run_mcdem(const ScratchFolder& folder, const std::string& arguments,
+                         const std::string& environment = "") {
   const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
   const std::string command =
-      fmt::format("cd '{}' && '{}' {} > '{}' 2> '{}'", folder.path().string(), MCDEM_EXECUTABLE,
-                  arguments, out.string(), err.string());
+      fmt::format("cd '{}' && {} '{}' {} > '{}' 2> '{}'", folder.path().string(), environment,
+                  MCDEM_EXECUTABLE, arguments, out.string(), err.string());
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
 }
