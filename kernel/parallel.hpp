@@ -199,10 +199,15 @@ inline std::size_t range_per_thread(std::size_t count) {
 template <class Body> void parallel_for_ranges(std::size_t count, std::size_t range, Body&& body) {
   const auto ranges = static_cast<long long>((count + range - 1) / range);
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-#pragma omp parallel for schedule(static) if (parallel)
-  for (long long r = 0; r < ranges; ++r) {
-    const std::size_t first = static_cast<std::size_t>(r) * range;
-    body(first, first + range < count ? first + range : count);
+  LoopTimer timer;
+#pragma omp parallel if (parallel)
+  {
+#pragma omp for schedule(static) nowait
+    for (long long r = 0; r < ranges; ++r) {
+      const std::size_t first = static_cast<std::size_t>(r) * range;
+      body(first, first + range < count ? first + range : count);
+    }
+    timer.thread_finished();
   }
 }
 

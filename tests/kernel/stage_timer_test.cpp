@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <functional>
+#include <iterator>
 #include <thread>
 
 using namespace mcdem;
@@ -92,4 +94,25 @@ TEST(StageClock, ALoopInsideAParallelLoopIsNotTimedAgain) {
   // Timed again, the inner loops would add their 40 ms to the outer loop's time.
   EXPECT_GE(t.in_loops, 0.040);
   EXPECT_LE(t.in_loops, t.seconds);
+}
+
+// Each kind of parallel loop counts as time in loops, not as time outside them: untimed, the wall
+// totals (parallel_for_ranges) had read as all serial.
+TEST(StageClock, EveryKindOfParallelLoopIsTimed) {
+  const test_threads::ScopedThreadCount two(2);
+  const auto nap = [] { std::this_thread::sleep_for(20ms); };
+  const std::function<void()> loops[] = {
+      [&] { parallel_for(2, [&](std::size_t) { nap(); }); },
+      [&] { parallel_for_ranges(2, 1, [&](std::size_t, std::size_t) { nap(); }); },
+      [&] { parallel_max(2, [&](std::size_t) { return nap(), 0.0; }); },
+      [&] { parallel_tally(2, [&](std::size_t, Tally&) { nap(); }); }};
+  for (std::size_t k = 0; k < std::size(loops); ++k) {
+    StageClock& clock = StageClock::of_this_thread();
+    clock.restart();
+    {
+      const StageScope stage(Stage::walls);
+      loops[k]();
+    }
+    EXPECT_GE(of(clock.times(), Stage::walls).in_loops, 0.020) << "loop kind " << k;
+  }
 }
