@@ -11,28 +11,19 @@
 // few dozen steps. mcdem pack's settled packings have a similar number of list entries per grain
 // (the program prints it).
 #include "kernel/parallel.hpp"
+#include "kernel/peak_resident.hpp"
 #include "support/random_packing.hpp"
-
-#include <sys/resource.h>
 
 #include <cstdio>
 #include <cstdlib>
 
 using namespace mcdem;
 
-namespace {
-double peak_resident_bytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) * 1024.0; // Linux reports kibibytes
-}
-} // namespace
-
 int main(int argc, char** argv) {
   const std::size_t grains = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1000000;
   if (argc > 2) set_thread_count(std::atoi(argv[2]));
   const std::uint64_t most_steps = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 400;
-  const double before = peak_resident_bytes();
+  const auto before = static_cast<double>(peak_resident_bytes());
 
   support::PackingOptions packing;
   packing.grain_count = grains;
@@ -41,14 +32,14 @@ int main(int argc, char** argv) {
   support::PackingScene scene;
   SimulationSetup setup = support::packing_setup(packing, scene);
   setup.record_first_evaluation = false; // as `mcdem run` without contact fields in its frames
-  const double after_setup = peak_resident_bytes();
+  const auto after_setup = static_cast<double>(peak_resident_bytes());
   Simulation sim(std::move(setup));
-  const double after_start = peak_resident_bytes();
+  const auto after_start = static_cast<double>(peak_resident_bytes());
   const std::uint64_t start_rebuilds = sim.rebuild_count();
   std::uint64_t steps = 0;
   while (sim.rebuild_count() < start_rebuilds + 2 && steps < most_steps)
     sim.step(), ++steps;
-  const double peak = peak_resident_bytes();
+  const auto peak = static_cast<double>(peak_resident_bytes());
 
   const double n = static_cast<double>(sim.particles().size());
   const MemoryUse m = sim.memory();

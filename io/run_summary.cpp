@@ -1,13 +1,13 @@
 #include "run_summary.hpp"
 
 #include "kernel/parallel.hpp"
+#include "kernel/peak_resident.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <fstream>
 #include <stdexcept>
-#include <sys/resource.h>
 
 namespace mcdem::io {
 
@@ -124,12 +124,6 @@ void write_run_summary(const std::filesystem::path& file, const RunSummary& s) {
       << summary << "\n";
   out.flush();
   if (!out) throw std::runtime_error(file.string() + ": cannot write the run summary");
-}
-
-std::size_t peak_resident_bytes() {
-  rusage usage{};
-  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
-  return static_cast<std::size_t>(usage.ru_maxrss) * 1024; // Linux counts kibibytes
 }
 
 } // namespace mcdem::io

@@ -43,7 +43,4 @@ std::string timing_breakdown(const RunSummary& summary);
 // Throws std::runtime_error naming the file when it cannot be written.
 void write_run_summary(const std::filesystem::path& file, const RunSummary& summary);
 
-// The most resident memory the process has held so far [bytes].
-std::size_t peak_resident_bytes();
-
 } // namespace mcdem::io
