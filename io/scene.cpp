@@ -12,10 +12,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 namespace mcdem::io {
 
@@ -68,6 +71,22 @@ void refuse_if_off(TomlTable& table, std::string_view key, bool effect_on,
                fmt::format("is a parameter of an effect that is off ({} = false)", switch_key));
 }
 
+// The value `key` spells, one of `choices` (the first when the key is absent).
+template <class Choice>
+Choice read_choice(TomlTable& table, const char* key,
+                   std::initializer_list<std::pair<std::string_view, Choice>> choices) {
+  const std::string spelled =
+      table.optional_string(key).value_or(std::string(choices.begin()->first));
+  std::string allowed;
+  std::size_t k = 0;
+  for (const auto& [name, value] : choices) {
+    if (spelled == name) return value;
+    allowed += fmt::format("{}\"{}\"", k == 0 ? "" : k + 1 == choices.size() ? " or " : ", ", name);
+    ++k;
+  }
+  table.fail(key, fmt::format("is '{}'; it must be {}", spelled, allowed));
+}
+
 void read_multi_contact(TomlTable& model, ModelSettings& settings) {
   auto table = model.optional_table("multi_contact");
   if (!table) return;
@@ -86,21 +105,11 @@ void read_multi_contact(TomlTable& model, ModelSettings& settings) {
     require_non_negative(*table, "geometric_factor", *gamma);
     mc.geometric_factor = *gamma;
   }
-  const std::string coupling = table->optional_string("coupling").value_or("lagged");
-  if (coupling == "lagged")
-    mc.coupling = Coupling::lagged;
-  else if (coupling == "iterated")
-    mc.coupling = Coupling::iterated;
-  else
-    table->fail("coupling",
-                fmt::format("is '{}'; it must be \"lagged\" or \"iterated\"", coupling));
-  const std::string precision = table->optional_string("precision").value_or("double");
-  if (precision == "double")
-    mc.precision = SumPrecision::double_precision;
-  else if (precision == "mixed")
-    mc.precision = SumPrecision::mixed;
-  else
-    table->fail("precision", fmt::format("is '{}'; it must be \"double\" or \"mixed\"", precision));
+  mc.coupling = read_choice<Coupling>(
+      *table, "coupling", {{"lagged", Coupling::lagged}, {"iterated", Coupling::iterated}});
+  mc.precision = read_choice<SumPrecision>(
+      *table, "precision",
+      {{"double", SumPrecision::double_precision}, {"mixed", SumPrecision::mixed}});
   if (auto gap = table->optional_number("gap")) {
     require_non_negative(*table, "gap", *gap);
     settings.gap = *gap;
