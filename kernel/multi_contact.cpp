@@ -26,10 +26,6 @@ namespace {
 
 enum TallySlot { coincident = 0, distance_floor = 1, denominator_floor = 2 };
 
-} // namespace
-
-namespace {
-
 // The numbers of one precision of the sums: the type of the per-grain geometry and terms, how many
 // targets are taken at a time (a last chunk of at most `half` at half width, kernel/tuning.hpp),
 // and the square distance below which two points count as coincident, in the geometry's units
