@@ -1,8 +1,10 @@
 // Resident memory per grain of a run: the peak the process reached (getrusage) above what it
 // held before the packing was made, divided by the grain count, next to the engine's own count
 // of its arrays (Simulation::memory()). The run goes on until the neighbour list has been rebuilt
-// twice after the start, so the peak includes a rebuild's transient arrays (the old and the new
-// list and contact state side by side).
+// twice after the start, so the peak includes a rebuild's transient arrays (the carried pairs
+// beside the new list and springs, docs/architecture.md "Memory"). It also prints how long the
+// steps took, rebuilds included: where large arrays come from (tuning::mapped_array_bytes) trades
+// the one against the other.
 //
 //   memory_per_grain [grains] [threads] [most steps]
 //
@@ -14,6 +16,7 @@
 #include "kernel/peak_resident.hpp"
 #include "support/random_packing.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -37,8 +40,10 @@ int main(int argc, char** argv) {
   const auto after_start = static_cast<double>(peak_resident_bytes());
   const std::uint64_t start_rebuilds = sim.rebuild_count();
   std::uint64_t steps = 0;
+  const auto started = std::chrono::steady_clock::now();
   while (sim.rebuild_count() < start_rebuilds + 2 && steps < most_steps)
     sim.step(), ++steps;
+  const std::chrono::duration<double> stepping = std::chrono::steady_clock::now() - started;
   const auto peak = static_cast<double>(peak_resident_bytes());
 
   const double n = static_cast<double>(sim.particles().size());
@@ -57,5 +62,6 @@ int main(int argc, char** argv) {
               "made %.1f, the run %.1f\n",
               (after_setup - before) / n, (after_start - before) / n, (peak - before) / n);
   std::printf("peak resident of the process %.1f MB\n", peak / 1e6);
+  std::printf("the steps took %.3f s, rebuilds included\n", stepping.count());
   return 0;
 }

@@ -223,7 +223,10 @@ void Simulation::check_stability() const {
 
 void Simulation::rebuild() {
   const StageScope stage(Stage::neighbour);
-  // The old list and contact state give way to what they carry before the new list is built.
+  // The old list and contact state give way to what they carry before the new list is built, and
+  // the positions at the last rebuild until the new ones are taken.
+  for (auto* v : {&x_at_rebuild_, &y_at_rebuild_, &z_at_rebuild_})
+    free_storage(*v);
   CarriedHistory history = state_.release(std::move(list_), selected_.history);
   list_ = NeighborList{};
   const AlignedVector<std::uint32_t> order = space_filling_order(particles_);

@@ -5,6 +5,7 @@
 #include "input_error.hpp"
 #include "integrator/blow_up.hpp"
 #include "interrupt.hpp"
+#include "kernel/mapped_arrays.hpp"
 #include "kernel/pair_geometry.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/stage_timer.hpp"
@@ -306,6 +307,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   std::optional<FrameWriter> frames;
   std::optional<ProbeWriter> probes;
   try {
+    // What reading the input freed goes back before the run's state is made.
+    give_back_free_heap();
     if (restart_state)
       started.emplace(std::move(scene.setup), std::move(*restart_state));
     else

@@ -6,6 +6,7 @@ add_library(mcdem_kernel
   contact_state.cpp
   contact_tensors.cpp
   key_order.cpp
+  mapped_arrays.cpp
   materials.cpp
   model/model_choice.cpp
   model/registry.cpp

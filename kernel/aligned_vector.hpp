@@ -10,6 +10,9 @@
 // (kernel/first_touch.hpp); a serial fill, assign(n, value) or vector(n, value), would place the
 // whole array on the socket of the calling thread. Give resize a value where the new elements
 // are read before they are written.
+#include "mapped_arrays.hpp"
+#include "tuning.hpp"
+
 #include <cstddef>
 #include <new>
 #include <type_traits>
@@ -25,11 +28,19 @@ template <class T> struct CacheAlignedAllocator {
   CacheAlignedAllocator() = default;
   template <class U> constexpr CacheAlignedAllocator(const CacheAlignedAllocator<U>&) noexcept {}
 
+  // A large array is mapped on its own (kernel/mapped_arrays.hpp), so that freeing it gives its
+  // memory back; std::vector deallocates with the count it allocated, so both sides agree.
   T* allocate(std::size_t count) {
-    return static_cast<T*>(::operator new (count * sizeof(T), std::align_val_t{cache_line_bytes}));
+    const std::size_t bytes = count * sizeof(T);
+    if (bytes >= tuning::mapped_array_bytes) return static_cast<T*>(map_array(bytes));
+    return static_cast<T*>(::operator new (bytes, std::align_val_t{cache_line_bytes}));
   }
-  void deallocate(T* pointer, std::size_t) noexcept {
-    ::operator delete (pointer, std::align_val_t{cache_line_bytes});
+  void deallocate(T* pointer, std::size_t count) noexcept {
+    const std::size_t bytes = count * sizeof(T);
+    if (bytes >= tuning::mapped_array_bytes)
+      unmap_array(pointer, bytes);
+    else
+      ::operator delete (pointer, std::align_val_t{cache_line_bytes});
   }
   // Writes nothing for a trivially copyable type, whose objects the allocation creates
   // (see first touch above).
@@ -50,6 +61,11 @@ template <class T> using AlignedVector = std::vector<T, CacheAlignedAllocator<T>
 
 template <class T> std::size_t capacity_bytes(const AlignedVector<T>& v) {
   return v.capacity() * sizeof(T);
+}
+
+// Hands the array's storage back now; clear() and resize() keep it.
+template <class T> void free_storage(AlignedVector<T>& v) {
+  AlignedVector<T>().swap(v);
 }
 
 } // namespace mcdem

@@ -46,7 +46,7 @@ void CellGrid::build(const Particles& particles, double min_cell_size) {
   });
   // Sorted by cell, a cell's grains in index order: what a serial counting sort gives.
   KeyOrder by_cell = order_by_key(cell_index, static_cast<unsigned>(std::bit_width(cells - 1)));
-  AlignedVector<std::uint32_t>().swap(cell_index);
+  free_storage(cell_index);
   sorted_ = std::move(by_cell.index);
   // Cell c starts at the first sorted grain of a cell ≥ c; each c is written by one position.
   const AlignedVector<std::uint32_t>& cell = by_cell.key;

@@ -29,7 +29,7 @@ std::uint32_t find_entry(const AlignedVector<std::uint32_t>& offsets,
 
 template <class T> void carry(AlignedVector<T>& values, const OldEntries& old_entry, bool wanted) {
   if (!wanted) {
-    AlignedVector<T>().swap(values);
+    free_storage(values);
     return;
   }
   AlignedVector<T> carried;
@@ -66,6 +66,14 @@ CarriedHistory ContactState::release(NeighborList old_list, const ContactHistory
   const std::size_t n = old_list.size();
   const bool springs = kept.springs && !grain_springs.empty();
   const bool mc = kept.induced_overlap && !multi.effective_overlap.empty();
+  // What no carried value is read from goes first: the pairs are then made beside less of the old
+  // state. The items' offsets stay, they place each entry's spring.
+  for (auto* v : {&items.grain, &items.partner, &items.entry, &grain_contacts, &wall_contacts})
+    free_storage(*v);
+  free_storage(wall_forces);
+  free_storage(multi.normal);
+  for (auto* v : {&multi.overlap, &multi.induced_sum, &multi.wall_overlap, &multi.wall_induced_sum})
+    free_storage(*v);
   // Calls visit(s, spring) for each entry s of old grain q's row towards a higher grain, with the
   // spring its slot holds (the lower grain evaluates the pair, so the slot exists), and counts
   // the entries that carry something.
@@ -126,9 +134,8 @@ CarriedHistory ContactState::release(NeighborList old_list, const ContactHistory
     h.wall_effective = std::move(multi.wall_effective_overlap);
     h.wall_force = std::move(multi.wall_elastic_force);
   }
-  AlignedVector<Vec3>().swap(grain_springs);
-  AlignedVector<Vec3>().swap(wall_springs);
-  AlignedVector<Vec3>().swap(wall_forces);
+  free_storage(grain_springs);
+  free_storage(wall_springs);
   items = ContactItems{};
   multi = MultiContactRows{};
   return h;
@@ -164,7 +171,7 @@ void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
       }
     });
   } else {
-    AlignedVector<Vec3>().swap(grain_springs);
+    free_storage(grain_springs);
   }
   wall_springs = std::move(history.wall_springs);
   carry(wall_springs, old_wall_entry, kept.springs);

@@ -51,4 +51,14 @@ inline constexpr std::size_t multi_contact_mixed_half_lanes = multi_contact_mixe
 // Benchmark: mcdem_stages --benchmark_filter='step/hertz_mindlin/grains:10000/threads:2'
 inline constexpr std::size_t minimum_parallel_count = 4096;
 
+// Arrays of at least this many bytes are mapped from the operating system on their own, in
+// 2 MiB pages (kernel/mapped_arrays.hpp), instead of coming from the heap: freed, their memory
+// goes back, so a rebuild's freed list and contact state do not stay resident. One huge page: a
+// smaller array could use none, and would pay a small page's fault per 4 KiB each time it is
+// made again. At 10⁶ grains every per-grain and per-entry array is above it; at 10⁵ the
+// per-entry arrays and the larger per-grain ones.
+// Benchmark: memory_per_grain 1000000 2 (peak and the rebuilds' time), mcdem_stages
+// --benchmark_filter='cell_grid_build'
+inline constexpr std::size_t mapped_array_bytes = std::size_t{2} << 20;
+
 } // namespace mcdem::tuning

@@ -5,6 +5,7 @@ mcdem_add_test_suite(kernel_tests
   blow_up_test.cpp
   neighbor_list_test.cpp
   neutral_effects_test.cpp
+  mapped_arrays_test.cpp
   packing_test.cpp
   parallel_rebuild_test.cpp
   reorder_test.cpp

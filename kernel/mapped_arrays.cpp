@@ -1,0 +1,51 @@
+#include "mapped_arrays.hpp"
+
+#include <cstdint>
+#include <new>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+#include <sys/mman.h>
+#include <unistd.h>
+
+namespace mcdem {
+
+namespace {
+constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
+
+std::size_t whole_pages(std::size_t bytes) {
+  static const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  return (bytes + page - 1) / page * page;
+}
+} // namespace
+
+void* map_array(std::size_t bytes) {
+  const std::size_t length = whole_pages(bytes);
+  // Over-map by one huge page and cut back to a boundary: mmap aligns to the small page only.
+  const std::size_t mapped = length + huge_page_bytes;
+  void* base = mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (base == MAP_FAILED) throw std::bad_alloc();
+  const auto start = reinterpret_cast<std::uintptr_t>(base);
+  const std::uintptr_t aligned = (start + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+  if (aligned > start) munmap(base, aligned - start);
+  const std::uintptr_t end = start + mapped, used_end = aligned + length;
+  if (end > used_end) munmap(reinterpret_cast<void*>(used_end), end - used_end);
+  void* array = reinterpret_cast<void*>(aligned);
+#ifdef MADV_HUGEPAGE
+  // Only advice: where the system gives no such pages the array works in small ones.
+  madvise(array, length, MADV_HUGEPAGE);
+#endif
+  return array;
+}
+
+void unmap_array(void* pointer, std::size_t bytes) noexcept {
+  munmap(pointer, whole_pages(bytes));
+}
+
+void give_back_free_heap() noexcept {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
+
+} // namespace mcdem

@@ -1,0 +1,27 @@
+#pragma once
+// Large arrays straight from the operating system, in 2 MiB pages where it allows them
+// (kernel/aligned_vector.hpp uses these for arrays of tuning::mapped_array_bytes or more).
+//
+// A rebuild frees the old list and contact state and makes new ones of about the same sizes. From
+// the heap, freed arrays stay resident (glibc keeps freed heap pages), so the process kept each
+// rebuild's peak and more; mapped, an array goes back to the system when it is freed. A fresh
+// mapping costs a page fault per page on first touch, which on a paravirtualised machine made
+// 4 KiB pages several times slower than reused heap pages; a 2 MiB page takes one fault for 512
+// of them. Only the 2 MiB-aligned part of a mapping can use such pages, so the mapping starts on
+// a 2 MiB boundary; its tail is in ordinary pages, so nothing beyond the array is made resident.
+#include <cstddef>
+
+namespace mcdem {
+
+// At least `bytes` of zeroed memory aligned to 2 MiB; throws std::bad_alloc when the system has
+// none to give.
+void* map_array(std::size_t bytes);
+// Gives back what map_array(bytes) returned.
+void unmap_array(void* pointer, std::size_t bytes) noexcept;
+
+// Gives the heap's free pages back to the system. Reading a particle file makes a small string
+// per grain; freed, they leave tens of MB of free heap at 10⁶ grains that glibc keeps resident, and
+// that a later peak would add to.
+void give_back_free_heap() noexcept;
+
+} // namespace mcdem
