@@ -9,7 +9,9 @@
 // untouched, and the large arrays are filled by a parallel loop afterwards
 // (kernel/first_touch.hpp); a serial fill, assign(n, value) or vector(n, value), would place the
 // whole array on the socket of the calling thread. Give resize a value where the new elements
-// are read before they are written.
+// are read before they are written. A mapped array's 2 MiB pages may each hold several threads'
+// ranges; bound threads fill an array in socket order, so only the page across the cut between
+// two sockets' ranges can be on the other one.
 #include "mapped_arrays.hpp"
 #include "tuning.hpp"
 
