@@ -76,5 +76,7 @@ TEST(MappedArrays, FreeingThemGivesTheirMemoryBack) {
     // process, which may free or touch memory of its own meanwhile).
     EXPECT_GT(resident_bytes(), before + count * bytes - (4 << 20));
   }
-  EXPECT_LT(resident_bytes(), before + (4 << 20));
+  // Kept on the heap, all 32 MiB would stay. AddressSanitizer keeps the shadow it wrote for the
+  // mappings, an eighth of their size.
+  EXPECT_LT(resident_bytes(), before + (4 << 20) + count * bytes / 8);
 }
