@@ -30,16 +30,18 @@ template <class T> struct CacheAlignedAllocator {
   CacheAlignedAllocator() = default;
   template <class U> constexpr CacheAlignedAllocator(const CacheAlignedAllocator<U>&) noexcept {}
 
-  // A large array is mapped on its own (kernel/mapped_arrays.hpp), so that freeing it gives its
-  // memory back; std::vector deallocates with the count it allocated, so both sides agree.
+  // A large array is mapped on its own where 2 MiB pages are given (kernel/mapped_arrays.hpp), so
+  // that freeing it gives its memory back; std::vector deallocates with the count it allocated,
+  // and the process decides once, so both sides agree.
   T* allocate(std::size_t count) {
     const std::size_t bytes = count * sizeof(T);
-    if (bytes >= tuning::mapped_array_bytes) return static_cast<T*>(map_array(bytes));
+    if (bytes >= tuning::mapped_array_bytes && large_arrays_mapped())
+      return static_cast<T*>(map_array(bytes));
     return static_cast<T*>(::operator new (bytes, std::align_val_t{cache_line_bytes}));
   }
   void deallocate(T* pointer, std::size_t count) noexcept {
     const std::size_t bytes = count * sizeof(T);
-    if (bytes >= tuning::mapped_array_bytes)
+    if (bytes >= tuning::mapped_array_bytes && large_arrays_mapped())
       unmap_array(pointer, bytes);
     else
       ::operator delete (pointer, std::align_val_t{cache_line_bytes});

@@ -1,7 +1,11 @@
 #include "mapped_arrays.hpp"
 
 #include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <new>
+#include <string>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
@@ -18,6 +22,21 @@ std::size_t whole_pages(std::size_t bytes) {
   return (bytes + page - 1) / page * page;
 }
 } // namespace
+
+bool huge_pages_on_request(const char* transparent_hugepage_enabled) {
+  // The selected mode is the bracketed one.
+  return std::strstr(transparent_hugepage_enabled, "[always]") ||
+         std::strstr(transparent_hugepage_enabled, "[madvise]");
+}
+
+bool large_arrays_mapped() {
+  static const bool mapped = [] {
+    std::ifstream file("/sys/kernel/mm/transparent_hugepage/enabled");
+    const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    return huge_pages_on_request(text.c_str());
+  }();
+  return mapped;
+}
 
 void* map_array(std::size_t bytes) {
   const std::size_t length = whole_pages(bytes);

@@ -13,6 +13,15 @@
 
 namespace mcdem {
 
+// Whether large arrays are mapped: only where the system gives 2 MiB pages to a mapping that asks
+// for them. Transparent huge pages set to "never" would leave the mappings in small pages, whose
+// faults cost each rebuild more than the heap's kept memory costs; the heap serves them then.
+// Decided once per process from /sys/kernel/mm/transparent_hugepage/enabled, so that every array
+// is freed the way it was made.
+bool large_arrays_mapped();
+// The same decision from that file's text, e.g. "always [madvise] never".
+bool huge_pages_on_request(const char* transparent_hugepage_enabled);
+
 // At least `bytes` of zeroed memory aligned to 2 MiB; throws std::bad_alloc when the system has
 // none to give.
 void* map_array(std::size_t bytes);

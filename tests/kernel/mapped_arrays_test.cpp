@@ -41,6 +41,14 @@ TEST(MappedArrays, StartOnAHugePageBoundaryAndAreZeroAndWritableToTheEnd) {
   unmap_array(array, bytes);
 }
 
+TEST(MappedArrays, OnlyWhereTheSystemGivesHugePagesOnRequest) {
+  // The three settings of /sys/kernel/mm/transparent_hugepage/enabled, and a system without it.
+  EXPECT_TRUE(huge_pages_on_request("[always] madvise never\n"));
+  EXPECT_TRUE(huge_pages_on_request("always [madvise] never\n"));
+  EXPECT_FALSE(huge_pages_on_request("always madvise [never]\n"));
+  EXPECT_FALSE(huge_pages_on_request(""));
+}
+
 TEST(MappedArrays, AVectorKeepsItsValuesWhenItGrowsIntoAMapping) {
   // Below the threshold the vector is on the heap; each growth past it moves the values into a
   // larger mapping and frees the smaller one with the size it was made with.
@@ -57,6 +65,8 @@ TEST(MappedArrays, AVectorKeepsItsValuesWhenItGrowsIntoAMapping) {
 }
 
 TEST(MappedArrays, FreeingThemGivesTheirMemoryBack) {
+  if (!large_arrays_mapped())
+    GTEST_SKIP() << "transparent huge pages are off: arrays stay on the heap";
   // glibc maps a large block itself, and once such a block (up to 32 MiB) is freed serves blocks
   // up to its size from the heap, whose freed pages it keeps: what a rebuild's arrays met.
   {
