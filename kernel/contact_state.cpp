@@ -70,8 +70,8 @@ CarriedHistory ContactState::release(NeighborList old_list, const ContactHistory
   // state. The items' offsets stay, they place each entry's spring.
   for (auto* v : {&items.grain, &items.partner, &items.entry, &grain_contacts, &wall_contacts})
     free_storage(*v);
-  free_storage(wall_forces);
-  free_storage(multi.normal);
+  for (auto* v : {&wall_forces, &multi.normal})
+    free_storage(*v);
   for (auto* v : {&multi.overlap, &multi.induced_sum, &multi.wall_overlap, &multi.wall_induced_sum})
     free_storage(*v);
   // Calls visit(s, spring) for each entry s of old grain q's row towards a higher grain, with the

@@ -17,9 +17,13 @@ namespace mcdem {
 namespace {
 constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
 
+std::uintptr_t round_up(std::uintptr_t value, std::size_t multiple) {
+  return (value + multiple - 1) / multiple * multiple;
+}
+
 std::size_t whole_pages(std::size_t bytes) {
   static const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  return (bytes + page - 1) / page * page;
+  return round_up(bytes, page);
 }
 } // namespace
 
@@ -45,7 +49,7 @@ void* map_array(std::size_t bytes) {
   void* base = mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (base == MAP_FAILED) throw std::bad_alloc();
   const auto start = reinterpret_cast<std::uintptr_t>(base);
-  const std::uintptr_t aligned = (start + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+  const std::uintptr_t aligned = round_up(start, huge_page_bytes);
   if (aligned > start) munmap(base, aligned - start);
   const std::uintptr_t end = start + mapped, used_end = aligned + length;
   if (end > used_end) munmap(reinterpret_cast<void*>(used_end), end - used_end);
