@@ -2,16 +2,18 @@
 """How a run fares when another mcdem job shares its cores.
 
     bench/fair_share.py SCENE [--mcdem build/mcdem] [--steps 300] [--rounds 3] [--threads 2]
-                              [--env KEY=VALUE ...]
+                              [--jobs 1] [--env KEY=VALUE ...]
 
 Runs SCENE for --steps steps with --threads threads and with one thread, alone, and then again
-while a second --threads-thread `mcdem run` of the same scene runs beside it (started first and
-kept running until the last measured run ends); each alternating, fastest of --rounds. Each time is
+while --jobs other --threads-thread `mcdem run`s of the same scene run beside it (started first
+and kept running until the last measured run ends); each alternating, fastest of --rounds. With
+--jobs 1 on as many cores as threads the fair share is half the cores; more jobs load the
+machine further, where waiting threads that spin do the most harm. Each time is
 the time of the steps from the run's summary.toml. Prints a table of the times and throughputs
 and the two figures of merit: the loaded --threads run against its solo throughput (0.5 is its
-fair share of the cores when the other job uses them as well as it does) and against one thread
-under the same load (it should never be slower). --env sets a variable for every run (both jobs),
-to compare wait policies, e.g. --env OMP_WAIT_POLICY=active.
+fair share of the cores when the other job uses them as well as it does, 1/(jobs + 1) beside
+more) and against one thread under the same load (it should never be slower). --env sets a
+variable for every run (the load jobs' too), to compare wait policies, e.g. --env OMP_WAIT_POLICY=active.
 
 SCENE is typically one of `mcdem pack`, e.g. `mcdem pack --count 100000 --seed 1 -o p.data`
 writes p.toml. Say the machine's load (`uptime`) with the numbers: other jobs change them.
@@ -76,8 +78,11 @@ def main():
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--jobs", type=int, default=1, help="load jobs beside the measured runs")
     parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE")
     args = parser.parse_args()
+    if args.jobs < 1:
+        parser.error("--jobs: at least one load job")
 
     env = dict(os.environ)
     for setting in args.env:
@@ -90,6 +95,7 @@ def main():
         measured = scene_with_steps(scene, args.steps, scratch)
         # The load runs far longer than any measured run and is stopped when that one ends.
         load_scene = scene_with_steps(scene, 100 * args.steps, scratch)
+        loads = []
         try:
             solo = {args.threads: [], 1: []}
             for _ in range(args.rounds):
@@ -97,20 +103,22 @@ def main():
                     out = scratch / f"solo{threads}"
                     solo[threads].append(
                         seconds_of(start(args.mcdem, measured, threads, out, env), out))
-            load_out = scratch / "load"
-            load = start(args.mcdem, load_scene, args.threads, load_out, env)
-            wait_until_stepping(load_out, load)
+            for job in range(args.jobs):
+                load_out = scratch / f"load{job}"
+                loads.append(start(args.mcdem, load_scene, args.threads, load_out, env))
+                wait_until_stepping(load_out, loads[-1])
             loaded = {threads: [] for threads in solo}
             for _ in range(args.rounds):
                 for threads in solo:
                     out = scratch / f"loaded{threads}"
                     loaded[threads].append(
                         seconds_of(start(args.mcdem, measured, threads, out, env), out))
-            if load.poll() is not None:
-                sys.exit("the load job ended before the measured runs did: raise its steps")
-            load.send_signal(signal.SIGKILL)
-            load.wait()
+            if any(load.poll() is not None for load in loads):
+                sys.exit("a load job ended before the measured runs did: raise its steps")
         finally:
+            for load in loads:
+                load.send_signal(signal.SIGKILL)
+                load.wait()
             measured.unlink(missing_ok=True)
             load_scene.unlink(missing_ok=True)
 
@@ -125,14 +133,17 @@ def main():
     for threads in solo:
         print(f"| {threads} thread(s) alone, fastest of {args.rounds} | {best[threads]:.3f} | "
               f"{rate(best[threads]):.2f} | 1 |")
+    beside = (f"a {args.threads}-thread job" if args.jobs == 1 else
+              f"{args.jobs} {args.threads}-thread jobs")
     for threads in solo:
         s = best_loaded[threads]
-        print(f"| {threads} thread(s) beside a {args.threads}-thread job, fastest of "
+        print(f"| {threads} thread(s) beside {beside}, fastest of "
               f"{args.rounds} | {s:.3f} | "
               f"{rate(s):.2f} | {best[threads] / s:.3f} |")
     share = best[args.threads] / best_loaded[args.threads]
     against_one = best_loaded[1] / best_loaded[args.threads]
-    print(f"\n{args.threads} threads loaded / alone: {share:.3f} (at least 0.45 wanted); "
+    print(f"\n{args.threads} threads loaded / alone: {share:.3f} (fair: {1 / (args.jobs + 1):.3f}; "
+          f"at least 0.45 wanted beside one job); "
           f"{args.threads} threads loaded / 1 thread loaded (in speed): {against_one:.3f} "
           f"(at least 1 wanted)")
 
