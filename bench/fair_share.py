@@ -6,14 +6,13 @@
 
 Runs SCENE for --steps steps with --threads threads and with one thread, alone, and then again
 while --jobs other --threads-thread `mcdem run`s of the same scene run beside it (started first
-and kept running until the last measured run ends); each alternating, fastest of --rounds. With
---jobs 1 on as many cores as threads the fair share is half the cores; more jobs load the
-machine further, where waiting threads that spin do the most harm. Each time is
+and kept running until the last measured run ends); each alternating, fastest of --rounds. More
+jobs load the machine further, where waiting threads that spin do the most harm. Each time is
 the time of the steps from the run's summary.toml. Prints a table of the times and throughputs
-and the two figures of merit: the loaded --threads run against its solo throughput (0.5 is its
-fair share of the cores when the other job uses them as well as it does, 1/(jobs + 1) beside
-more) and against one thread under the same load (it should never be slower). --env sets a
-variable for every run (the load jobs' too), to compare wait policies, e.g. --env OMP_WAIT_POLICY=active.
+and the two figures of merit: the loaded --threads run against its solo throughput (its fair
+share of the cores is 1/(jobs + 1) when the other jobs use them as well as it does) and against
+one thread under the same load (it should never be slower). --env sets a variable for every run,
+the load jobs' too, to compare wait policies, e.g. --env OMP_WAIT_POLICY=active.
 
 SCENE is typically one of `mcdem pack`, e.g. `mcdem pack --count 100000 --seed 1 -o p.data`
 writes p.toml. Say the machine's load (`uptime`) with the numbers: other jobs change them.
