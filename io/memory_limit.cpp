@@ -43,6 +43,12 @@ std::string describe_gibibytes(double bytes) {
   return fmt::format("{:.3g} GiB", bytes / (1024.0 * 1024.0 * 1024.0));
 }
 
+std::string describe_memory_limit() {
+  const auto limit = memory_limit();
+  return limit ? fmt::format("{} is {}", limit->source, describe_gibibytes(limit->bytes))
+               : std::string("no limit could be read");
+}
+
 std::optional<std::string> memory_refusal(double needed, std::string_view what) {
   const auto limit = memory_limit();
   if (!limit || needed <= limit->bytes) return std::nullopt;

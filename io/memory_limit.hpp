@@ -30,6 +30,11 @@ inline constexpr double least_pack_bytes_per_grain = 10.0 * sizeof(double);
 // "1.23 GiB"
 std::string describe_gibibytes(double bytes);
 
+// "the address-space limit of the process (ulimit -v) is 2 GiB", for the message of an allocation
+// that failed; read once the failed state has been unwound, the memory available is what the
+// process could have had.
+std::string describe_memory_limit();
+
 // The refusal, when `needed` bytes exceed the limit; empty otherwise. `what` says what needs
 // them ("a lattice of 10 000 000 grains").
 std::optional<std::string> memory_refusal(double needed, std::string_view what);

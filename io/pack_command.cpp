@@ -3,6 +3,7 @@
 #include "input_error.hpp"
 #include "kernel/parallel.hpp"
 #include "lammps_data_writer.hpp"
+#include "memory_limit.hpp"
 #include "packing/packing_measures.hpp"
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <system_error>
 
 namespace mcdem::io {
@@ -295,6 +297,15 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
     std::filesystem::remove(arguments.output, ignored);
     fmt::print(stderr, "mcdem pack: {}\n", error.what());
     return ExitStatus::unstable;
+  } catch (const std::bad_alloc&) {
+    file.close();
+    std::error_code ignored;
+    std::filesystem::remove(arguments.output, ignored);
+    fmt::print(stderr,
+               "mcdem pack: --count {}: ran out of memory making the packing ({}); {} was not "
+               "written\n",
+               arguments.count, describe_memory_limit(), arguments.output.string());
+    return ExitStatus::out_of_memory;
   }
   write_lammps_data(file, "mcdem pack: " + describe_recipe(recipe),
                     records_of(packing.particles, recipe.material.density),

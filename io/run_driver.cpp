@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <new>
 #include <system_error>
 
 namespace mcdem::io {
@@ -249,13 +250,24 @@ void finish_run_summary(const RunSummary& summary, const std::filesystem::path& 
   fmt::print("{}", timing_breakdown(summary));
 }
 
+// grains: 0 while the input is still being read.
+std::string too_large_to_start(const std::filesystem::path& scene_file, std::size_t grains) {
+  const std::string what =
+      grains ? fmt::format("the state of a run of {} grains", grains) : "reading the input";
+  return fmt::format("{}: {} does not fit in the memory the process can get ({}); nothing was "
+                     "written",
+                     scene_file.string(), what, describe_memory_limit());
+}
+
 } // namespace
 
 ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOptions& options,
                             std::ostream& out) {
   set_thread_count(options.threads);
+  std::size_t grains = 0;
   try {
     Scene scene = read_scene(scene_file);
+    grains = scene.setup.particles.size();
     const std::filesystem::path directory = output_directory(scene, options);
     std::optional<SimulationState> restart_state;
     if (options.restart) restart_state = restart_from(*options.restart, scene);
@@ -269,6 +281,9 @@ ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOp
     return ExitStatus::done;
   } catch (const InputError& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::refused;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "mcdem: {}\n", too_large_to_start(scene_file, grains));
     return ExitStatus::refused;
   }
 }
@@ -291,9 +306,13 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   } catch (const InputError& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
     return ExitStatus::refused;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "mcdem: {}\n", too_large_to_start(scene_file, 0));
+    return ExitStatus::refused;
   }
 
   const std::uint64_t steps = scene.steps, every = scene.output.every;
+  const std::size_t grains = scene.setup.particles.size();
   const FrameOutputSettings frame_settings = scene.output.frames;
   const std::uint64_t checkpoint_every = scene.output.checkpoint.every;
   const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
@@ -359,6 +378,13 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   } catch (const std::filesystem::filesystem_error& error) {
     fmt::print(stderr, "mcdem: {}: {}\n", directory.string(), error.what());
     return ExitStatus::refused;
+  } catch (const std::bad_alloc&) {
+    if (!started)
+      fmt::print(stderr, "mcdem: {}\n", too_large_to_start(scene_file, grains));
+    else
+      fmt::print(stderr, "mcdem: {}: ran out of memory opening the output ({})\n",
+                 directory.string(), describe_memory_limit());
+    return ExitStatus::refused;
   }
   Simulation& simulation = *started;
   const std::uint64_t first = simulation.step_count();
@@ -371,14 +397,16 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   StageClock& clock = StageClock::of_this_thread();
   clock.restart();
   const std::uint64_t rebuilds_before = simulation.rebuild_count();
-  const auto summary = [&](const char* ending) {
+  const auto summary = [&](const char* ending, bool state_is_whole = true) {
     return summarise_run(simulation, scene_file.string(), ending, first, rebuilds_before,
-                         clock.times());
+                         clock.times(), state_is_whole);
   };
   bool checkpoint_written = false;
+  std::uint64_t current_step = first;
   try {
     const bool frames_need_record = frames && frames->needs_contact_record();
     for (std::uint64_t step = first + 1; step <= steps; ++step) {
+      current_step = step;
       const bool frame_step = step % frame_settings.every == 0 || step == steps;
       simulation.record_contacts(frames_need_record && frame_step);
       simulation.step();
@@ -417,6 +445,16 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     fmt::print(stderr, "mcdem: {}\nmcdem: the probes up to the last interval are in {}\n",
                blow_up.what(), probes_file.string());
     return ExitStatus::unstable;
+  } catch (const std::bad_alloc&) {
+    // A rebuild's larger neighbour list, typically. What the failed allocation would have held
+    // is not taken, so the small allocations of the summary and the message succeed.
+    progress.finish();
+    finish_run_summary(summary("out_of_memory", false), summary_file);
+    fmt::print(stderr,
+               "mcdem: ran out of memory in step {} ({}; {} grains)\nmcdem: the probes up to the "
+               "last interval are in {}\n",
+               current_step, describe_memory_limit(), grains, probes_file.string());
+    return ExitStatus::out_of_memory;
   } catch (const hdf5::Hdf5Error& error) {
     progress.finish();
     fmt::print(stderr, "mcdem: {}\n", error.what());

@@ -33,7 +33,7 @@ StageTime RunSummary::total() const {
 
 RunSummary summarise_run(const Simulation& simulation, std::string scene, std::string ending,
                          std::uint64_t first_step, std::uint64_t rebuilds_before,
-                         const StageTimes& stages) {
+                         const StageTimes& stages, bool state_is_whole) {
   RunSummary s;
   s.scene = std::move(scene);
   s.ending = std::move(ending);
@@ -42,7 +42,7 @@ RunSummary summarise_run(const Simulation& simulation, std::string scene, std::s
   s.threads = thread_count();
   s.grains = simulation.particles().size();
   s.rebuilds = simulation.rebuild_count() - rebuilds_before;
-  s.contacts = simulation.contact_count();
+  s.contacts = state_is_whole ? simulation.contact_count() : 0;
   s.peak_resident_bytes = peak_resident_bytes();
   s.stages = stages;
   return s;

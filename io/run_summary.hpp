@@ -16,7 +16,7 @@ inline constexpr const char* summary_file_name = "summary.toml";
 
 struct RunSummary {
   std::string scene;
-  std::string ending;                          // "done", "interrupted" or "unstable"
+  std::string ending; // "done", "interrupted", "unstable" or "out_of_memory"
   std::uint64_t first_step = 0, last_step = 0; // the run stepped from first_step to last_step
   int threads = 0;
   std::size_t grains = 0;
@@ -32,9 +32,11 @@ struct RunSummary {
 };
 
 // `simulation` as it is after the run, which started at `first_step` with `rebuilds_before`.
+// Without state_is_whole (a step that ran out of memory midway may leave its contact state torn)
+// the contacts are not counted.
 RunSummary summarise_run(const Simulation& simulation, std::string scene, std::string ending,
                          std::uint64_t first_step, std::uint64_t rebuilds_before,
-                         const StageTimes& stages);
+                         const StageTimes& stages, bool state_is_whole = true);
 
 // The table printed at the end of a run, one line per stage, then the rebuilds, contacts and
 // memory, ending in a newline.

@@ -16,9 +16,9 @@ using namespace mcdem::io::testing;
 
 namespace {
 
-// A 2 GiB address-space limit: far more than the small scenes need, far less than the
+// A 2 GiB address-space limit (in KiB): far more than the small scenes need, far less than the
 // refused ones would.
-constexpr const char* limited = "ulimit -v 2097152 && ";
+constexpr long two_gibibytes = 2097152;
 
 #ifdef MCDEM_SANITIZED
 #define SKIP_UNDER_SANITIZERS() GTEST_SKIP() << "a sanitized mcdem cannot start under ulimit -v"
@@ -26,11 +26,12 @@ constexpr const char* limited = "ulimit -v 2097152 && ";
 #define SKIP_UNDER_SANITIZERS()
 #endif
 
-Outcome run_limited(const ScratchFolder& folder, const std::string& arguments) {
+Outcome run_limited(const ScratchFolder& folder, const std::string& arguments,
+                    long kibibytes = two_gibibytes) {
   const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
   const std::string command =
-      fmt::format("cd '{}' && {}'{}' {} > '{}' 2> '{}'", folder.path().string(), limited,
-                  MCDEM_EXECUTABLE, arguments, out.string(), err.string());
+      fmt::format("cd '{}' && ulimit -v {} && '{}' {} > '{}' 2> '{}'", folder.path().string(),
+                  kibibytes, MCDEM_EXECUTABLE, arguments, out.string(), err.string());
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
 }
@@ -103,6 +104,24 @@ TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
   // The base scene runs under the same limit.
   folder.write("scene.toml", base_scene);
   EXPECT_EQ(run_limited(folder, "run scene.toml").status, 0);
+}
+
+TEST(HostileMemory, AStateThatOutgrowsTheEstimateIsRefusedNotAborted) {
+  SKIP_UNDER_SANITIZERS();
+  ScratchFolder folder;
+  // 10^6 grains pass the lower bound under 0.5 GiB (about 420 MB), but the multiple-contact
+  // model's rows and sums take more than the rest: the allocation that fails must end in a
+  // refusal naming the scene and the limit, with nothing written, not in std::terminate.
+  std::string text =
+      replaced(std::string(base_scene), "counts = [2, 2, 2]", "counts = [1000, 1000, 1]");
+  text = replaced(text, "rolling = false",
+                  "rolling = false\n\n[model.multi_contact]\ngeometric_factor = 1.125");
+  folder.write("scene.toml", text);
+  constexpr long half_a_gibibyte = 524288;
+  for (const char* command : {"check scene.toml", "run scene.toml"})
+    expect_refusal(run_limited(folder, command, half_a_gibibyte),
+                   {"scene.toml: ", "1000000 grains", "address-space limit of the process"});
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "out"));
 }
 
 TEST(HostileMemory, ANeighbourListLargerThanTheAddressSpaceLimitIsRefused) {
