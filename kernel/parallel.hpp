@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <vector>
 
 #ifdef _OPENMP
@@ -78,17 +79,44 @@ private:
   std::size_t team_ = 1;
 };
 
+// An exception may not leave an OpenMP region, where it would end the program, nor an iteration
+// of a worksharing loop: one thrown by a loop's body (std::bad_alloc when memory runs out) is
+// caught in its iteration, the first kept, and rethrown once the loop has ended. The other
+// iterations still run; each writes only what its index owns. The critical section is on that
+// failure path alone, and a body that cannot throw compiles to the loop it was.
+class LoopFailure {
+public:
+  template <class Work> void guard(Work&& work) noexcept {
+    try {
+      work();
+    } catch (...) {
+#pragma omp critical(mcdem_loop_failure)
+      if (!first_) first_ = std::current_exception();
+    }
+  }
+  void rethrow() const {
+    if (first_) std::rethrow_exception(first_);
+  }
+
+private:
+  std::exception_ptr first_;
+};
+
 template <class Body> void parallel_for(std::size_t count, Body&& body) {
   const auto n = static_cast<long long>(count);
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-  LoopTimer timer;
-#pragma omp parallel if (parallel)
+  LoopFailure failure;
   {
+    LoopTimer timer;
+#pragma omp parallel if (parallel)
+    {
 #pragma omp for schedule(static) nowait
-    for (long long index = 0; index < n; ++index)
-      body(static_cast<std::size_t>(index));
-    timer.thread_finished();
+      for (long long index = 0; index < n; ++index)
+        failure.guard([&] { body(static_cast<std::size_t>(index)); });
+      timer.thread_finished();
+    }
   }
+  failure.rethrow();
 }
 
 // The largest value of f(index): max is exact and order-free, so the reduction is deterministic.
@@ -96,16 +124,21 @@ template <class Value> double parallel_max(std::size_t count, Value&& value) {
   const auto n = static_cast<long long>(count);
   double largest = 0.0;
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-  LoopTimer timer;
-#pragma omp parallel if (parallel)
+  LoopFailure failure;
   {
+    LoopTimer timer;
+#pragma omp parallel if (parallel)
+    {
 #pragma omp for schedule(static) reduction(max : largest) nowait
-    for (long long index = 0; index < n; ++index) {
-      const double v = value(static_cast<std::size_t>(index));
-      if (v > largest) largest = v;
+      for (long long index = 0; index < n; ++index)
+        failure.guard([&] {
+          const double v = value(static_cast<std::size_t>(index));
+          if (v > largest) largest = v;
+        });
+      timer.thread_finished();
     }
-    timer.thread_finished();
   }
+  failure.rethrow();
   return largest;
 }
 
@@ -158,21 +191,25 @@ Tally parallel_tally_ranges(std::size_t count, std::size_t range, Body&& body) {
   std::vector<Slot> slots(static_cast<std::size_t>(thread_count()));
   const auto ranges = static_cast<long long>((count + range - 1) / range);
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-  LoopTimer timer;
-#pragma omp parallel if (parallel)
+  LoopFailure failure;
   {
+    LoopTimer timer;
+#pragma omp parallel if (parallel)
+    {
 #ifdef _OPENMP
-    Tally& mine = slots[static_cast<std::size_t>(omp_get_thread_num())].tally;
+      Tally& mine = slots[static_cast<std::size_t>(omp_get_thread_num())].tally;
 #else
-    Tally& mine = slots[0].tally;
+      Tally& mine = slots[0].tally;
 #endif
 #pragma omp for schedule(static) nowait
-    for (long long r = 0; r < ranges; ++r) {
-      const std::size_t first = static_cast<std::size_t>(r) * range;
-      body(first, first + range < count ? first + range : count, mine);
+      for (long long r = 0; r < ranges; ++r) {
+        const std::size_t first = static_cast<std::size_t>(r) * range;
+        failure.guard([&] { body(first, first + range < count ? first + range : count, mine); });
+      }
+      timer.thread_finished();
     }
-    timer.thread_finished();
   }
+  failure.rethrow();
   Tally total;
   for (const auto& slot : slots)
     total.merge(slot.tally);
@@ -199,16 +236,20 @@ inline std::size_t range_per_thread(std::size_t count) {
 template <class Body> void parallel_for_ranges(std::size_t count, std::size_t range, Body&& body) {
   const auto ranges = static_cast<long long>((count + range - 1) / range);
   [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-  LoopTimer timer;
-#pragma omp parallel if (parallel)
+  LoopFailure failure;
   {
+    LoopTimer timer;
+#pragma omp parallel if (parallel)
+    {
 #pragma omp for schedule(static) nowait
-    for (long long r = 0; r < ranges; ++r) {
-      const std::size_t first = static_cast<std::size_t>(r) * range;
-      body(first, first + range < count ? first + range : count);
+      for (long long r = 0; r < ranges; ++r) {
+        const std::size_t first = static_cast<std::size_t>(r) * range;
+        failure.guard([&] { body(first, first + range < count ? first + range : count); });
+      }
+      timer.thread_finished();
     }
-    timer.thread_finished();
   }
+  failure.rethrow();
 }
 
 } // namespace mcdem

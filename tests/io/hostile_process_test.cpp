@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <omp.h>
 
 using namespace mcdem::io::testing;
@@ -118,10 +120,35 @@ TEST(HostileMemory, AStateThatOutgrowsTheEstimateIsRefusedNotAborted) {
                   "rolling = false\n\n[model.multi_contact]\ngeometric_factor = 1.125");
   folder.write("scene.toml", text);
   constexpr long half_a_gibibyte = 524288;
-  for (const char* command : {"check scene.toml", "run scene.toml"})
+  // One thread: each further thread reserves address space of its own (a heap arena, a stack).
+  for (const char* command : {"check scene.toml --threads 1", "run scene.toml --threads 1"})
     expect_refusal(run_limited(folder, command, half_a_gibibyte),
                    {"scene.toml: ", "1000000 grains", "address-space limit of the process"});
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "out"));
+}
+
+TEST(HostileMemory, MemoryThatRunsOutDuringTheRunKeepsTheProbesAndTheSummary) {
+  SKIP_UNDER_SANITIZERS();
+  ScratchFolder folder;
+  // 10^6 grains run in 450 MB of address space on one thread; writing a checkpoint needs 250 to
+  // 550 MB more (it failed under 700 MB and ran under 1 GB), so under 550 MB the first step's
+  // checkpoint runs out: the run must end with status 5, its two probe rows and a summary, and
+  // leave no checkpoint, whole or torn.
+  std::string text =
+      replaced(std::string(base_scene), "counts = [2, 2, 2]", "counts = [1000, 1000, 1]");
+  text = replaced(text, "steps = 100", "steps = 3");
+  text = replaced(text, "every = 10", "every = 1\n\n[output.checkpoint]\nevery = 1");
+  folder.write("scene.toml", text);
+  const Outcome outcome = run_limited(folder, "run scene.toml --threads 1", 550000);
+  EXPECT_EQ(outcome.status, 5) << outcome.err;
+  EXPECT_EQ(outcome.err.rfind("mcdem: ran out of memory in step 1 (the address-space limit", 0), 0u)
+      << outcome.err;
+  const auto out = folder.path() / "out";
+  const std::string probes = contents(out / "probes.csv");
+  EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 3) << probes; // header, steps 0, 1
+  EXPECT_NE(contents(out / "summary.toml").find("ending = 'out_of_memory'"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.h5"));
+  EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.h5.tmp"));
 }
 
 TEST(HostileMemory, ANeighbourListLargerThanTheAddressSpaceLimitIsRefused) {
@@ -146,6 +173,18 @@ TEST(HostileMemory, APackingLargerThanTheAddressSpaceLimitIsRefused) {
       run_limited(folder, "pack --count 2000000000 -o big.data"),
       {"--count 2000000000: a packing of 2000000000 grains needs at least", "address-space limit"});
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "big.data"));
+  // 4·10^5 grains pass the estimate under 150 MB (32 MB for the minimisation), but the packing's
+  // contact loops need several times that: the allocation fails inside a parallel loop, and the
+  // run must end with status 5 and no file, not in std::terminate.
+  const Outcome outcome =
+      run_limited(folder, "pack --count 400000 --threads 1 -o big.data", 150000);
+  EXPECT_EQ(outcome.status, 5) << outcome.err;
+  EXPECT_NE(outcome.err.find("mcdem pack: --count 400000: ran out of memory making the packing "
+                             "(the address-space limit"),
+            std::string::npos)
+      << outcome.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "big.data"));
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "big.toml"));
 }
 
 TEST(HostileWarnings, LargeInitialOverlapsAreWarnedAboutByCheckAndRun) {
