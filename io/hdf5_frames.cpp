@@ -258,8 +258,9 @@ FrameWriter::~FrameWriter() {
   if (!file_.valid() || !xdmf_stale_) return;
   try {
     refresh_xdmf(true);
-  } catch (const hdf5::Hdf5Error&) {
-    // A destructor must not throw; frames.h5 is complete, and a restart rewrites the XDMF.
+  } catch (const std::exception&) {
+    // A destructor must not throw (HDF5's errors, or memory that ran out); frames.h5 is
+    // complete, and a restart rewrites the XDMF.
   }
 }
 

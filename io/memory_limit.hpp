@@ -31,8 +31,8 @@ inline constexpr double least_pack_bytes_per_grain = 10.0 * sizeof(double);
 std::string describe_gibibytes(double bytes);
 
 // "the address-space limit of the process (ulimit -v) is 2 GiB", for the message of an allocation
-// that failed; read once the failed state has been unwound, the memory available is what the
-// process could have had.
+// that failed. Without such a limit it is the memory available when the message is written,
+// after the failed state has been freed.
 std::string describe_memory_limit();
 
 // The refusal, when `needed` bytes exceed the limit; empty otherwise. `what` says what needs

@@ -291,6 +291,9 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
   try {
     packing = generate_packing(
         recipe, [](std::string_view line) { fmt::print(stderr, "mcdem pack: {}\n", line); });
+    write_lammps_data(file, "mcdem pack: " + describe_recipe(recipe),
+                      records_of(packing.particles, recipe.material.density),
+                      {packing.box_low, packing.box_high});
   } catch (const std::runtime_error& error) {
     file.close();
     std::error_code ignored;
@@ -302,14 +305,11 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
     std::error_code ignored;
     std::filesystem::remove(arguments.output, ignored);
     fmt::print(stderr,
-               "mcdem pack: --count {}: ran out of memory making the packing ({}); {} was not "
+               "mcdem pack: --count {}: ran out of memory making the packing: {}; {} was not "
                "written\n",
                arguments.count, describe_memory_limit(), arguments.output.string());
     return ExitStatus::out_of_memory;
   }
-  write_lammps_data(file, "mcdem pack: " + describe_recipe(recipe),
-                    records_of(packing.particles, recipe.material.density),
-                    {packing.box_low, packing.box_high});
   file.close();
   if (!file) {
     fmt::print(stderr, "mcdem pack: writing {} failed: {}\n", arguments.output.string(),

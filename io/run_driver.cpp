@@ -250,11 +250,11 @@ void finish_run_summary(const RunSummary& summary, const std::filesystem::path& 
   fmt::print("{}", timing_breakdown(summary));
 }
 
-// grains: 0 while the input is still being read.
+// grains: 0 while the input (the scene, its particle file, a checkpoint) is still being read.
 std::string too_large_to_start(const std::filesystem::path& scene_file, std::size_t grains) {
   const std::string what =
-      grains ? fmt::format("the state of a run of {} grains", grains) : "reading the input";
-  return fmt::format("{}: {} does not fit in the memory the process can get ({}); nothing was "
+      grains ? fmt::format("the state of a run of {} grains", grains) : std::string("its input");
+  return fmt::format("{}: {} does not fit in the memory the process can get: {}; nothing was "
                      "written",
                      scene_file.string(), what, describe_memory_limit());
 }
@@ -382,8 +382,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     if (!started)
       fmt::print(stderr, "mcdem: {}\n", too_large_to_start(scene_file, grains));
     else
-      fmt::print(stderr, "mcdem: {}: ran out of memory opening the output ({})\n",
-                 directory.string(), describe_memory_limit());
+      fmt::print(stderr, "mcdem: {}: ran out of memory starting the run: {}\n", directory.string(),
+                 describe_memory_limit());
     return ExitStatus::refused;
   }
   Simulation& simulation = *started;
@@ -403,13 +403,16 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   };
   bool checkpoint_written = false;
   std::uint64_t current_step = first;
+  bool inside_step = false; // a step that fails midway may leave its contact state torn
   try {
     const bool frames_need_record = frames && frames->needs_contact_record();
     for (std::uint64_t step = first + 1; step <= steps; ++step) {
       current_step = step;
       const bool frame_step = step % frame_settings.every == 0 || step == steps;
       simulation.record_contacts(frames_need_record && frame_step);
+      inside_step = true;
       simulation.step();
+      inside_step = false;
       budget.after_step(simulation);
       const bool probe_step = step % every == 0 || step == steps;
       {
@@ -446,14 +449,18 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
                blow_up.what(), probes_file.string());
     return ExitStatus::unstable;
   } catch (const std::bad_alloc&) {
-    // A rebuild's larger neighbour list, typically. What the failed allocation would have held
-    // is not taken, so the small allocations of the summary and the message succeed.
-    progress.finish();
-    finish_run_summary(summary("out_of_memory", false), summary_file);
-    fmt::print(stderr,
-               "mcdem: ran out of memory in step {} ({}; {} grains)\nmcdem: the probes up to the "
-               "last interval are in {}\n",
-               current_step, describe_memory_limit(), grains, probes_file.string());
+    // A rebuild's larger neighbour list, a checkpoint's copy of the state. The summary and the
+    // message need little, but if even that is not to be had the status still says it.
+    try {
+      progress.finish();
+      finish_run_summary(summary("out_of_memory", !inside_step), summary_file);
+      fmt::print(stderr,
+                 "mcdem: {}: ran out of memory in step {} of a run of {} grains: {}\nmcdem: the "
+                 "probes up to the last interval are in {}\n",
+                 scene_file.string(), current_step, grains, describe_memory_limit(),
+                 probes_file.string());
+    } catch (const std::bad_alloc&) {
+    }
     return ExitStatus::out_of_memory;
   } catch (const hdf5::Hdf5Error& error) {
     progress.finish();

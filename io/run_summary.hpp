@@ -33,7 +33,7 @@ struct RunSummary {
 
 // `simulation` as it is after the run, which started at `first_step` with `rebuilds_before`.
 // Without state_is_whole (a step that ran out of memory midway may leave its contact state torn)
-// the contacts are not counted.
+// the contacts are not counted: 0.
 RunSummary summarise_run(const Simulation& simulation, std::string scene, std::string ending,
                          std::uint64_t first_step, std::uint64_t rebuilds_before,
                          const StageTimes& stages, bool state_is_whole = true);

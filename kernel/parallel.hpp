@@ -130,11 +130,11 @@ template <class Value> double parallel_max(std::size_t count, Value&& value) {
 #pragma omp parallel if (parallel)
     {
 #pragma omp for schedule(static) reduction(max : largest) nowait
-      for (long long index = 0; index < n; ++index)
-        failure.guard([&] {
-          const double v = value(static_cast<std::size_t>(index));
-          if (v > largest) largest = v;
-        });
+      for (long long index = 0; index < n; ++index) {
+        double v = 0.0;
+        failure.guard([&] { v = value(static_cast<std::size_t>(index)); });
+        if (v > largest) largest = v;
+      }
       timer.thread_finished();
     }
   }

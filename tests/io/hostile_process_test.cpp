@@ -130,18 +130,21 @@ TEST(HostileMemory, AStateThatOutgrowsTheEstimateIsRefusedNotAborted) {
 TEST(HostileMemory, MemoryThatRunsOutDuringTheRunKeepsTheProbesAndTheSummary) {
   SKIP_UNDER_SANITIZERS();
   ScratchFolder folder;
-  // 10^6 grains run in 450 MB of address space on one thread; writing a checkpoint needs 250 to
-  // 550 MB more (it failed under 700 MB and ran under 1 GB), so under 550 MB the first step's
-  // checkpoint runs out: the run must end with status 5, its two probe rows and a summary, and
-  // leave no checkpoint, whole or torn.
+  // 10^6 grains run in 460 MB of address space on one thread, and a checkpoint's copy of their
+  // state takes more than another 250 MB; under 590 MB, about midway, the first step's checkpoint
+  // runs out: the run must end with status 5, its two probe rows and a summary, and leave no
+  // checkpoint, whole or torn.
   std::string text =
       replaced(std::string(base_scene), "counts = [2, 2, 2]", "counts = [1000, 1000, 1]");
   text = replaced(text, "steps = 100", "steps = 3");
   text = replaced(text, "every = 10", "every = 1\n\n[output.checkpoint]\nevery = 1");
   folder.write("scene.toml", text);
-  const Outcome outcome = run_limited(folder, "run scene.toml --threads 1", 550000);
+  const Outcome outcome = run_limited(folder, "run scene.toml --threads 1", 576000);
   EXPECT_EQ(outcome.status, 5) << outcome.err;
-  EXPECT_EQ(outcome.err.rfind("mcdem: ran out of memory in step 1 (the address-space limit", 0), 0u)
+  EXPECT_EQ(outcome.err.rfind("mcdem: scene.toml: ran out of memory in step 1 of a run of 1000000 "
+                              "grains: the address-space limit",
+                              0),
+            0u)
       << outcome.err;
   const auto out = folder.path() / "out";
   const std::string probes = contents(out / "probes.csv");
@@ -179,8 +182,8 @@ TEST(HostileMemory, APackingLargerThanTheAddressSpaceLimitIsRefused) {
   const Outcome outcome =
       run_limited(folder, "pack --count 400000 --threads 1 -o big.data", 150000);
   EXPECT_EQ(outcome.status, 5) << outcome.err;
-  EXPECT_NE(outcome.err.find("mcdem pack: --count 400000: ran out of memory making the packing "
-                             "(the address-space limit"),
+  EXPECT_NE(outcome.err.find("mcdem pack: --count 400000: ran out of memory making the packing: "
+                             "the address-space limit"),
             std::string::npos)
       << outcome.err;
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "big.data"));
