@@ -157,11 +157,6 @@ void sync_file(const std::filesystem::path& file) {
 void write_checkpoint(const std::filesystem::path& file, const Simulation& simulation,
                       const SceneFingerprint& scene) {
   const std::filesystem::path temporary = file.string() + ".tmp";
-  // A write that fails halfway (memory, disk) leaves no torn file beside the last checkpoint.
-  const auto remove_temporary = [&] {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-  };
   try {
     const SimulationState state = simulation.state();
     const Handle out = hdf5::create_file(temporary);
@@ -202,7 +197,9 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     put(walls.get(), "point", points), put(walls.get(), "velocity", velocities);
     put(walls.get(), "force", forces), put(walls.get(), "torque", torques);
   } catch (...) {
-    remove_temporary();
+    // A write that fails halfway (memory, disk) leaves no torn file beside the last checkpoint.
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
     throw;
   }
   sync_file(temporary);

@@ -287,6 +287,12 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
                std::strerror(errno));
     return ExitStatus::refused;
   }
+  // A packing that fails leaves no unfinished file.
+  const auto discard_output = [&] {
+    file.close();
+    std::error_code ignored;
+    std::filesystem::remove(arguments.output, ignored);
+  };
   GeneratedPacking packing;
   try {
     packing = generate_packing(
@@ -295,15 +301,11 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
                       records_of(packing.particles, recipe.material.density),
                       {packing.box_low, packing.box_high});
   } catch (const std::runtime_error& error) {
-    file.close();
-    std::error_code ignored;
-    std::filesystem::remove(arguments.output, ignored);
+    discard_output();
     fmt::print(stderr, "mcdem pack: {}\n", error.what());
     return ExitStatus::unstable;
   } catch (const std::bad_alloc&) {
-    file.close();
-    std::error_code ignored;
-    std::filesystem::remove(arguments.output, ignored);
+    discard_output();
     fmt::print(stderr,
                "mcdem pack: --count {}: ran out of memory making the packing: {}; {} was not "
                "written\n",
