@@ -159,7 +159,7 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
   const std::filesystem::path temporary = file.string() + ".tmp";
   try {
     const SimulationState state = simulation.state();
-    const Handle out = hdf5::create_file(temporary);
+    Handle out = hdf5::create_file(temporary);
     const hid_t root = out.get();
     hdf5::write_string_attribute(root, "format", "mcdem checkpoint");
     hdf5::write_attribute<std::uint32_t>(root, "version", checkpoint_format_version);
@@ -193,9 +193,14 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     for (const WallState& w : state.walls)
       points.push_back(w.point), velocities.push_back(w.velocity), forces.push_back(w.force),
           torques.push_back(w.torque);
-    const Handle walls = hdf5::open_group(root, "walls");
-    put(walls.get(), "point", points), put(walls.get(), "velocity", velocities);
-    put(walls.get(), "force", forces), put(walls.get(), "torque", torques);
+    {
+      const Handle walls = hdf5::open_group(root, "walls");
+      put(walls.get(), "point", points), put(walls.get(), "velocity", velocities);
+      put(walls.get(), "force", forces), put(walls.get(), "torque", torques);
+    }
+    // HDF5 caches what it writes: a full disk shows only when the cache goes out.
+    hdf5::check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flushing " + temporary.string());
+    out.close_file("closing " + temporary.string());
   } catch (...) {
     // A write that fails halfway (memory, disk) leaves no torn file beside the last checkpoint.
     std::error_code ignored;

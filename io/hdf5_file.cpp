@@ -7,7 +7,12 @@ namespace mcdem::io::hdf5 {
 
 namespace {
 
+// Errors reach callers as exceptions, not as printed stacks. And no clean-up at exit: after a
+// write that failed (a full disk) HDF5's own closing of the file at exit can crash, and every
+// file this program writes is flushed and closed by its writer.
 void quiet() {
+  static const herr_t no_clean_up_at_exit = H5dont_atexit();
+  static_cast<void>(no_clean_up_at_exit);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
@@ -28,6 +33,12 @@ Handle& Handle::operator=(Handle&& other) noexcept {
     other.id_ = H5I_INVALID_HID;
   }
   return *this;
+}
+
+void Handle::close_file(const std::string& what) {
+  const hid_t id = id_;
+  id_ = H5I_INVALID_HID;
+  check(H5Fclose(id), what);
 }
 
 void Handle::close() {

@@ -32,6 +32,9 @@ public:
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
   void close();
+  // Closes a file and throws Hdf5Error when what it still held cannot be written: close()
+  // ignores that, as a destructor must.
+  void close_file(const std::string& what);
 
 private:
   hid_t id_ = H5I_INVALID_HID;

@@ -70,7 +70,7 @@ FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFiel
   if (create) {
     file_ = hdf5::create_file(directory / frames_file_name);
     create_layout(simulation);
-    H5Fflush(file_.get(), H5F_SCOPE_GLOBAL);
+    hdf5::check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flushing the new frames file");
     return;
   }
   file_ = hdf5::open_file(directory / frames_file_name, true);
@@ -250,7 +250,7 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
   } else
     for (std::uint64_t k = 0; k < kept; ++k)
       xdmf_.add_frame({times[k], 0, 0, 0, 0});
-  H5Fflush(root, H5F_SCOPE_GLOBAL);
+  hdf5::check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flushing the frames kept for the restart");
   refresh_xdmf(true);
 }
 

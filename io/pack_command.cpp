@@ -4,6 +4,7 @@
 #include "kernel/parallel.hpp"
 #include "lammps_data_writer.hpp"
 #include "memory_limit.hpp"
+#include "output_error.hpp"
 #include "packing/packing_measures.hpp"
 
 #include <fmt/format.h>
@@ -314,18 +315,23 @@ ExitStatus pack_to_file(const PackArguments& arguments, std::ostream& out) {
   }
   file.close();
   if (!file) {
-    fmt::print(stderr, "mcdem pack: writing {} failed: {}\n", arguments.output.string(),
-               std::strerror(errno));
-    return ExitStatus::refused;
+    const int error = errno;
+    discard_output();
+    fmt::print(stderr, "mcdem pack: {}; nothing was kept\n",
+               OutputError(arguments.output, error).what());
+    return ExitStatus::output_failed;
   }
   const std::filesystem::path scene_file = scene_path_for(arguments.output);
   std::ofstream scene(scene_file, std::ios::binary | std::ios::trunc);
   scene << scene_for(recipe, packing, arguments.output);
   scene.close();
   if (!scene) {
-    fmt::print(stderr, "mcdem pack: writing {} failed: {}\n", scene_file.string(),
-               std::strerror(errno));
-    return ExitStatus::refused;
+    const int error = errno;
+    std::error_code ignored;
+    std::filesystem::remove(scene_file, ignored);
+    fmt::print(stderr, "mcdem pack: {}; {} was written, its scene was not\n",
+               OutputError(scene_file, error).what(), arguments.output.string());
+    return ExitStatus::output_failed;
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

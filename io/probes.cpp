@@ -1,10 +1,14 @@
 #include "probes.hpp"
 
 #include "input_error.hpp"
+#include "output_error.hpp"
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 
 namespace mcdem::io {
 
@@ -32,10 +36,25 @@ std::string ProbeWriter::header(const ProbeSelection& selection, const std::vect
 
 ProbeWriter::ProbeWriter(const std::filesystem::path& file, const ProbeSelection& selection,
                          const std::vector<Wall>& walls)
-    : selection_(selection), file_(std::fopen(file.c_str(), "w")) {
+    : selection_(selection), path_(file), file_(std::fopen(file.c_str(), "w")) {
   if (!file_) throw InputError(fmt::format("{}: cannot create the probes file", file.string()));
-  fmt::print(file_, "{}\n", header(selection, walls));
-  std::fflush(file_);
+  // Unbuffered: each row is one write, and a failed one leaves nothing behind in a buffer that a
+  // later flush could append.
+  std::setvbuf(file_, nullptr, _IONBF, 0);
+  write_line(header(selection, walls) + "\n");
+}
+
+void ProbeWriter::write_line(const std::string& line) {
+  errno = 0;
+  if (std::fwrite(line.data(), 1, line.size(), file_) == line.size()) {
+    whole_bytes_ += line.size();
+    return;
+  }
+  const int error = errno;
+  // A row cut short would end the file in the middle of a number: it goes back to its last
+  // whole row, which a full disk always has room for.
+  const bool truncated = ::ftruncate(fileno(file_), static_cast<off_t>(whole_bytes_)) == 0;
+  throw OutputError(path_, error, truncated ? "" : "; its last row may be cut short");
 }
 
 ProbeWriter::~ProbeWriter() {
@@ -65,8 +84,7 @@ void ProbeWriter::write_row(const Simulation& simulation) {
     row += fmt::format(",{},{},{},{},{},{},{}", interval_.sweeps, interval_.residual,
                        interval_.distance_floors, interval_.denominator_floors,
                        interval_.largest_induced, interval_.gap, gap_exceeded_steps_);
-  fmt::print(file_, "{}\n", row);
-  std::fflush(file_);
+  write_line(row + "\n");
   interval_ = {};
   gap_exceeded_steps_ = 0;
 }

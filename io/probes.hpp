@@ -15,7 +15,8 @@ namespace mcdem::io {
 
 class ProbeWriter {
 public:
-  // Throws InputError when the file cannot be created.
+  // Throws InputError when the file cannot be created, OutputError when its header cannot be
+  // written.
   ProbeWriter(const std::filesystem::path& file, const ProbeSelection& selection,
               const std::vector<Wall>& walls);
   ~ProbeWriter();
@@ -24,15 +25,20 @@ public:
 
   // Folds one step's report into the current interval.
   void accumulate(const ContactReport& report);
-  // Writes the row for the current state and starts a new interval; flushed, so a run that
-  // stops afterwards keeps it.
+  // Writes the row for the current state and starts a new interval; written through, so a run
+  // that stops afterwards keeps it. Throws OutputError when the row cannot be written, leaving
+  // the file at its last whole row.
   void write_row(const Simulation& simulation);
 
   static std::string header(const ProbeSelection& selection, const std::vector<Wall>& walls);
 
 private:
+  void write_line(const std::string& line);
+
   ProbeSelection selection_;
+  std::filesystem::path path_;
   std::FILE* file_ = nullptr;
+  std::size_t whole_bytes_ = 0; // the file's length up to its last whole row
   MultiContactReport interval_;
   std::uint64_t gap_exceeded_steps_ = 0;
 };

@@ -10,6 +10,7 @@
 #include "kernel/parallel.hpp"
 #include "kernel/stage_timer.hpp"
 #include "memory_limit.hpp"
+#include "output_error.hpp"
 #include "output_folder.hpp"
 #include "probes.hpp"
 #include "progress.hpp"
@@ -23,7 +24,9 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <new>
 #include <system_error>
@@ -239,14 +242,33 @@ std::string shell_word(const std::string& word) {
   return quoted + "'";
 }
 
-// Ends a run, however it ended: writes its summary beside the probes and prints where its time
-// went. A summary that cannot be written is said and costs the run nothing else.
-void finish_run_summary(const RunSummary& summary, const std::filesystem::path& file) {
+// Runs `write`, an HDF5 output to `file`. Its failure becomes an OutputError naming the file and
+// the system's reason, which the failed write left in errno: HDF5's messages say neither.
+template <class Write> void write_output(const std::filesystem::path& file, Write&& write) {
+  errno = 0;
+  try {
+    write();
+  } catch (const hdf5::Hdf5Error& error) {
+    throw OutputError(file, errno, fmt::format(" ({})", error.what()));
+  }
+}
+
+// Writes the run's summary beside the probes; one that cannot be written is said. Returns
+// whether it was.
+bool save_run_summary(const RunSummary& summary, const std::filesystem::path& file) {
   try {
     write_run_summary(file, summary);
+    return true;
   } catch (const std::runtime_error& error) {
-    fmt::print(stderr, "mcdem: warning: {}\n", error.what());
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return false;
   }
+}
+
+// Ends a run that stopped early, however it stopped: its summary, and where its time went. A
+// summary that cannot be written costs the run nothing else: the status says why it stopped.
+void finish_run_summary(const RunSummary& summary, const std::filesystem::path& file) {
+  save_run_summary(summary, file);
   fmt::print("{}", timing_breakdown(summary));
 }
 
@@ -316,6 +338,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const FrameOutputSettings frame_settings = scene.output.frames;
   const std::uint64_t checkpoint_every = scene.output.checkpoint.every;
   const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
+  const std::filesystem::path frames_file = directory / frames_file_name;
   const std::filesystem::path probes_file = directory / "probes.csv";
   const std::filesystem::path summary_file = directory / summary_file_name;
   const Vec3 gravity = scene.setup.gravity;
@@ -357,7 +380,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       }
       // A restarted state has no contact record until its first step.
       if (!frames->last_step() && !(restart_state && frames->needs_contact_record()))
-        frames->write(*started);
+        write_output(frames_file, [&] { frames->write(*started); });
     }
     if (restart_state) {
       rename_probes_aside(directory, started->step_count());
@@ -375,6 +398,9 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   } catch (const hdf5::Hdf5Error& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
     return ExitStatus::refused;
+  } catch (const OutputError& error) {
+    fmt::print(stderr, "mcdem: {}\n", error.what());
+    return ExitStatus::output_failed;
   } catch (const std::filesystem::filesystem_error& error) {
     fmt::print(stderr, "mcdem: {}: {}\n", directory.string(), error.what());
     return ExitStatus::refused;
@@ -402,7 +428,29 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
                          clock.times(), state_is_whole);
   };
   bool checkpoint_written = false;
+  std::uint64_t checkpoint_step = 0;
   std::uint64_t current_step = first;
+  // An output that cannot be written (a full disk) ends the run where it is: what was written
+  // stays, and the summary says why.
+  const auto stop_for_output = [&](const char* why) {
+    progress.finish();
+    finish_run_summary(summary("output_failed"), summary_file);
+    fmt::print(stderr,
+               "mcdem: {}\nmcdem: the run stopped in step {}; the probes up to the last row "
+               "written are in {}\n",
+               why, current_step, probes_file.string());
+    if (checkpoint_written)
+      fmt::print(stderr,
+                 "mcdem: with room to write, continue from the checkpoint of step {}:\nmcdem run "
+                 "{} --out {} --restart {}\n",
+                 checkpoint_step, shell_word(scene_file.string()), shell_word(directory.string()),
+                 shell_word(checkpoint_file.string()));
+    return ExitStatus::output_failed;
+  };
+  const auto write_the_checkpoint = [&] {
+    write_output(checkpoint_file,
+                 [&] { write_checkpoint(checkpoint_file, simulation, fingerprint); });
+  };
   bool inside_step = false; // a step that fails midway may leave its contact state torn
   try {
     const bool frames_need_record = frames && frames->needs_contact_record();
@@ -419,10 +467,11 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
         const StageScope stage(Stage::output);
         probes->accumulate(simulation.last_report());
         if (probe_step) probes->write_row(simulation);
-        if (frames && frame_step) frames->write(simulation);
+        if (frames && frame_step) write_output(frames_file, [&] { frames->write(simulation); });
         if (checkpoint_every != 0 && step % checkpoint_every == 0) {
-          write_checkpoint(checkpoint_file, simulation, fingerprint);
+          write_the_checkpoint();
           checkpoint_written = true;
+          checkpoint_step = step;
         }
       }
       if (probe_step) budget.check(simulation);
@@ -430,7 +479,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       if (InterruptGuard::requested() && step < steps) {
         {
           const StageScope stage(Stage::output);
-          write_checkpoint(checkpoint_file, simulation, fingerprint);
+          write_the_checkpoint();
         }
         progress.finish();
         finish_run_summary(summary("interrupted"), summary_file);
@@ -462,18 +511,21 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     } catch (const std::bad_alloc&) {
     }
     return ExitStatus::out_of_memory;
+  } catch (const OutputError& error) {
+    return stop_for_output(error.what());
   } catch (const hdf5::Hdf5Error& error) {
-    progress.finish();
-    fmt::print(stderr, "mcdem: {}\n", error.what());
-    return ExitStatus::refused;
+    // Every HDF5 write of the loop goes through write_output; this is for one that does not.
+    return stop_for_output(error.what());
   }
   progress.finish();
   const RunSummary done = summary("done");
   const double seconds = done.seconds();
   const std::uint64_t ran = done.steps();
-  std::vector<std::string> written{probes_file.string(), summary_file.string()};
+  const bool summary_written = save_run_summary(done, summary_file);
+  std::vector<std::string> written{probes_file.string()};
+  if (summary_written) written.push_back(summary_file.string());
   if (frames) {
-    written.push_back((directory / frames_file_name).string());
+    written.push_back(frames_file.string());
     written.push_back((directory / xdmf_file_name).string());
   }
   if (checkpoint_written) written.push_back(checkpoint_file.string());
@@ -481,8 +533,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
              "wrote {}\n",
              ran, simulation.time(), seconds, static_cast<double>(ran) / seconds, thread_count(),
              fmt::join(written, ", "));
-  finish_run_summary(done, summary_file);
-  return ExitStatus::done;
+  fmt::print("{}", timing_breakdown(done));
+  return summary_written ? ExitStatus::done : ExitStatus::output_failed;
 }
 
 } // namespace mcdem::io

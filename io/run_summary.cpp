@@ -1,5 +1,7 @@
 #include "run_summary.hpp"
 
+#include "output_error.hpp"
+
 #include "kernel/parallel.hpp"
 #include "kernel/peak_resident.hpp"
 
@@ -123,7 +125,7 @@ void write_run_summary(const std::filesystem::path& file, const RunSummary& s) {
   out << "# Where the run's time went, by stage: see the user guide's summary.toml section.\n"
       << summary << "\n";
   out.flush();
-  if (!out) throw std::runtime_error(file.string() + ": cannot write the run summary");
+  if (!out) throw OutputError(file, errno);
 }
 
 } // namespace mcdem::io

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -154,7 +156,12 @@ void XdmfWriter::write(const std::filesystem::path& file) const {
     std::ofstream out(temporary, std::ios::trunc);
     out << text();
     out.close();
-    if (!out) throw hdf5::Hdf5Error("cannot write " + temporary.string());
+    if (!out) {
+      const int reason = errno;
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      throw hdf5::Hdf5Error("cannot write " + temporary.string() + ": " + std::strerror(reason));
+    }
   }
   std::error_code error;
   std::filesystem::rename(temporary, file, error);

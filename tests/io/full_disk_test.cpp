@@ -1,0 +1,128 @@
+// The `mcdem` executable when an output file cannot grow mid-run, as on a full disk: the run
+// stops with status 6 and a message naming the file and the reason, keeps the probes to their
+// last whole row and the last good checkpoint, writes its summary, and says how to continue; a
+// packing that cannot be written leaves no file behind. A file-size limit (ulimit -f, with
+// SIGXFSZ ignored, so that writes fail with EFBIG as they fail with ENOSPC on a full disk) makes
+// the failure happen at the same byte on every machine; it limits each file on its own.
+#include "base_scene.hpp"
+#include "mcdem_process.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+#include <string_view>
+
+using namespace mcdem::io::testing;
+
+namespace {
+
+// std::system's /bin/sh counts ulimit -f in blocks of 512 bytes, as POSIX has it (dash, and bash
+// started as sh).
+Outcome run_with_file_limit(const ScratchFolder& folder, const std::string& arguments,
+                            long kibibytes) {
+  const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
+  const std::string command = fmt::format(
+      "cd '{}' && trap '' XFSZ && ulimit -f {} && '{}' {} > '{}' 2> '{}'", folder.path().string(),
+      2 * kibibytes, MCDEM_EXECUTABLE, arguments, out.string(), err.string());
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
+}
+
+// The eight-grain scene run for 2000 steps with `output` as its [output] table's body.
+std::string scene_with_output(std::string_view output) {
+  std::string text = replaced(std::string(base_scene), "steps = 100", "steps = 2000");
+  return replaced(text, "every = 10", std::string(output));
+}
+
+void expect_stopped_for(const Outcome& outcome, std::string_view file) {
+  EXPECT_EQ(outcome.status, 6) << outcome.err;
+  EXPECT_EQ(outcome.err.rfind(fmt::format("mcdem: out/{}", file), 0), 0u) << outcome.err;
+  EXPECT_NE(outcome.err.find("File too large"), std::string::npos) << outcome.err;
+  EXPECT_NE(outcome.err.find("the run stopped in step "), std::string::npos) << outcome.err;
+  EXPECT_NE(outcome.out.find("contact forces"), std::string::npos) << "the timing table";
+}
+
+// Every line of a CSV file ends with a newline and has the header's number of fields.
+void expect_whole_rows(const std::string& csv) {
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  std::istringstream lines(csv);
+  std::string header, line;
+  std::getline(lines, header);
+  const auto fields = std::count(header.begin(), header.end(), ',');
+  while (std::getline(lines, line))
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << line;
+}
+
+TEST(HostileDisk, AProbesFileThatCannotGrowEndsTheRunAtItsLastWholeRow) {
+  ScratchFolder folder;
+  // 90 to 180 bytes a row: 64 KiB hold some 370 of the 2001 rows, and the row that does not fit
+  // is cut inside a number.
+  folder.write("scene.toml", scene_with_output("every = 1"));
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 64);
+  expect_stopped_for(outcome, "probes.csv: cannot write");
+  const std::string probes = contents(folder.path() / "out" / "probes.csv");
+  expect_whole_rows(probes);
+  EXPECT_GT(std::count(probes.begin(), probes.end(), '\n'), 300) << "rows before the limit";
+  EXPECT_NE(contents(folder.path() / "out" / "summary.toml").find("ending = 'output_failed'"),
+            std::string::npos);
+}
+
+TEST(HostileDisk, AFailedWriteKeepsTheLastCheckpointAndTheRunContinuesFromIt) {
+  ScratchFolder folder;
+  // A checkpoint of this scene takes about 32 KB, so every one fits under 48 KiB; the probes
+  // outgrow that limit in step 500 or so, after the checkpoint of step 400.
+  folder.write("scene.toml", scene_with_output("every = 1\n\n[output.checkpoint]\nevery = 200"));
+  const Outcome stopped = run_with_file_limit(folder, "run scene.toml", 48);
+  expect_stopped_for(stopped, "probes.csv: cannot write");
+  EXPECT_NE(stopped.err.find("continue from the checkpoint of step 400:\nmcdem run scene.toml "
+                             "--out out --restart out/checkpoint.h5"),
+            std::string::npos)
+      << stopped.err;
+  const Outcome continued =
+      run_mcdem(folder, "run scene.toml --out out --restart out/checkpoint.h5");
+  ASSERT_EQ(continued.status, 0) << continued.err;
+  const std::string probes = contents(folder.path() / "out" / "probes.csv");
+  expect_whole_rows(probes);
+  EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1 + 1601) << "steps 400 to 2000";
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "out" / "probes-until-step-400.csv"));
+}
+
+TEST(HostileDisk, ACheckpointThatDoesNotFitLeavesNeitherACheckpointNorATornFile) {
+  ScratchFolder folder;
+  folder.write("scene.toml", scene_with_output("every = 100\n\n[output.checkpoint]\nevery = 50"));
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 24);
+  expect_stopped_for(outcome, "checkpoint.h5: ");
+  EXPECT_NE(outcome.err.find("the run stopped in step 50;"), std::string::npos) << outcome.err;
+  const auto out = folder.path() / "out";
+  EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.h5"));
+  EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.h5.tmp"));
+  expect_whole_rows(contents(out / "probes.csv"));
+}
+
+TEST(HostileDisk, FramesThatCannotGrowStopTheRunNamingTheirFile) {
+  ScratchFolder folder;
+  // The first frames fit in 120 KiB, the first few hundred steps' do not.
+  folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10"));
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 120);
+  expect_stopped_for(outcome, "frames.");
+  const auto out = folder.path() / "out";
+  EXPECT_FALSE(std::filesystem::exists(out / "frames.xdmf.tmp"));
+  EXPECT_NE(contents(out / "summary.toml").find("ending = 'output_failed'"), std::string::npos);
+}
+
+TEST(HostileDisk, APackingThatCannotBeWrittenLeavesNoFile) {
+  ScratchFolder folder;
+  // 2000 grains make a data file of some 150 KB.
+  const Outcome outcome = run_with_file_limit(folder, "pack --count 2000 --seed 1 -o p.data", 32);
+  EXPECT_EQ(outcome.status, 6) << outcome.err;
+  EXPECT_NE(outcome.err.find("mcdem pack: p.data: cannot write: File too large; nothing was kept"),
+            std::string::npos)
+      << outcome.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "p.data"));
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "p.toml"));
+}
+
+} // namespace
