@@ -54,7 +54,7 @@ NOT_TAKEN = """\
 ## Approaches measured and not taken
 
 Each was built, timed in alternating runs against the code without it with the benchmark named,
-and dropped; none changed a result.
+and dropped; none changed a result unless it says so.
 
 - A packed copy of every grain's gathered fields per step: no faster
   (`contact_forces/hertz_mindlin`, 10⁵ grains); the per-batch copy of the kept pairs is faster.
@@ -73,6 +73,19 @@ and dropped; none changed a result.
 - A law-of-cosines form of the Boussinesq term: about a quarter fewer flops in the term, but close
   contact points lose precision and results change; considered, not built.
 - The contact blocks handed to the threads dynamically: no faster on two threads.
+- The geometric terms of each grain's mixed-precision sums kept between steps, over its
+  candidates, and reused while every candidate's contact point and normal stay within a
+  tolerance of where the terms were made (this changes results, by about the tolerance: at 10⁻³
+  of the radius the hydrogel case's peak plate force moves by 6·10⁻⁵ from double, at 10⁻⁴ by
+  7·10⁻⁶). Faster on the hydrogel case, 1.98 s against 2.16–2.24 s for the mixed sums (`mcdem
+  run`, one thread, 10⁻³), whose 514 grains' terms stay in the caches; slower on dense packings
+  (`multi_contact_cost`, 10⁵ grains: 4.55 against 3.76 times the classical step), where the terms
+  and the reference positions, about 1 KB a grain, come from memory; the same time in the stage
+  alone at 10⁴ grains (`multi_contact_stage/lagged_mixed`).
+- The first half kick, the drift and the step's checks of the new positions (the stability
+  guard, the displacement since the last rebuild) in one pass instead of four: the same time on
+  one and two threads (`mcdem run` of a 10⁵-grain packing, 300 steps: 3.00–3.01 against
+  3.01–3.12 s, and 1.65–1.68 against 1.68–1.70 s).
 """
 
 

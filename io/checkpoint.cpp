@@ -148,8 +148,9 @@ void sync_file(const std::filesystem::path& file) {
   const int descriptor = ::open(file.c_str(), O_RDONLY);
   if (descriptor < 0) throw hdf5::Hdf5Error("cannot open " + file.string() + " to sync it");
   const int status = ::fsync(descriptor);
+  const int reason = errno;
   ::close(descriptor);
-  if (status != 0) throw hdf5::Hdf5Error("cannot sync " + file.string());
+  if (status != 0) throw hdf5::Hdf5Error("cannot sync " + file.string(), reason);
 }
 
 } // namespace
@@ -201,16 +202,19 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     // HDF5 caches what it writes: a full disk shows only when the cache goes out.
     hdf5::check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flushing " + temporary.string());
     out.close_file("closing " + temporary.string());
+    // A full disk on a network file system may show only here.
+    sync_file(temporary);
+    std::error_code error;
+    std::filesystem::rename(temporary, file, error);
+    if (error)
+      throw hdf5::Hdf5Error("cannot rename " + temporary.string() + ": " + error.message(),
+                            error.value());
   } catch (...) {
     // A write that fails halfway (memory, disk) leaves no torn file beside the last checkpoint.
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
     throw;
   }
-  sync_file(temporary);
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) throw hdf5::Hdf5Error("cannot rename " + temporary.string() + ": " + error.message());
 }
 
 SimulationState read_checkpoint(const std::filesystem::path& file, const SimulationSetup& setup) {

@@ -1,6 +1,7 @@
 #include "hdf5_file.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 namespace mcdem::io::hdf5 {
@@ -16,10 +17,30 @@ void quiet() {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
+// HDF5's file drivers put "errno = N" in the message of a failed system call; the stack holds it
+// until the next HDF5 call, which the handles closed while the exception unwinds would be.
+int system_error_on_stack() {
+  int found = 0;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* error, void* result) -> herr_t {
+        const char* at = error->desc ? std::strstr(error->desc, "errno = ") : nullptr;
+        if (!at) return 0;
+        *static_cast<int*>(result) = std::atoi(at + std::strlen("errno = "));
+        return 1;
+      },
+      &found);
+  return found;
+}
+
+[[noreturn]] void fail(const std::string& what) {
+  throw Hdf5Error("HDF5: " + what + " failed", system_error_on_stack());
+}
+
 } // namespace
 
 Handle::Handle(hid_t id, const std::string& what) : id_(id) {
-  if (id < 0) throw Hdf5Error("HDF5: " + what + " failed");
+  if (id < 0) fail(what);
 }
 
 Handle::~Handle() {
@@ -72,7 +93,7 @@ void Handle::close() {
 }
 
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw Hdf5Error("HDF5: " + what + " failed");
+  if (status < 0) fail(what);
 }
 
 Handle create_file(const std::filesystem::path& file) {

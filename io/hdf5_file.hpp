@@ -15,7 +15,14 @@ namespace mcdem::io::hdf5 {
 
 class Hdf5Error : public std::runtime_error {
 public:
-  using std::runtime_error::runtime_error;
+  // system_error: the errno that a failed read, write, seek or truncate met inside HDF5, taken
+  // from HDF5's error stack when the failure is thrown; 0 when HDF5 failed on its own.
+  explicit Hdf5Error(const std::string& what, int system_error = 0)
+      : std::runtime_error(what), system_error_(system_error) {}
+  int system_error() const { return system_error_; }
+
+private:
+  int system_error_ = 0;
 };
 
 // Owns one hid_t and closes it with the H5?close matching its kind.

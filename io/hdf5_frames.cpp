@@ -1,5 +1,7 @@
 #include "hdf5_frames.hpp"
 
+#include "output_error.hpp"
+
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
@@ -59,7 +61,13 @@ FrameWriter FrameWriter::resume(const std::filesystem::path& directory, const Fr
                                 const Simulation& simulation) {
   const bool found = std::filesystem::exists(directory / frames_file_name);
   FrameWriter writer(directory, fields, simulation, !found);
-  if (found) writer.keep_frames_up_to(simulation.step_count());
+  if (found) try {
+      writer.keep_frames_up_to(simulation.step_count());
+    } catch (const hdf5::Hdf5Error& error) {
+      if (error.system_error() == 0) throw;
+      throw OutputError(directory / frames_file_name, error.system_error(),
+                        " (" + std::string(error.what()) + ")");
+    }
   return writer;
 }
 
@@ -252,6 +260,12 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
       xdmf_.add_frame({times[k], 0, 0, 0, 0});
   hdf5::check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flushing the frames kept for the restart");
   refresh_xdmf(true);
+}
+
+void FrameWriter::finish() {
+  refresh_xdmf(true);
+  d_ = Datasets{};
+  file_.close_file("closing " + (directory_ / frames_file_name).string());
 }
 
 FrameWriter::~FrameWriter() {

@@ -27,11 +27,15 @@ public:
 
   // For a run restarted at the simulation's step: keeps the frames of DIR/frames.h5 up to that
   // step and appends after them, or starts afresh when there is no file. Throws hdf5::Hdf5Error
-  // when the file there holds other grains or other fields.
+  // when the file there holds other grains or other fields, OutputError when cutting it to that
+  // step cannot be written.
   static FrameWriter resume(const std::filesystem::path& directory, const FrameFields& fields,
                             const Simulation& simulation);
 
-  // Brings the XDMF up to date with the last frame.
+  // Brings the XDMF up to date with the last frame and closes frames.h5, throwing
+  // hdf5::Hdf5Error or OutputError when either cannot be written: the end of a run.
+  void finish();
+  // Without finish(), brings the XDMF up to date as far as it can.
   ~FrameWriter();
   FrameWriter(FrameWriter&&) = default;
   FrameWriter& operator=(FrameWriter&&) = default;

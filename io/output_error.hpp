@@ -3,7 +3,6 @@
 // quota, a file-size limit. Unlike InputError it comes after the work started, so the caller
 // keeps what was written before it, says where the run stopped, and exits with
 // ExitStatus::output_failed. The message names the file and the system's reason.
-#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -17,7 +16,12 @@ public:
   OutputError(const std::filesystem::path& file, int error_number, const std::string& more = "")
       : std::runtime_error(file.string() + ": cannot write: " +
                            (error_number != 0 ? std::strerror(error_number) : "the write failed") +
-                           more) {}
+                           more),
+        file_(file) {}
+  const std::filesystem::path& file() const { return file_; }
+
+private:
+  std::filesystem::path file_;
 };
 
 } // namespace mcdem::io

@@ -4,6 +4,7 @@
 #include "hdf5_file.hpp"
 #include "hdf5_frames.hpp"
 #include "input_error.hpp"
+#include "output_error.hpp"
 #include "run_summary.hpp"
 
 #include <fmt/format.h>
@@ -105,7 +106,14 @@ std::filesystem::path copy_later_frames_aside(const std::filesystem::path& direc
   const std::uint64_t last = last_frame_step(frames);
   if (last <= step) return {};
   const auto copy = unused_name(directory, fmt::format("frames-until-step-{}", last), ".h5");
-  std::filesystem::copy_file(frames, copy);
+  std::error_code error;
+  std::filesystem::copy_file(frames, copy, error);
+  if (error) {
+    // A copy cut short by a full disk is no copy.
+    std::error_code ignored;
+    std::filesystem::remove(copy, ignored);
+    throw OutputError(copy, error.value(), " (copying the frames after the restart's step aside)");
+  }
   return copy;
 }
 

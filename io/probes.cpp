@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 
 namespace mcdem::io {
 
@@ -37,7 +38,9 @@ std::string ProbeWriter::header(const ProbeSelection& selection, const std::vect
 ProbeWriter::ProbeWriter(const std::filesystem::path& file, const ProbeSelection& selection,
                          const std::vector<Wall>& walls)
     : selection_(selection), path_(file), file_(std::fopen(file.c_str(), "w")) {
-  if (!file_) throw InputError(fmt::format("{}: cannot create the probes file", file.string()));
+  if (!file_)
+    throw InputError(
+        fmt::format("{}: cannot create the probes file: {}", file.string(), std::strerror(errno)));
   // Unbuffered: each row is one write, and a failed one leaves nothing behind in a buffer that a
   // later flush could append.
   std::setvbuf(file_, nullptr, _IONBF, 0);
@@ -45,12 +48,19 @@ ProbeWriter::ProbeWriter(const std::filesystem::path& file, const ProbeSelection
 }
 
 void ProbeWriter::write_line(const std::string& line) {
-  errno = 0;
-  if (std::fwrite(line.data(), 1, line.size(), file_) == line.size()) {
+  std::size_t written = 0;
+  int error = 0;
+  // A signal (SIGINT, which stops the run after this step) can cut a write short.
+  do {
+    errno = 0;
+    written += std::fwrite(line.data() + written, 1, line.size() - written, file_);
+    error = errno;
+    std::clearerr(file_);
+  } while (written < line.size() && error == EINTR);
+  if (written == line.size()) {
     whole_bytes_ += line.size();
     return;
   }
-  const int error = errno;
   // A row cut short would end the file in the middle of a number: it goes back to its last
   // whole row, which a full disk always has room for.
   const bool truncated = ::ftruncate(fileno(file_), static_cast<off_t>(whole_bytes_)) == 0;

@@ -24,9 +24,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <iostream>
 #include <new>
 #include <system_error>
@@ -243,13 +241,12 @@ std::string shell_word(const std::string& word) {
 }
 
 // Runs `write`, an HDF5 output to `file`. Its failure becomes an OutputError naming the file and
-// the system's reason, which the failed write left in errno: HDF5's messages say neither.
+// the system's reason: HDF5's messages say neither.
 template <class Write> void write_output(const std::filesystem::path& file, Write&& write) {
-  errno = 0;
   try {
     write();
   } catch (const hdf5::Hdf5Error& error) {
-    throw OutputError(file, errno, fmt::format(" ({})", error.what()));
+    throw OutputError(file, error.system_error(), fmt::format(" ({})", error.what()));
   }
 }
 
@@ -365,22 +362,32 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
                                    error.message()));
     if (!restart_state && options.overwrite) remove_run_files(directory);
     if (frame_settings.enabled) {
-      // A restart replaces the frames after its step; a copy keeps them unless the frames file
-      // cannot be continued at all, which refuses the restart with the folder as it was.
+      // A restart replaces the frames after its step: a copy keeps them, and goes back in the
+      // file's place when the restart cannot continue it (a file of other grains, a full disk).
+      // A new file that cannot be written goes, so the folder is as it was.
       const std::filesystem::path frames_copy =
           restart_state ? copy_later_frames_aside(directory, started->step_count())
                         : std::filesystem::path();
       try {
-        frames.emplace(restart_state
-                           ? FrameWriter::resume(directory, frame_settings.fields, *started)
-                           : FrameWriter(directory, frame_settings.fields, *started));
+        if (restart_state)
+          frames.emplace(FrameWriter::resume(directory, frame_settings.fields, *started));
+        else
+          write_output(frames_file, [&] {
+            frames.emplace(FrameWriter(directory, frame_settings.fields, *started));
+          });
+        // A restarted state has no contact record until its first step.
+        if (!frames->last_step() && !(restart_state && frames->needs_contact_record()))
+          write_output(frames_file, [&] { frames->write(*started); });
       } catch (...) {
-        if (!frames_copy.empty()) std::filesystem::remove(frames_copy);
+        frames.reset();
+        std::error_code ignored;
+        if (!frames_copy.empty())
+          std::filesystem::rename(frames_copy, frames_file, ignored);
+        else if (!restart_state)
+          for (const char* name : {frames_file_name, xdmf_file_name})
+            std::filesystem::remove(directory / name, ignored);
         throw;
       }
-      // A restarted state has no contact record until its first step.
-      if (!frames->last_step() && !(restart_state && frames->needs_contact_record()))
-        write_output(frames_file, [&] { frames->write(*started); });
     }
     if (restart_state) {
       rename_probes_aside(directory, started->step_count());
@@ -415,7 +422,6 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   Simulation& simulation = *started;
   const std::uint64_t first = simulation.step_count();
   if (!restart_state) probes->accumulate(simulation.last_report());
-  probes->write_row(simulation);
   // A restart counts the state it continues from as the start.
   EnergyBudget budget(simulation, gravity);
   ProgressLine progress(steps, stderr_is_terminal());
@@ -428,23 +434,33 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
                          clock.times(), state_is_whole);
   };
   bool checkpoint_written = false;
-  std::uint64_t checkpoint_step = 0;
+  // The checkpoint in the folder a run stopped by its output can continue from: the last one
+  // written, or the one it restarted from.
+  std::optional<std::uint64_t> continue_from;
+  if (std::error_code ignored;
+      options.restart && std::filesystem::equivalent(*options.restart, checkpoint_file, ignored))
+    continue_from = first;
   std::uint64_t current_step = first;
   // An output that cannot be written (a full disk) ends the run where it is: what was written
   // stays, and the summary says why.
-  const auto stop_for_output = [&](const char* why) {
+  const auto stop_for_output = [&](const OutputError& error) {
+    // The cause first: on a full disk the summary below fails too, and says so after it.
     progress.finish();
-    finish_run_summary(summary("output_failed"), summary_file);
     fmt::print(stderr,
                "mcdem: {}\nmcdem: the run stopped in step {}; the probes up to the last row "
                "written are in {}\n",
-               why, current_step, probes_file.string());
-    if (checkpoint_written)
+               error.what(), current_step, probes_file.string());
+    if (continue_from)
       fmt::print(stderr,
-                 "mcdem: with room to write, continue from the checkpoint of step {}:\nmcdem run "
-                 "{} --out {} --restart {}\n",
-                 checkpoint_step, shell_word(scene_file.string()), shell_word(directory.string()),
+                 "mcdem: with room to write, {}continue from the checkpoint of step {}:\nmcdem "
+                 "run {} --out {} --restart {}\n",
+                 error.file() == frames_file
+                     ? fmt::format("move {} aside (a failed write can leave it inconsistent) and ",
+                                   frames_file.string())
+                     : "",
+                 *continue_from, shell_word(scene_file.string()), shell_word(directory.string()),
                  shell_word(checkpoint_file.string()));
+    finish_run_summary(summary("output_failed"), summary_file);
     return ExitStatus::output_failed;
   };
   const auto write_the_checkpoint = [&] {
@@ -453,6 +469,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   };
   bool inside_step = false; // a step that fails midway may leave its contact state torn
   try {
+    probes->write_row(simulation);
     const bool frames_need_record = frames && frames->needs_contact_record();
     for (std::uint64_t step = first + 1; step <= steps; ++step) {
       current_step = step;
@@ -471,7 +488,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
         if (checkpoint_every != 0 && step % checkpoint_every == 0) {
           write_the_checkpoint();
           checkpoint_written = true;
-          checkpoint_step = step;
+          continue_from = step;
         }
       }
       if (probe_step) budget.check(simulation);
@@ -512,11 +529,13 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     }
     return ExitStatus::out_of_memory;
   } catch (const OutputError& error) {
-    return stop_for_output(error.what());
-  } catch (const hdf5::Hdf5Error& error) {
-    // Every HDF5 write of the loop goes through write_output; this is for one that does not.
-    return stop_for_output(error.what());
+    return stop_for_output(error);
   }
+  if (frames) try {
+      write_output(frames_file, [&] { frames->finish(); });
+    } catch (const OutputError& error) {
+      return stop_for_output(error);
+    }
   progress.finish();
   const RunSummary done = summary("done");
   const double seconds = done.seconds();

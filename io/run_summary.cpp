@@ -8,8 +8,10 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <cerrno>
 #include <fstream>
 #include <stdexcept>
+#include <system_error>
 
 namespace mcdem::io {
 
@@ -121,11 +123,20 @@ void write_run_summary(const std::filesystem::path& file, const RunSummary& s) {
                                     });
   }
   const toml::table summary{{"run", std::move(run)}, {"stages", std::move(stages)}};
-  std::ofstream out(file);
+  // Written aside and renamed, so that a summary that cannot be written whole leaves none.
+  const std::filesystem::path temporary = file.string() + ".tmp";
+  std::ofstream out(temporary);
   out << "# Where the run's time went, by stage: see the user guide's summary.toml section.\n"
       << summary << "\n";
-  out.flush();
-  if (!out) throw OutputError(file, errno);
+  out.close();
+  std::error_code error;
+  if (!out) {
+    const int reason = errno;
+    std::filesystem::remove(temporary, error);
+    throw OutputError(file, reason);
+  }
+  std::filesystem::rename(temporary, file, error);
+  if (error) throw OutputError(file, error.value(), " (renaming " + temporary.string() + ")");
 }
 
 } // namespace mcdem::io

@@ -1,11 +1,10 @@
 #include "xdmf.hpp"
 
-#include "hdf5_file.hpp"
+#include "output_error.hpp"
 
 #include <fmt/format.h>
 
 #include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -160,12 +159,12 @@ void XdmfWriter::write(const std::filesystem::path& file) const {
       const int reason = errno;
       std::error_code ignored;
       std::filesystem::remove(temporary, ignored);
-      throw hdf5::Hdf5Error("cannot write " + temporary.string() + ": " + std::strerror(reason));
+      throw OutputError(file, reason);
     }
   }
   std::error_code error;
   std::filesystem::rename(temporary, file, error);
-  if (error) throw hdf5::Hdf5Error("cannot rename " + temporary.string() + ": " + error.message());
+  if (error) throw OutputError(file, error.value(), " (renaming " + temporary.string() + ")");
 }
 
 } // namespace mcdem::io

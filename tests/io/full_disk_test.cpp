@@ -58,16 +58,47 @@ void expect_whole_rows(const std::string& csv) {
 
 TEST(HostileDisk, AProbesFileThatCannotGrowEndsTheRunAtItsLastWholeRow) {
   ScratchFolder folder;
-  // 90 to 180 bytes a row: 64 KiB hold some 370 of the 2001 rows, and the row that does not fit
+  // About 90 bytes a row: 64 KiB hold some 700 of the 2001 rows, and the row that does not fit
   // is cut inside a number.
   folder.write("scene.toml", scene_with_output("every = 1"));
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 64);
   expect_stopped_for(outcome, "probes.csv: cannot write");
   const std::string probes = contents(folder.path() / "out" / "probes.csv");
   expect_whole_rows(probes);
-  EXPECT_GT(std::count(probes.begin(), probes.end(), '\n'), 300) << "rows before the limit";
+  EXPECT_GT(std::count(probes.begin(), probes.end(), '\n'), 500) << "rows before the limit";
   EXPECT_NE(contents(folder.path() / "out" / "summary.toml").find("ending = 'output_failed'"),
             std::string::npos);
+}
+
+TEST(HostileDisk, AFirstProbeRowThatDoesNotFitEndsTheRunAtStepZero) {
+  ScratchFolder folder;
+  // Walls of 72-letter names make a header of 136 + 12 × 72 = 1000 bytes, which fits in 1 KiB;
+  // step 0's row of zeros (34 bytes) does not.
+  std::string text = scene_with_output("every = 1");
+  text = replaced(text, "name = \"floor\"", fmt::format("name = \"{}\"", std::string(72, 'f')));
+  text = replaced(text, "name = \"lid\"", fmt::format("name = \"{}\"", std::string(72, 'l')));
+  folder.write("scene.toml", text);
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 1);
+  expect_stopped_for(outcome, "probes.csv: cannot write");
+  EXPECT_NE(outcome.err.find("the run stopped in step 0;"), std::string::npos) << outcome.err;
+  const std::string probes = contents(folder.path() / "out" / "probes.csv");
+  EXPECT_EQ(probes.size(), 1000u);
+  EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1) << "the header alone";
+}
+
+TEST(HostileDisk, ASummaryThatCannotBeWrittenEndsAFinishedRunWithSixAndLeavesNone) {
+  ScratchFolder folder;
+  // Three probe rows fit in 1 KiB, the summary's 2 KB do not.
+  folder.write("scene.toml", scene_with_output("every = 1000"));
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 1);
+  EXPECT_EQ(outcome.status, 6) << outcome.err;
+  EXPECT_EQ(outcome.err.rfind("mcdem: out/summary.toml: cannot write: File too large", 0), 0u)
+      << outcome.err;
+  EXPECT_NE(outcome.out.find("wrote out/probes.csv\n"), std::string::npos) << outcome.out;
+  const auto out = folder.path() / "out";
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.toml"));
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.toml.tmp"));
+  expect_whole_rows(contents(out / "probes.csv"));
 }
 
 TEST(HostileDisk, AFailedWriteKeepsTheLastCheckpointAndTheRunContinuesFromIt) {
@@ -111,6 +142,16 @@ TEST(HostileDisk, FramesThatCannotGrowStopTheRunNamingTheirFile) {
   const auto out = folder.path() / "out";
   EXPECT_FALSE(std::filesystem::exists(out / "frames.xdmf.tmp"));
   EXPECT_NE(contents(out / "summary.toml").find("ending = 'output_failed'"), std::string::npos);
+}
+
+TEST(HostileDisk, AnXdmfThatCannotBeWrittenAtTheEndNamesItself) {
+  ScratchFolder folder;
+  // After 2000 steps with a frame every 10, frames.h5 takes about 300 KB and frames.xdmf, which
+  // describes every frame, about 370 KB: only the XDMF outgrows 320 KiB, when the run ends.
+  folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10"));
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 320);
+  expect_stopped_for(outcome, "frames.xdmf: cannot write");
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "out" / "frames.xdmf.tmp"));
 }
 
 TEST(HostileDisk, APackingThatCannotBeWrittenLeavesNoFile) {
