@@ -77,8 +77,9 @@ and dropped; none changed a result unless it says so.
   candidates, and reused while every candidate's contact point and normal stay within a
   tolerance of where the terms were made (this changes results, by about the tolerance: at 10⁻³
   of the radius the hydrogel case's peak plate force moves by 6·10⁻⁵ from double, at 10⁻⁴ by
-  7·10⁻⁶). Faster on the hydrogel case, 1.98 s against 2.16–2.24 s for the mixed sums (`mcdem
-  run`, one thread, 10⁻³), whose 514 grains' terms stay in the caches; slower on dense packings
+  7·10⁻⁶). Faster on the hydrogel case, whose 514 grains' terms stay in the caches: 1.98 s
+  against 2.16–2.24 s for the mixed sums over its first 0.15 s (`mcdem run`, one thread, 10⁻³),
+  1.90 times the classical run against 2.16; slower on dense packings
   (`multi_contact_cost`, 10⁵ grains: 4.55 against 3.76 times the classical step), where the terms
   and the reference positions, about 1 KB a grain, come from memory; the same time in the stage
   alone at 10⁴ grains (`multi_contact_stage/lagged_mixed`).
