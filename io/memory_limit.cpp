@@ -30,13 +30,16 @@ std::optional<MemoryLimit> memory_limit() {
 }
 
 double least_run_bytes_per_grain() {
-  // Particles holds 18 arrays of doubles (position, velocity, spin, force, torque, radius and the
-  // inverse mass and inertia) and 2 of 32-bit integers (material, tag). Two copies exist at the
-  // start, the scene's and the engine's, next to the records read from the input and a row
-  // offset per grain in each half of the neighbour list. Arrays added to Particles later only
-  // make this a looser lower bound.
+  // What every run holds at once, whatever its model: one Particles, 18 arrays of doubles
+  // (position, velocity, spin, force, torque, radius, inverse mass and inertia) and 2 of 32-bit
+  // integers (material, tag) — the scene's copy is moved into the engine, not copied — the
+  // positions at the last rebuild, and a row offset per grain in each half of the neighbour list.
+  // The contact state, the cell grid and a rebuild's spare arrays come on top: a contact-free
+  // lattice of 10^6 grains peaks at about 360 bytes a grain. A state that passes this bound and
+  // still does not fit is refused when its allocation fails; a tighter bound would refuse runs
+  // that fit. Arrays added to Particles later only make it looser.
   constexpr double particle_bytes = 18.0 * sizeof(double) + 2.0 * sizeof(std::uint32_t);
-  return 2.0 * particle_bytes + sizeof(ParticleRecord) + 2.0 * sizeof(std::uint32_t);
+  return particle_bytes + 3.0 * sizeof(double) + 2.0 * sizeof(std::uint32_t);
 }
 
 std::string describe_gibibytes(double bytes) {

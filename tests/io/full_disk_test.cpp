@@ -18,14 +18,27 @@ using namespace mcdem::io::testing;
 
 namespace {
 
+// HDF5 loses the buffers of a file whose flush failed; the leak checker of a sanitized build
+// would fail the run for what is HDF5's, so its allocations are left out of the report there.
+std::string leak_suppression(const ScratchFolder& folder) {
+#ifdef MCDEM_SANITIZED
+  const auto file = folder.write("hdf5.supp", "leak:libhdf5\n");
+  return fmt::format("LSAN_OPTIONS=suppressions='{}' ", file.string());
+#else
+  static_cast<void>(folder);
+  return "";
+#endif
+}
+
 // std::system's /bin/sh counts ulimit -f in blocks of 512 bytes, as POSIX has it (dash, and bash
 // started as sh).
 Outcome run_with_file_limit(const ScratchFolder& folder, const std::string& arguments,
                             long kibibytes) {
   const auto out = folder.path() / "stdout.txt", err = folder.path() / "stderr.txt";
-  const std::string command = fmt::format(
-      "cd '{}' && trap '' XFSZ && ulimit -f {} && '{}' {} > '{}' 2> '{}'", folder.path().string(),
-      2 * kibibytes, MCDEM_EXECUTABLE, arguments, out.string(), err.string());
+  const std::string command =
+      fmt::format("cd '{}' && trap '' XFSZ && ulimit -f {} && {}'{}' {} > '{}' 2> '{}'",
+                  folder.path().string(), 2 * kibibytes, leak_suppression(folder), MCDEM_EXECUTABLE,
+                  arguments, out.string(), err.string());
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
 }

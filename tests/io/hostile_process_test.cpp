@@ -7,10 +7,14 @@
 #include "folder_snapshot.hpp"
 #include "mcdem_process.hpp"
 
+#include "io/memory_limit.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
+#include <string>
 
 #include <omp.h>
 
@@ -93,8 +97,8 @@ TEST(HostileCommandLine, ThreadsBoundToCoresKeepEveryCore) {
 TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
   SKIP_UNDER_SANITIZERS();
   ScratchFolder folder;
-  // 2000 × 2000 × 100 grains need at least 4e8 × 400 B = 160 GB, 2000 × 2000 × 2 still 3.2 GB.
-  for (const char* counts : {"[2000, 2000, 100]", "[2000, 2000, 2]"}) {
+  // 2000 × 2000 × 100 grains need at least 4e8 × 184 B = 74 GB, 2000 × 2000 × 4 still 2.9 GB.
+  for (const char* counts : {"[2000, 2000, 100]", "[2000, 2000, 4]"}) {
     folder.write("scene.toml", replaced(std::string(base_scene), "counts = [2, 2, 2]",
                                         fmt::format("counts = {}", counts)));
     for (const char* command : {"check scene.toml", "run scene.toml"})
@@ -108,10 +112,31 @@ TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
   EXPECT_EQ(run_limited(folder, "run scene.toml").status, 0);
 }
 
+// The bound refuses only what cannot fit: the leanest run there is, a lattice of grains that never
+// touch, needs more than it (peak resident memory, from the run's summary, on one thread).
+TEST(HostileMemory, TheLeastBytesPerGrainAreBelowWhatTheLeanestRunNeeds) {
+#ifdef MCDEM_SANITIZED
+  GTEST_SKIP() << "a sanitized run's resident memory holds the sanitizer's shadow too";
+#endif
+  ScratchFolder folder;
+  std::string text =
+      replaced(std::string(base_scene), "counts = [2, 2, 2]", "counts = [1000, 1000, 1]");
+  folder.write("scene.toml", replaced(text, "steps = 100", "steps = 2"));
+  const Outcome outcome = run_mcdem(folder, "run scene.toml --threads 1");
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  const std::string summary = contents(folder.path() / "out" / "summary.toml");
+  const auto at = summary.find("peak_resident_bytes_per_grain = ");
+  ASSERT_NE(at, std::string::npos) << summary;
+  const double measured =
+      std::stod(summary.substr(at + std::strlen("peak_resident_bytes_per_grain = ")));
+  EXPECT_NE(summary.find("contacts = 0\n"), std::string::npos) << "a run without contacts";
+  EXPECT_GT(measured, mcdem::io::least_run_bytes_per_grain());
+}
+
 TEST(HostileMemory, AStateThatOutgrowsTheEstimateIsRefusedNotAborted) {
   SKIP_UNDER_SANITIZERS();
   ScratchFolder folder;
-  // 10^6 grains pass the lower bound under 0.5 GiB (about 420 MB), but the multiple-contact
+  // 10^6 grains pass the lower bound under 0.5 GiB (about 180 MB), but the multiple-contact
   // model's rows and sums take more than the rest: the allocation that fails must end in a
   // refusal naming the scene and the limit, with nothing written, not in std::terminate.
   std::string text =

@@ -138,19 +138,19 @@ TEST_F(HostileScene, ALatticeFarFromTheOriginIsRefused) {
 }
 
 TEST_F(HostileScene, LatticesLargerThanTheMemoryAreRefusedBeforeAnyGrainIsMade) {
-  // 10^15 grains overflow 32-bit ids; 4·10^8 need at least 4·10^8 × the least bytes per grain
-  // (over 400 B: two copies of 18 doubles and 2 ids, and a record), some 160 GiB, more than any
-  // machine this runs on has available: each is refused at once, with no allocation.
+  // 10^15 grains overflow 32-bit ids; 10^9 need at least 10^9 × the least bytes per grain
+  // (over 180 B: 21 doubles and 4 integers), some 170 GiB, more than any machine this runs on has
+  // available: each is refused at once, with no allocation.
   std::string text = replaced(base, "counts = [2, 2, 2]", "counts = [100000, 100000, 100000]");
   expect_refused(text, {at_line(text, "counts ="), "particles.lattice.counts",
                         "more than the 4294967295 that 32-bit grain ids can number"});
-  ASSERT_GT(least_run_bytes_per_grain(), 400.0);
+  ASSERT_GT(least_run_bytes_per_grain(), 180.0);
   const auto limit = memory_limit();
   ASSERT_TRUE(limit.has_value());
-  ASSERT_LT(limit->bytes, 4e8 * least_run_bytes_per_grain()) << "a machine with that much memory";
-  text = replaced(base, "counts = [2, 2, 2]", "counts = [2000, 2000, 100]");
+  ASSERT_LT(limit->bytes, 1e9 * least_run_bytes_per_grain()) << "a machine with that much memory";
+  text = replaced(base, "counts = [2, 2, 2]", "counts = [2000, 2000, 250]");
   expect_refused(text, {at_line(text, "counts ="), "particles.lattice.counts",
-                        "a lattice of 400000000 grains needs at least", "GiB, more than the",
+                        "a lattice of 1000000000 grains needs at least", "GiB, more than the",
                         limit->source});
 }
 
