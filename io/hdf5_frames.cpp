@@ -59,15 +59,23 @@ FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFiel
 
 FrameWriter FrameWriter::resume(const std::filesystem::path& directory, const FrameFields& fields,
                                 const Simulation& simulation) {
-  const bool found = std::filesystem::exists(directory / frames_file_name);
-  FrameWriter writer(directory, fields, simulation, !found);
-  if (found) try {
-      writer.keep_frames_up_to(simulation.step_count());
+  const std::filesystem::path file = directory / frames_file_name;
+  const auto cannot_write = [&](const hdf5::Hdf5Error& error) {
+    return OutputError(file, error.system_error(), " (" + std::string(error.what()) + ")");
+  };
+  if (!std::filesystem::exists(file)) try {
+      return FrameWriter(directory, fields, simulation, true);
     } catch (const hdf5::Hdf5Error& error) {
-      if (error.system_error() == 0) throw;
-      throw OutputError(directory / frames_file_name, error.system_error(),
-                        " (" + std::string(error.what()) + ")");
+      throw cannot_write(error);
     }
+  FrameWriter writer(directory, fields, simulation, false);
+  try {
+    writer.keep_frames_up_to(simulation.step_count());
+  } catch (const hdf5::Hdf5Error& error) {
+    // A file of other grains or fields is refused as it is; a cut that fails is an output's.
+    if (error.system_error() == 0) throw;
+    throw cannot_write(error);
+  }
   return writer;
 }
 

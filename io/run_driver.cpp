@@ -24,6 +24,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <iostream>
 #include <new>
@@ -365,6 +366,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       // A restart replaces the frames after its step: a copy keeps them, and goes back in the
       // file's place when the restart cannot continue it (a file of other grains, a full disk).
       // A new file that cannot be written goes, so the folder is as it was.
+      const bool frames_existed = std::filesystem::exists(frames_file);
       const std::filesystem::path frames_copy =
           restart_state ? copy_later_frames_aside(directory, started->step_count())
                         : std::filesystem::path();
@@ -383,7 +385,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
         std::error_code ignored;
         if (!frames_copy.empty())
           std::filesystem::rename(frames_copy, frames_file, ignored);
-        else if (!restart_state)
+        else if (!frames_existed)
           for (const char* name : {frames_file_name, xdmf_file_name})
             std::filesystem::remove(directory / name, ignored);
         throw;
@@ -443,14 +445,21 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   std::uint64_t current_step = first;
   // An output that cannot be written (a full disk) ends the run where it is: what was written
   // stays, and the summary says why.
-  const auto stop_for_output = [&](const OutputError& error) {
+  // finished: every step ran, and only the closing of the frames failed.
+  const auto stop_for_output = [&](const OutputError& error, bool finished = false) {
     // The cause first: on a full disk the summary below fails too, and says so after it.
     progress.finish();
-    fmt::print(stderr,
-               "mcdem: {}\nmcdem: the run stopped in step {}; the probes up to the last row "
-               "written are in {}\n",
-               error.what(), current_step, probes_file.string());
-    if (continue_from)
+    if (finished)
+      fmt::print(stderr,
+                 "mcdem: {}\nmcdem: the run made all its {} steps; {} holds every frame, {} "
+                 "those up to its last refresh\n",
+                 error.what(), steps, frames_file.string(), (directory / xdmf_file_name).string());
+    else
+      fmt::print(stderr,
+                 "mcdem: {}\nmcdem: the run stopped in step {}; the probes up to the last row "
+                 "written are in {}\n",
+                 error.what(), current_step, probes_file.string());
+    if (continue_from && !finished)
       fmt::print(stderr,
                  "mcdem: with room to write, {}continue from the checkpoint of step {}:\nmcdem "
                  "run {} --out {} --restart {}\n",
@@ -534,7 +543,10 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   if (frames) try {
       write_output(frames_file, [&] { frames->finish(); });
     } catch (const OutputError& error) {
-      return stop_for_output(error);
+      return stop_for_output(error, true);
+    } catch (const std::bad_alloc&) {
+      // The XDMF of a long run is made whole in memory.
+      return stop_for_output(OutputError(directory / xdmf_file_name, ENOMEM), true);
     }
   progress.finish();
   const RunSummary done = summary("done");

@@ -136,7 +136,11 @@ void write_run_summary(const std::filesystem::path& file, const RunSummary& s) {
     throw OutputError(file, reason);
   }
   std::filesystem::rename(temporary, file, error);
-  if (error) throw OutputError(file, error.value(), " (renaming " + temporary.string() + ")");
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw OutputError(file, error.value(), " (renaming " + temporary.string() + ")");
+  }
 }
 
 } // namespace mcdem::io

@@ -163,8 +163,33 @@ TEST(HostileDisk, AnXdmfThatCannotBeWrittenAtTheEndNamesItself) {
   // describes every frame, about 370 KB: only the XDMF outgrows 320 KiB, when the run ends.
   folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10"));
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 320);
-  expect_stopped_for(outcome, "frames.xdmf: cannot write");
+  EXPECT_EQ(outcome.status, 6) << outcome.err;
+  EXPECT_EQ(outcome.err.rfind("mcdem: out/frames.xdmf: cannot write: File too large", 0), 0u)
+      << outcome.err;
+  EXPECT_NE(outcome.err.find("the run made all its 2000 steps; out/frames.h5 holds every frame"),
+            std::string::npos)
+      << outcome.err;
+  EXPECT_EQ(outcome.err.find("--restart"), std::string::npos) << "nothing is left to continue";
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "out" / "frames.xdmf.tmp"));
+}
+
+TEST(HostileDisk, ARestartThatCannotStartItsFramesLeavesNoFramesFile) {
+  ScratchFolder folder;
+  folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10\n\n"
+                                               "[output.checkpoint]\nevery = 1500"));
+  ASSERT_EQ(run_mcdem(folder, "run scene.toml").status, 0);
+  const auto out = folder.path() / "out";
+  for (const char* name : {"frames.h5", "frames.xdmf"})
+    std::filesystem::remove(out / name);
+  // A new frames file does not fit in 4 KiB.
+  const Outcome outcome =
+      run_with_file_limit(folder, "run scene.toml --out out --restart out/checkpoint.h5", 4);
+  EXPECT_EQ(outcome.status, 6) << outcome.err;
+  EXPECT_EQ(outcome.err.rfind("mcdem: out/frames.h5: cannot write: File too large", 0), 0u)
+      << outcome.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "frames.h5"));
+  // With room to write, the same restart runs.
+  EXPECT_EQ(run_mcdem(folder, "run scene.toml --out out --restart out/checkpoint.h5").status, 0);
 }
 
 TEST(HostileDisk, APackingThatCannotBeWrittenLeavesNoFile) {
