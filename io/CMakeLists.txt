@@ -30,6 +30,7 @@ add_library(mcdem_io
   text_lines.cpp
   toml_table.cpp
   wait_policy.cpp
+  whole_file.cpp
   xdmf.cpp)
 add_library(mcdem::io ALIAS mcdem_io)
 target_link_libraries(mcdem_io PUBLIC mcdem::integrator mcdem::packing tomlplusplus::tomlplusplus fmt::fmt)

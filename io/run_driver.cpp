@@ -337,6 +337,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const std::uint64_t checkpoint_every = scene.output.checkpoint.every;
   const std::filesystem::path checkpoint_file = directory / checkpoint_file_name;
   const std::filesystem::path frames_file = directory / frames_file_name;
+  const std::filesystem::path xdmf_file = directory / xdmf_file_name;
   const std::filesystem::path probes_file = directory / "probes.csv";
   const std::filesystem::path summary_file = directory / summary_file_name;
   const Vec3 gravity = scene.setup.gravity;
@@ -386,8 +387,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
         if (!frames_copy.empty())
           std::filesystem::rename(frames_copy, frames_file, ignored);
         else if (!frames_existed)
-          for (const char* name : {frames_file_name, xdmf_file_name})
-            std::filesystem::remove(directory / name, ignored);
+          for (const auto& file : {frames_file, xdmf_file})
+            std::filesystem::remove(file, ignored);
         throw;
       }
     }
@@ -453,7 +454,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       fmt::print(stderr,
                  "mcdem: {}\nmcdem: the run made all its {} steps; {} holds every frame, {} "
                  "those up to its last refresh\n",
-                 error.what(), steps, frames_file.string(), (directory / xdmf_file_name).string());
+                 error.what(), steps, frames_file.string(), xdmf_file.string());
     else
       fmt::print(stderr,
                  "mcdem: {}\nmcdem: the run stopped in step {}; the probes up to the last row "
@@ -546,7 +547,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       return stop_for_output(error, true);
     } catch (const std::bad_alloc&) {
       // The XDMF of a long run is made whole in memory.
-      return stop_for_output(OutputError(directory / xdmf_file_name, ENOMEM), true);
+      return stop_for_output(OutputError(xdmf_file, ENOMEM), true);
     }
   progress.finish();
   const RunSummary done = summary("done");
@@ -557,7 +558,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   if (summary_written) written.push_back(summary_file.string());
   if (frames) {
     written.push_back(frames_file.string());
-    written.push_back((directory / xdmf_file_name).string());
+    written.push_back(xdmf_file.string());
   }
   if (checkpoint_written) written.push_back(checkpoint_file.string());
   fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "

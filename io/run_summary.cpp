@@ -1,6 +1,6 @@
 #include "run_summary.hpp"
 
-#include "output_error.hpp"
+#include "whole_file.hpp"
 
 #include "kernel/parallel.hpp"
 #include "kernel/peak_resident.hpp"
@@ -8,10 +8,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include <cerrno>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
-#include <system_error>
 
 namespace mcdem::io {
 
@@ -123,24 +121,11 @@ void write_run_summary(const std::filesystem::path& file, const RunSummary& s) {
                                     });
   }
   const toml::table summary{{"run", std::move(run)}, {"stages", std::move(stages)}};
-  // Written aside and renamed, so that a summary that cannot be written whole leaves none.
-  const std::filesystem::path temporary = file.string() + ".tmp";
-  std::ofstream out(temporary);
-  out << "# Where the run's time went, by stage: see the user guide's summary.toml section.\n"
-      << summary << "\n";
-  out.close();
-  std::error_code error;
-  if (!out) {
-    const int reason = errno;
-    std::filesystem::remove(temporary, error);
-    throw OutputError(file, reason);
-  }
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw OutputError(file, error.value(), " (renaming " + temporary.string() + ")");
-  }
+  // Written whole or not at all: a summary cut short by a full disk would not parse.
+  std::ostringstream text;
+  text << "# Where the run's time went, by stage: see the user guide's summary.toml section.\n"
+       << summary << "\n";
+  write_whole_file(file, text.str());
 }
 
 } // namespace mcdem::io

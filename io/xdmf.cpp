@@ -1,12 +1,8 @@
 #include "xdmf.hpp"
 
-#include "output_error.hpp"
+#include "whole_file.hpp"
 
 #include <fmt/format.h>
-
-#include <cerrno>
-#include <fstream>
-#include <system_error>
 
 namespace mcdem::io {
 
@@ -150,21 +146,7 @@ std::string XdmfWriter::text() const {
 }
 
 void XdmfWriter::write(const std::filesystem::path& file) const {
-  const std::filesystem::path temporary = file.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << text();
-    out.close();
-    if (!out) {
-      const int reason = errno;
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw OutputError(file, reason);
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) throw OutputError(file, error.value(), " (renaming " + temporary.string() + ")");
+  write_whole_file(file, text());
 }
 
 } // namespace mcdem::io

@@ -49,10 +49,17 @@ std::string scene_with_output(std::string_view output) {
   return replaced(text, "every = 10", std::string(output));
 }
 
-void expect_stopped_for(const Outcome& outcome, std::string_view file) {
+// Status 6 and a message that starts by naming out/FILE and the limit's reason.
+void expect_cannot_write(const Outcome& outcome, std::string_view file) {
   EXPECT_EQ(outcome.status, 6) << outcome.err;
-  EXPECT_EQ(outcome.err.rfind(fmt::format("mcdem: out/{}", file), 0), 0u) << outcome.err;
-  EXPECT_NE(outcome.err.find("File too large"), std::string::npos) << outcome.err;
+  EXPECT_EQ(outcome.err.rfind(fmt::format("mcdem: out/{}: cannot write: File too large", file), 0),
+            0u)
+      << outcome.err;
+}
+
+// The same, for a run that stopped before its last step.
+void expect_stopped_for(const Outcome& outcome, std::string_view file) {
+  expect_cannot_write(outcome, file);
   EXPECT_NE(outcome.err.find("the run stopped in step "), std::string::npos) << outcome.err;
   EXPECT_NE(outcome.out.find("contact forces"), std::string::npos) << "the timing table";
 }
@@ -75,7 +82,7 @@ TEST(HostileDisk, AProbesFileThatCannotGrowEndsTheRunAtItsLastWholeRow) {
   // is cut inside a number.
   folder.write("scene.toml", scene_with_output("every = 1"));
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 64);
-  expect_stopped_for(outcome, "probes.csv: cannot write");
+  expect_stopped_for(outcome, "probes.csv");
   const std::string probes = contents(folder.path() / "out" / "probes.csv");
   expect_whole_rows(probes);
   EXPECT_GT(std::count(probes.begin(), probes.end(), '\n'), 500) << "rows before the limit";
@@ -92,7 +99,7 @@ TEST(HostileDisk, AFirstProbeRowThatDoesNotFitEndsTheRunAtStepZero) {
   text = replaced(text, "name = \"lid\"", fmt::format("name = \"{}\"", std::string(72, 'l')));
   folder.write("scene.toml", text);
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 1);
-  expect_stopped_for(outcome, "probes.csv: cannot write");
+  expect_stopped_for(outcome, "probes.csv");
   EXPECT_NE(outcome.err.find("the run stopped in step 0;"), std::string::npos) << outcome.err;
   const std::string probes = contents(folder.path() / "out" / "probes.csv");
   EXPECT_EQ(probes.size(), 1000u);
@@ -104,9 +111,7 @@ TEST(HostileDisk, ASummaryThatCannotBeWrittenEndsAFinishedRunWithSixAndLeavesNon
   // Three probe rows fit in 1 KiB, the summary's 2 KB do not.
   folder.write("scene.toml", scene_with_output("every = 1000"));
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 1);
-  EXPECT_EQ(outcome.status, 6) << outcome.err;
-  EXPECT_EQ(outcome.err.rfind("mcdem: out/summary.toml: cannot write: File too large", 0), 0u)
-      << outcome.err;
+  expect_cannot_write(outcome, "summary.toml");
   EXPECT_NE(outcome.out.find("wrote out/probes.csv\n"), std::string::npos) << outcome.out;
   const auto out = folder.path() / "out";
   EXPECT_FALSE(std::filesystem::exists(out / "summary.toml"));
@@ -120,7 +125,7 @@ TEST(HostileDisk, AFailedWriteKeepsTheLastCheckpointAndTheRunContinuesFromIt) {
   // outgrow that limit in step 500 or so, after the checkpoint of step 400.
   folder.write("scene.toml", scene_with_output("every = 1\n\n[output.checkpoint]\nevery = 200"));
   const Outcome stopped = run_with_file_limit(folder, "run scene.toml", 48);
-  expect_stopped_for(stopped, "probes.csv: cannot write");
+  expect_stopped_for(stopped, "probes.csv");
   EXPECT_NE(stopped.err.find("continue from the checkpoint of step 400:\nmcdem run scene.toml "
                              "--out out --restart out/checkpoint.h5"),
             std::string::npos)
@@ -138,7 +143,7 @@ TEST(HostileDisk, ACheckpointThatDoesNotFitLeavesNeitherACheckpointNorATornFile)
   ScratchFolder folder;
   folder.write("scene.toml", scene_with_output("every = 100\n\n[output.checkpoint]\nevery = 50"));
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 24);
-  expect_stopped_for(outcome, "checkpoint.h5: ");
+  expect_stopped_for(outcome, "checkpoint.h5");
   EXPECT_NE(outcome.err.find("the run stopped in step 50;"), std::string::npos) << outcome.err;
   const auto out = folder.path() / "out";
   EXPECT_FALSE(std::filesystem::exists(out / "checkpoint.h5"));
@@ -151,7 +156,7 @@ TEST(HostileDisk, FramesThatCannotGrowStopTheRunNamingTheirFile) {
   // The first frames fit in 120 KiB, the first few hundred steps' do not.
   folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10"));
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 120);
-  expect_stopped_for(outcome, "frames.");
+  expect_stopped_for(outcome, "frames.h5");
   const auto out = folder.path() / "out";
   EXPECT_FALSE(std::filesystem::exists(out / "frames.xdmf.tmp"));
   EXPECT_NE(contents(out / "summary.toml").find("ending = 'output_failed'"), std::string::npos);
@@ -163,9 +168,7 @@ TEST(HostileDisk, AnXdmfThatCannotBeWrittenAtTheEndNamesItself) {
   // describes every frame, about 370 KB: only the XDMF outgrows 320 KiB, when the run ends.
   folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10"));
   const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 320);
-  EXPECT_EQ(outcome.status, 6) << outcome.err;
-  EXPECT_EQ(outcome.err.rfind("mcdem: out/frames.xdmf: cannot write: File too large", 0), 0u)
-      << outcome.err;
+  expect_cannot_write(outcome, "frames.xdmf");
   EXPECT_NE(outcome.err.find("the run made all its 2000 steps; out/frames.h5 holds every frame"),
             std::string::npos)
       << outcome.err;
@@ -184,9 +187,7 @@ TEST(HostileDisk, ARestartThatCannotStartItsFramesLeavesNoFramesFile) {
   // A new frames file does not fit in 4 KiB.
   const Outcome outcome =
       run_with_file_limit(folder, "run scene.toml --out out --restart out/checkpoint.h5", 4);
-  EXPECT_EQ(outcome.status, 6) << outcome.err;
-  EXPECT_EQ(outcome.err.rfind("mcdem: out/frames.h5: cannot write: File too large", 0), 0u)
-      << outcome.err;
+  expect_cannot_write(outcome, "frames.h5");
   EXPECT_FALSE(std::filesystem::exists(out / "frames.h5"));
   // With room to write, the same restart runs.
   EXPECT_EQ(run_mcdem(folder, "run scene.toml --out out --restart out/checkpoint.h5").status, 0);

@@ -1,0 +1,28 @@
+#include "whole_file.hpp"
+
+#include "output_error.hpp"
+
+#include <cerrno>
+#include <fstream>
+#include <system_error>
+
+namespace mcdem::io {
+
+void write_whole_file(const std::filesystem::path& file, std::string_view text) {
+  const std::filesystem::path temporary = file.string() + ".tmp";
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  int reason = errno;
+  std::error_code error;
+  if (out) {
+    std::filesystem::rename(temporary, file, error);
+    if (!error) return;
+    reason = error.value();
+  }
+  std::error_code ignored;
+  std::filesystem::remove(temporary, ignored);
+  throw OutputError(file, reason, error ? " (renaming " + temporary.string() + ")" : "");
+}
+
+} // namespace mcdem::io
