@@ -79,10 +79,11 @@ and dropped; none changed a result unless it says so.
   of the radius the hydrogel case's peak plate force moves by 6·10⁻⁵ from double, at 10⁻⁴ by
   7·10⁻⁶). Faster on the hydrogel case, whose 514 grains' terms stay in the caches: 1.98 s
   against 2.16–2.24 s for the mixed sums over its first 0.15 s (`mcdem run`, one thread, 10⁻³),
-  1.90 times the classical run against 2.16; slower on dense packings
-  (`multi_contact_cost`, 10⁵ grains: 4.55 against 3.76 times the classical step), where the terms
-  and the reference positions, about 1 KB a grain, come from memory; the same time in the stage
-  alone at 10⁴ grains (`multi_contact_stage/lagged_mixed`).
+  1.90 times the classical run against 2.09 for the mixed sums in the same round. Slower on
+  dense packings (`multi_contact_cost`, 10⁵ grains: 4.55 against 3.76 times the classical
+  step), where the terms and the reference positions (about 1 KB a grain, counted from the
+  arrays' sizes) come from memory; the same time in the stage alone at 10⁴ grains
+  (`multi_contact_stage/lagged_mixed`).
 - The first half kick, the drift and the step's checks of the new positions (the stability
   guard, the displacement since the last rebuild) in one pass instead of four: the same time on
   one and two threads (`mcdem run` of a 10⁵-grain packing, 300 steps: 3.00–3.01 against
