@@ -19,7 +19,7 @@ void contact_forces(benchmark::State& state, mcdem::ModelChoice effects) {
   mcdem::Particles particles = sim.particles();
   std::vector<mcdem::Wall> walls = sim.walls();
   mcdem::ContactState contacts = sim.contact_state();
-  const mcdem::ForceSettings settings{{}, sim.dt(), sim.multi_contact()};
+  const mcdem::ForceSettings settings{{}, sim.dt(), sim.multi_contact(), sim.domain(), false};
   const mcdem::ContactLoop loop = sim.selected_model().evaluate;
   for (auto _ : state) {
     loop(particles, walls, sim.materials(), sim.neighbor_list(), contacts, settings, nullptr);

@@ -23,7 +23,7 @@ void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling,
       grains, mcdem::support::model_with(true, true, false, true), mc);
   mcdem::MultiContactRows rows = sim.contact_state().multi;
   const mcdem::MultiContactInputs in{sim.particles(), sim.walls(), sim.materials(),
-                                     sim.neighbor_list()};
+                                     sim.neighbor_list(), sim.domain()};
   mcdem::MultiContactReport report;
   const mcdem::MultiContactOverlaps overlaps =
       precision == mcdem::SumPrecision::mixed

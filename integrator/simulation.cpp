@@ -22,18 +22,27 @@ SelectedModel select_model_for(const ModelChoice& model, const MultiContactSetti
 Simulation::Simulation(SimulationSetup setup)
     : particles_(std::move(setup.particles)), walls_(std::move(setup.walls)),
       materials_(std::move(setup.materials)),
-      model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
-      selected_(select_model_for(model_, setup.multi_contact, materials_)), skin_(setup.skin) {
+      model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact, {}, false},
+      selected_(select_model_for(model_, setup.multi_contact, materials_)), skin_(setup.skin),
+      initial_domain_(setup.domain), cell_motion_(std::move(setup.cell_motion)) {
   const bool record_first = setup.record_first_evaluation;
   if (!model_.induced_overlap()) force_settings_.multi_contact.gap = 0.0;
+  largest_radius_ =
+      parallel_max(particles_.size(), [&](std::size_t i) { return particles_.radius[i]; });
+  set_cell_at(0.0);
+  if (initial_domain_.any_periodic())
+    for (auto* images : {&particles_.image_a, &particles_.image_b, &particles_.image_c})
+      images->resize(particles_.size(), 0);
   for (Wall& w : walls_)
     w.move_to(0.0);
   rebuild();
   if (model_.induced_overlap() && force_settings_.multi_contact.coupling == Coupling::lagged)
     start_lagging_from_the_fixed_point();
   recording_ = record_first;
+  virial_wanted_ = initial_domain_.any_periodic(); // the first probe row's cell stress
   evaluate_forces();
   recording_ = false;
+  virial_wanted_ = false;
 }
 
 // Lagged coupling takes the induced overlaps from the previous step's forces; at the start there
@@ -44,7 +53,7 @@ Simulation::Simulation(SimulationSetup setup)
 void Simulation::start_lagging_from_the_fixed_point() {
   MultiContactSettings settings = force_settings_.multi_contact;
   settings.coupling = Coupling::iterated;
-  const MultiContactInputs in{particles_, walls_, materials_, list_};
+  const MultiContactInputs in{particles_, walls_, materials_, list_, force_settings_.domain};
   const MultiContactRows unsolved = state_.multi;
   MultiContactReport solved;
   selected_.induced_overlaps(in, settings, state_.multi, solved);
@@ -87,6 +96,10 @@ void check_state_fits(const SimulationSetup& setup, const SimulationState& state
   if (list.offsets.back() != list.partners.size() || list.wall_offsets.back() != list.walls.size())
     fail("a neighbour list whose offsets do not match its entries");
   if (c.wall_forces.size() != list.walls.size()) fail("wall forces not aligned with the list");
+  const std::size_t images = setup.domain.any_periodic() ? n : 0;
+  if (state.particles.image_a.size() != images || state.particles.image_b.size() != images ||
+      state.particles.image_c.size() != images)
+    fail(images ? "no image counts for a periodic cell" : "image counts without a periodic cell");
   ContactState layout;
   const ContactHistory kept =
       select_model_for(setup.model, setup.multi_contact, setup.materials).history;
@@ -106,14 +119,18 @@ void check_state_fits(const SimulationSetup& setup, const SimulationState& state
 Simulation::Simulation(SimulationSetup setup, SimulationState state)
     : particles_((check_state_fits(setup, state), std::move(state.particles))),
       walls_(std::move(setup.walls)), materials_(std::move(setup.materials)),
-      model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact},
+      model_(setup.model), force_settings_{setup.gravity, setup.dt, setup.multi_contact, {}, false},
       selected_(select_model_for(model_, setup.multi_contact, materials_)), skin_(setup.skin),
       time_(state.time), step_(state.step), rebuilds_(state.rebuilds),
       list_(std::move(state.neighbor_list)), state_(std::move(state.contacts)),
       report_(state.report), x_at_rebuild_(std::move(state.x_at_rebuild)),
       y_at_rebuild_(std::move(state.y_at_rebuild)), z_at_rebuild_(std::move(state.z_at_rebuild)),
       wall_points_at_rebuild_(std::move(state.wall_points_at_rebuild)),
-      rebuild_pending_(state.rebuild_pending) {
+      rebuild_pending_(state.rebuild_pending), initial_domain_(setup.domain),
+      cell_motion_(std::move(setup.cell_motion)), step_at_rebuild_(state.step_at_rebuild) {
+  largest_radius_ =
+      parallel_max(particles_.size(), [&](std::size_t i) { return particles_.radius[i]; });
+  set_cell_at(time_);
   state_.index_springs(list_, selected_.history); // a checkpoint keeps the springs only
   force_settings_.multi_contact.gap = model_.induced_overlap() ? state.multi_contact_gap : 0.0;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -138,11 +155,13 @@ SimulationState Simulation::state() const {
   s.wall_points_at_rebuild = wall_points_at_rebuild_;
   s.multi_contact_gap = force_settings_.multi_contact.gap;
   s.rebuild_pending = rebuild_pending_;
+  s.step_at_rebuild = step_at_rebuild_;
   return s;
 }
 
 void Simulation::evaluate_forces() {
   const StageScope stage(Stage::contact_forces);
+  force_settings_.virial = virial_wanted_ || cell_motion_.moves();
   report_ = selected_.evaluate(particles_, walls_, materials_, list_, state_, force_settings_,
                                recording_ ? &record_ : nullptr);
   if (recording_) record_.step = step_;
@@ -165,6 +184,7 @@ void Simulation::step() {
   drift(particles_, dt);
   ++step_;
   time_ = static_cast<double>(step_) * dt;
+  if (cell_motion_.moves()) deform_cell();
   if (!walls_.empty()) {
     const StageScope stage(Stage::walls);
     for (Wall& w : walls_)
@@ -181,16 +201,81 @@ void Simulation::run(std::uint64_t steps) {
     step();
 }
 
+void Simulation::set_cell_at(double time) {
+  const DeformedCell cell = deformed_cell(initial_domain_, cell_motion_, time);
+  force_settings_.domain = cell.domain;
+  unreduced_cell_ = cell.ideal;
+  flips_ = cell.flips;
+}
+
+// The grains ride the cell's affine deformation (positions remapped, as LAMMPS' fix deform with
+// remap x); their velocities are what they move by beyond it. A flip of a tilt changes the
+// edges the images count, and the grid's bins.
+void Simulation::deform_cell() {
+  const StageScope stage(Stage::integration);
+  const DeformedCell next = deformed_cell(initial_domain_, cell_motion_, time_);
+  const AffineMap map = affine_map(unreduced_cell_, next.ideal);
+  Particles& p = particles_;
+  parallel_for(p.size(), [&](std::size_t i) {
+    const Vec3 x = map.apply(p.position(i));
+    p.x[i] = x.x, p.y[i] = x.y, p.z[i] = x.z;
+  });
+  if (!(next.flips == flips_)) {
+    parallel_for(p.size(), [&](std::size_t i) {
+      reflip_images(flips_, next.flips, p.image_a[i], p.image_b[i], p.image_c[i]);
+    });
+    rebuild_pending_ = true;
+  }
+  force_settings_.domain = next.domain;
+  unreduced_cell_ = next.ideal;
+  flips_ = next.flips;
+}
+
+// Each grain back inside the cell by whole edges, counted in its images; a grain inside keeps
+// its bits.
+void Simulation::wrap_into_cell() {
+  const Domain& cell = force_settings_.domain;
+  Particles& p = particles_;
+  parallel_for(p.size(), [&](std::size_t i) {
+    const Vec3 s = cell.fractional(p.position(i));
+    const double na = cell.periodic[0] ? std::floor(s.x) : 0.0;
+    const double nb = cell.periodic[1] ? std::floor(s.y) : 0.0;
+    const double nc = cell.periodic[2] ? std::floor(s.z) : 0.0;
+    if (na == 0.0 && nb == 0.0 && nc == 0.0) return;
+    const Vec3 shift = cell.lattice(na, nb, nc);
+    p.x[i] -= shift.x, p.y[i] -= shift.y, p.z[i] -= shift.z;
+    p.image_a[i] += static_cast<std::int32_t>(na);
+    p.image_b[i] += static_cast<std::int32_t>(nb);
+    p.image_c[i] += static_cast<std::int32_t>(nc);
+  });
+}
+
 bool Simulation::needs_rebuild() const {
   const StageScope stage(Stage::neighbour);
-  const double limit = 0.5 * skin_;
+  double limit = 0.5 * skin_;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (norm(walls_[w].point - wall_points_at_rebuild_[w]) > limit) return true;
   const Particles& p = particles_;
+  if (!cell_motion_.moves()) {
+    const double largest = parallel_max(p.size(), [&](std::size_t i) {
+      const double dx = p.x[i] - x_at_rebuild_[i], dy = p.y[i] - y_at_rebuild_[i],
+                   dz = p.z[i] - z_at_rebuild_[i];
+      return dx * dx + dy * dy + dz * dz;
+    });
+    return largest > limit * limit;
+  }
+  // A pair's separation has changed by at most both grains' moves beyond the affine flow plus
+  // the flow's stretch of a separation within reach: that sum may use up the skin.
+  const Domain then = deformed_cell(initial_domain_, cell_motion_,
+                                    static_cast<double>(step_at_rebuild_) * force_settings_.dt)
+                          .ideal;
+  const AffineMap since = affine_map(then, unreduced_cell_);
+  const double reach = 2.0 * largest_radius_ + skin_ + force_settings_.multi_contact.gap;
+  limit -= 0.5 * since.distortion() * reach;
+  if (!(limit > 0.0)) return true;
   const double largest = parallel_max(p.size(), [&](std::size_t i) {
-    const double dx = p.x[i] - x_at_rebuild_[i], dy = p.y[i] - y_at_rebuild_[i],
-                 dz = p.z[i] - z_at_rebuild_[i];
-    return dx * dx + dy * dy + dz * dz;
+    const Vec3 carried = since.apply({x_at_rebuild_[i], y_at_rebuild_[i], z_at_rebuild_[i]});
+    return squared_norm(p.position(i) - carried);
   });
   return largest > limit * limit;
 }
@@ -229,9 +314,11 @@ void Simulation::rebuild() {
     free_storage(*v);
   CarriedHistory history = state_.release(std::move(list_), selected_.history);
   list_ = NeighborList{};
+  if (force_settings_.domain.any_periodic()) wrap_into_cell();
   const AlignedVector<std::uint32_t> order = space_filling_order(particles_);
   particles_.permute(order);
-  list_ = build_neighbor_list(particles_, walls_, skin_ + force_settings_.multi_contact.gap, grid_);
+  list_ = build_neighbor_list(particles_, walls_, skin_ + force_settings_.multi_contact.gap, grid_,
+                              force_settings_.domain);
   state_.rebuild(std::move(history), list_, order, selected_.history);
   copy_in_parallel(x_at_rebuild_, particles_.x);
   copy_in_parallel(y_at_rebuild_, particles_.y);
@@ -240,6 +327,7 @@ void Simulation::rebuild() {
   for (const Wall& w : walls_)
     wall_points_at_rebuild_.push_back(w.point);
   ++rebuilds_;
+  step_at_rebuild_ = step_;
   rebuild_pending_ = false;
 }
 

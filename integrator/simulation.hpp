@@ -2,9 +2,11 @@
 // One run of the engine: owns the state, decides when to rebuild the neighbour list and reorder
 // the grains, and advances time with velocity Verlet around the contact loop chosen once for the
 // run's contact model.
+#include "kernel/cell_motion.hpp"
 #include "kernel/contact_force_record.hpp"
 #include "kernel/contact_loop.hpp"
 #include "kernel/contact_state.hpp"
+#include "kernel/domain.hpp"
 #include "kernel/materials.hpp"
 #include "kernel/model/model_choice.hpp"
 #include "kernel/model/registry.hpp"
@@ -21,6 +23,10 @@ namespace mcdem {
 struct SimulationSetup {
   Particles particles;
   std::vector<Wall> walls;
+  // The cell at time 0 and how it deforms (kernel/domain.hpp, kernel/cell_motion.hpp); without a
+  // periodic axis the grains are held by walls alone and the cell is not used.
+  Domain domain;
+  CellMotion cell_motion;
   MaterialTable materials;
   Vec3 gravity;
   ModelChoice model;                  // MaterialTable must be made for model.normal
@@ -52,6 +58,8 @@ public:
 
   const Particles& particles() const { return particles_; }
   const std::vector<Wall>& walls() const { return walls_; }
+  // The cell now, its tilts within half an edge; images count crossings of its faces.
+  const Domain& domain() const { return force_settings_.domain; }
   const MaterialTable& materials() const { return materials_; }
   const NeighborList& neighbor_list() const { return list_; }
   const ContactState& contact_state() const { return state_; }
@@ -79,10 +87,17 @@ public:
   }
   const ContactForceRecord& contact_record() const { return record_; }
 
+  // While on, each force evaluation sums the contacts' virial (last_report().virial), which the
+  // cell's stress is made of; a deforming cell sums it at every step for the energy it supplies.
+  void measure_virial(bool on) { virial_wanted_ = on; }
+
 private:
   void evaluate_forces();
   bool needs_rebuild() const;
   void rebuild();
+  void deform_cell();
+  void wrap_into_cell();
+  void set_cell_at(double time);
   void check_stability() const;
   void check_gap();
   void start_lagging_from_the_fixed_point();
@@ -105,7 +120,14 @@ private:
   std::vector<Vec3> wall_points_at_rebuild_;
   bool rebuild_pending_ = false; // the gap grew: the candidate list must widen
   bool recording_ = false;
+  bool virial_wanted_ = false;
   ContactForceRecord record_;
+  Domain initial_domain_;
+  CellMotion cell_motion_;
+  Domain unreduced_cell_; // the cell now before its tilts' flips
+  CellFlips flips_;
+  std::uint64_t step_at_rebuild_ = 0; // the unreduced cell then is that of this step's time
+  double largest_radius_ = 0.0;
 };
 
 } // namespace mcdem

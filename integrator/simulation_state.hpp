@@ -31,6 +31,9 @@ struct SimulationState {
   AlignedVector<double> x_at_rebuild, y_at_rebuild, z_at_rebuild;
   std::vector<Vec3> wall_points_at_rebuild;
   double multi_contact_gap = 0.0; // grows during a run with MultiContactSettings::grow_gap
+  // A deforming cell: the rebuild test compares the grains with their positions at the last
+  // rebuild carried by the cell's deformation since (the cell is a function of time alone).
+  std::uint64_t step_at_rebuild = 0;
   bool rebuild_pending = false;
 };
 

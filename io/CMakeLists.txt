@@ -4,6 +4,7 @@ enable_language(C) # FindHDF5 probes the C library with a C compiler
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(mcdem_io
+  cell_measures.cpp
   checkpoint.cpp
   checkpoint_checks.cpp
   csv_particles.cpp
@@ -25,6 +26,7 @@ add_library(mcdem_io
   run_summary.cpp
   scene.cpp
   scene_checks.cpp
+  scene_domain.cpp
   scene_fingerprint.cpp
   start_warnings.cpp
   text_lines.cpp

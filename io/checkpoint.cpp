@@ -45,6 +45,8 @@ template <class State, class Visit> void for_each_array(State& s, Visit&& visit)
   visit("particles", "radius", p.radius), visit("particles", "inv_mass", p.inv_mass);
   visit("particles", "inv_inertia", p.inv_inertia), visit("particles", "material", p.material);
   visit("particles", "tag", p.tag);
+  visit("particles", "image_a", p.image_a), visit("particles", "image_b", p.image_b);
+  visit("particles", "image_c", p.image_c);
   visit("rebuild", "x", s.x_at_rebuild), visit("rebuild", "y", s.y_at_rebuild);
   visit("rebuild", "z", s.z_at_rebuild);
   visit("rebuild", "wall_points", s.wall_points_at_rebuild);
@@ -169,6 +171,7 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     hdf5::write_attribute<std::uint64_t>(root, "rebuilds", state.rebuilds);
     hdf5::write_attribute<double>(root, "multi_contact_gap", state.multi_contact_gap);
     hdf5::write_attribute<std::uint32_t>(root, "rebuild_pending", state.rebuild_pending);
+    hdf5::write_attribute<std::uint64_t>(root, "step_at_rebuild", state.step_at_rebuild);
     hdf5::write_attribute<double>(root, "dt", simulation.dt());
     hdf5::write_string_attribute(root, "effects", simulation.model().describe());
     hdf5::write_string_attribute(root, "wall_names", wall_names(simulation.walls()));
@@ -185,6 +188,8 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
                                          r.multi.denominator_floors);
     hdf5::write_attribute<std::uint64_t>(root, "report.multi.coincident_centres",
                                          r.multi.coincident_centres);
+    for (std::size_t k = 0; k < r.virial.sum.size(); ++k)
+      hdf5::write_attribute<double>(root, fmt::format("report.virial.{}", k), r.virial.sum[k]);
     for (const char* group : groups)
       hdf5::create_group(root, group);
     for_each_array(state, [&](const char* group, const char* name, const auto& values) {
@@ -242,6 +247,10 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
     state.rebuilds = hdf5::read_attribute<std::uint64_t>(root, "rebuilds");
     state.multi_contact_gap = hdf5::read_attribute<double>(root, "multi_contact_gap");
     state.rebuild_pending = hdf5::read_attribute<std::uint32_t>(root, "rebuild_pending") != 0;
+    state.step_at_rebuild = hdf5::read_attribute<std::uint64_t>(root, "step_at_rebuild");
+    if (state.step_at_rebuild > state.step)
+      refuse(file, fmt::format("step_at_rebuild: {} is after the checkpoint's step {}",
+                               state.step_at_rebuild, state.step));
     ContactReport& r = state.report;
     r.coincident_centres = hdf5::read_attribute<std::uint64_t>(root, "report.coincident_centres");
     r.multi.sweeps = hdf5::read_attribute<std::int32_t>(root, "report.multi.sweeps");
@@ -253,6 +262,8 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
         hdf5::read_attribute<std::uint64_t>(root, "report.multi.denominator_floors");
     r.multi.coincident_centres =
         hdf5::read_attribute<std::uint64_t>(root, "report.multi.coincident_centres");
+    for (std::size_t k = 0; k < r.virial.sum.size(); ++k)
+      r.virial.sum[k] = hdf5::read_attribute<double>(root, fmt::format("report.virial.{}", k));
     const ArrayReader read(file, root);
     for_each_array(state, read);
     std::vector<Vec3> points, velocities, forces, torques;

@@ -11,7 +11,7 @@
 namespace mcdem::io {
 
 inline constexpr const char* checkpoint_file_name = "checkpoint.h5";
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+inline constexpr std::uint32_t checkpoint_format_version = 3;
 
 // `scene` is the fingerprint of the setup the run started from. Throws hdf5::Hdf5Error when the
 // file cannot be written.

@@ -27,7 +27,8 @@ bool is_header(const std::vector<std::string_view>& fields) {
 ParticleRecords read_csv_particles(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) fail_at_line(file, 0, "cannot open the particle CSV file");
-  ParticleRecords result{file, {}};
+  ParticleRecords result;
+  result.source = file;
   std::size_t line_number = 0, columns = 0;
   bool first_row = true;
   std::string raw;

@@ -45,6 +45,17 @@ const std::vector<GrainField>& grain_fields() {
          const Particles& p = s.particles();
          return triples(p.wx, p.wy, p.wz);
        }},
+      {"image", 3, "Vector", "1",
+       "periodic cells: times the grain was wrapped across each pair of faces (along a, b, c); "
+       "position + n_a a + n_b b + n_c c is its unwrapped position; zero otherwise",
+       false,
+       [](const Simulation& s) {
+         const Particles& p = s.particles();
+         std::vector<double> out(3 * p.size(), 0.0);
+         for (std::size_t i = 0; i < p.image_a.size(); ++i)
+           out[3 * i] = p.image_a[i], out[3 * i + 1] = p.image_b[i], out[3 * i + 2] = p.image_c[i];
+         return out;
+       }},
       {"force", 3, "Vector", "N", "total force, gravity included", false,
        [](const Simulation& s) {
          const Particles& p = s.particles();
@@ -52,17 +63,21 @@ const std::vector<GrainField>& grain_fields() {
        }},
       {"stress", 9, "Tensor", "Pa",
        "σ = (1/V) Σ_c s_c ⊗ F_c over the grain's contacts, row-major, tension positive", true,
-       [](const Simulation& s) { return flat(grain_stress(s.contact_record(), s.particles())); }},
+       [](const Simulation& s) {
+         return flat(grain_stress(s.contact_record(), s.particles(), s.domain()));
+       }},
       {"stress_principal", 3, "Vector", "Pa", "eigenvalues of the stress, ascending", true,
        [](const Simulation& s) {
-         return flat(principal_values(grain_stress(s.contact_record(), s.particles())));
+         return flat(principal_values(grain_stress(s.contact_record(), s.particles(), s.domain())));
        }},
       {"fabric", 9, "Tensor", "1",
        "φ = (1/Z) Σ_c n_c ⊗ n_c over the grain's Z contacts (trace 1; 0 without contacts)", true,
-       [](const Simulation& s) { return flat(grain_fabric(s.contact_record(), s.particles())); }},
+       [](const Simulation& s) {
+         return flat(grain_fabric(s.contact_record(), s.particles(), s.domain()));
+       }},
       {"fabric_principal", 3, "Vector", "1", "eigenvalues of the fabric, ascending", true,
        [](const Simulation& s) {
-         return flat(principal_values(grain_fabric(s.contact_record(), s.particles())));
+         return flat(principal_values(grain_fabric(s.contact_record(), s.particles(), s.domain())));
        }},
   };
   return fields;

@@ -48,13 +48,16 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) fail_at_line(file, 0, "cannot open the particle data file");
   Reader reader{file};
-  ParticleRecords result{file, {}};
+  ParticleRecords result;
+  result.source = file;
   std::optional<std::size_t> atom_count;
   std::size_t atom_count_line = 0, atoms_line = 0, velocities_line = 0;
   std::optional<std::uint32_t> type_count;
   std::unordered_map<std::uint32_t, std::size_t> index_of_id;
   std::unordered_map<std::uint32_t, std::size_t> velocity_line_of_id;
   Section section = Section::header;
+  FileBox box;
+  int bounds_seen = 0; // one bit an axis
   bool seen_atoms = false, seen_velocities = false;
 
   std::string raw;
@@ -89,10 +92,25 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
         atom_count_line = reader.line_number;
       } else if (fields.size() == 3 && fields[1] == "atom" && fields[2] == "types") {
         type_count = reader.number<std::uint32_t>(fields[0], "atom type count");
-      } else if (fields.size() == 4 && fields[3].size() == 3 && fields[3].substr(1) == "hi") {
-        reader.number<double>(fields[0], "box bound");
-        reader.number<double>(fields[1], "box bound");
-      } else if (!(fields.size() == 6 && fields[3] == "xy")) {
+      } else if (fields.size() == 4 && fields[3].size() == 3 && fields[3].substr(1) == "hi" &&
+                 (fields[3][0] == 'x' || fields[3][0] == 'y' || fields[3][0] == 'z') &&
+                 fields[2].size() == 3 && fields[2][0] == fields[3][0] &&
+                 fields[2].substr(1) == "lo") {
+        const double lo = reader.number<double>(fields[0], "box bound");
+        const double hi = reader.number<double>(fields[1], "box bound");
+        if (!(hi > lo)) reader.fail(fmt::format("box bounds {} {}: hi must exceed lo", lo, hi));
+        const int axis = fields[3][0] - 'x';
+        (axis == 0 ? box.lo.x : axis == 1 ? box.lo.y : box.lo.z) = lo;
+        (axis == 0 ? box.hi.x : axis == 1 ? box.hi.y : box.hi.z) = hi;
+        if (bounds_seen == 0) box.line = reader.line_number;
+        bounds_seen |= 1 << axis;
+      } else if (fields.size() == 6 && fields[3] == "xy" && fields[4] == "xz" &&
+                 fields[5] == "yz") {
+        box.xy = reader.number<double>(fields[0], "tilt xy");
+        box.xz = reader.number<double>(fields[1], "tilt xz");
+        box.yz = reader.number<double>(fields[2], "tilt yz");
+        box.tilted = true;
+      } else {
         reader.fail(fmt::format("header line '{}' is not supported", line));
       }
       break;
@@ -122,6 +140,13 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
         reader.fail(fmt::format("grain {} has type {}, outside the header's 1..{}", id, record.type,
                                 *type_count));
       record.init.radius = 0.5 * diameter;
+      if (fields.size() == 10) {
+        record.image = {reader.number<std::int32_t>(fields[7], "image flag"),
+                        reader.number<std::int32_t>(fields[8], "image flag"),
+                        reader.number<std::int32_t>(fields[9], "image flag")};
+        record.has_image = true;
+        if (result.first_image_line == 0) result.first_image_line = reader.line_number;
+      }
       if (!index_of_id.emplace(id, result.records.size()).second)
         reader.fail(fmt::format("grain id {} appears twice", id));
       result.records.push_back(record);
@@ -160,6 +185,7 @@ ParticleRecords read_lammps_data(const std::filesystem::path& file) {
                             "lists {}",
                             *atom_count, atoms_line, result.records.size()));
   }
+  if (bounds_seen == 7) result.box = box;
   if (seen_velocities && velocity_line_of_id.size() != result.records.size()) {
     reader.line_number = velocities_line;
     reader.fail(fmt::format("the Velocities section lists {} of the {} grains",

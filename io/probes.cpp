@@ -1,5 +1,6 @@
 #include "probes.hpp"
 
+#include "cell_measures.hpp"
 #include "input_error.hpp"
 #include "output_error.hpp"
 
@@ -32,6 +33,11 @@ std::string ProbeWriter::header(const ProbeSelection& selection, const std::vect
   if (selection.multi_contact)
     line += ",mc.sweeps,mc.residual,mc.distance_floors,mc.denominator_floors,mc.largest_induced"
             ",mc.gap,mc.gap_exceeded_steps";
+  if (selection.cell)
+    line += ",cell.lx,cell.ly,cell.lz,cell.xy,cell.xz,cell.yz,cell.volume,cell.solid_fraction"
+            ",cell.stress.xx,cell.stress.yy,cell.stress.zz,cell.stress.xy,cell.stress.xz"
+            ",cell.stress.yz,cell.pressure,cell.coordination,cell.rattler_free_coordination"
+            ",cell.rattlers";
   return line;
 }
 
@@ -94,6 +100,15 @@ void ProbeWriter::write_row(const Simulation& simulation) {
     row += fmt::format(",{},{},{},{},{},{},{}", interval_.sweeps, interval_.residual,
                        interval_.distance_floors, interval_.denominator_floors,
                        interval_.largest_induced, interval_.gap, gap_exceeded_steps_);
+  if (selection_.cell) {
+    const CellMeasures m = measure_cell(simulation);
+    row += fmt::format(",{},{},{},{},{},{},{},{}", m.length.x, m.length.y, m.length.z, m.xy, m.xz,
+                       m.yz, m.volume, m.solid_fraction);
+    for (double component : m.stress)
+      row += fmt::format(",{}", component);
+    row += fmt::format(",{},{},{},{}", m.pressure, m.coordination, m.rattler_free_coordination,
+                       m.rattlers);
+  }
   write_line(row + "\n");
   interval_ = {};
   gap_exceeded_steps_ = 0;

@@ -121,7 +121,7 @@ public:
   static constexpr double runaway_factor = 10.0;
 
   EnergyBudget(const Simulation& simulation, Vec3 gravity)
-      : gravity_(gravity), initial_moment_(mass_moment(simulation.particles())) {
+      : gravity_(gravity), initial_moment_(mass_moment(simulation)) {
     const Particles& p = simulation.particles();
     const NeighborList& list = simulation.neighbor_list();
     initial_ = kinetic_energy(p);
@@ -135,7 +135,8 @@ public:
         const std::uint32_t j = list.partners[s];
         if (j < i) continue;
         stored(p.material[i], p.material[j], effective_radius(p.radius[i], p.radius[j]),
-               p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i)));
+               p.radius[i] + p.radius[j] -
+                   norm(simulation.domain().minimum_image(p.position(j) - p.position(i))));
       }
       for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
         const Wall& wall = simulation.walls()[list.walls[w]];
@@ -150,8 +151,17 @@ public:
   void after_step(const Simulation& simulation) {
     for (std::size_t w = 0; w < wall_points_.size(); ++w) {
       const Wall& wall = simulation.walls()[w];
-      wall_work_ += std::abs(dot(wall.force, wall.point - wall_points_[w]));
+      boundary_work_ += std::abs(dot(wall.force, wall.point - wall_points_[w]));
       wall_points_[w] = wall.point;
+    }
+    // A deforming cell works on the contacts at the rate −Σ G_kl W_lk (W the virial).
+    const Domain& cell = simulation.domain();
+    if (cell.deforming()) {
+      const VelocityGradient& g = cell.gradient;
+      const std::array<double, 9>& w = simulation.last_report().virial.sum;
+      const double power =
+          g.xx * w[0] + g.yy * w[4] + g.zz * w[8] + g.xy * w[3] + g.xz * w[6] + g.yz * w[7];
+      boundary_work_ += std::abs(power) * simulation.dt();
     }
   }
 
@@ -159,32 +169,41 @@ public:
   void check(const Simulation& simulation) const {
     const Particles& p = simulation.particles();
     const double kinetic = kinetic_energy(p);
-    const double gravity_work = dot(gravity_, mass_moment(p) - initial_moment_);
-    const double supplied = initial_ + std::max(gravity_work, 0.0) + wall_work_;
+    const double gravity_work = dot(gravity_, mass_moment(simulation) - initial_moment_);
+    const double supplied = initial_ + std::max(gravity_work, 0.0) + boundary_work_;
     if (!(kinetic > runaway_factor * supplied) || p.size() == 0) return;
     std::size_t fastest = 0;
     for (std::size_t i = 1; i < p.size(); ++i)
       if (squared_norm(p.velocity(i)) > squared_norm(p.velocity(fastest))) fastest = i;
-    throw BlowUp(simulation.step_count(), simulation.time(), p.tag[fastest],
-                 neighbours_by_overlap(p, simulation.neighbor_list(), fastest),
-                 fmt::format("is the fastest of grains whose kinetic energy {:.6g} J is over {} "
-                             "times the {:.6g} J the initial state, gravity and the walls can "
-                             "have supplied",
-                             kinetic, runaway_factor, supplied));
+    throw BlowUp(
+        simulation.step_count(), simulation.time(), p.tag[fastest],
+        neighbours_by_overlap(p, simulation.neighbor_list(), fastest),
+        fmt::format("is the fastest of grains whose kinetic energy {:.6g} J is over {} "
+                    "times the {:.6g} J the initial state, gravity, the walls and the cell can "
+                    "have supplied",
+                    kinetic, runaway_factor, supplied));
   }
 
 private:
-  static Vec3 mass_moment(const Particles& p) {
+  // Of the unwrapped positions, so that a grain wrapped across a periodic face does not count
+  // as having fallen through the cell.
+  static Vec3 mass_moment(const Simulation& simulation) {
+    const Particles& p = simulation.particles();
+    const Domain& cell = simulation.domain();
+    const bool periodic = cell.any_periodic();
     Vec3 moment{};
-    for (std::size_t i = 0; i < p.size(); ++i)
-      moment += p.mass(i) * p.position(i);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      Vec3 x = p.position(i);
+      if (periodic) x += cell.lattice(p.image_a[i], p.image_b[i], p.image_c[i]);
+      moment += p.mass(i) * x;
+    }
     return moment;
   }
 
   Vec3 gravity_;
   Vec3 initial_moment_;
   double initial_ = 0.0;
-  double wall_work_ = 0.0;
+  double boundary_work_ = 0.0;
   std::vector<Vec3> wall_points_;
 };
 
@@ -342,6 +361,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   const std::filesystem::path summary_file = directory / summary_file_name;
   const Vec3 gravity = scene.setup.gravity;
   // The first frame is the only reader of the construction's contact record.
+  const bool cell_probes = scene.output.probes.cell;
   scene.setup.record_first_evaluation =
       frame_settings.enabled && frame_settings.fields.needs_contact_record();
   std::optional<Simulation> started;
@@ -484,12 +504,13 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     for (std::uint64_t step = first + 1; step <= steps; ++step) {
       current_step = step;
       const bool frame_step = step % frame_settings.every == 0 || step == steps;
+      const bool probe_step = step % every == 0 || step == steps;
       simulation.record_contacts(frames_need_record && frame_step);
+      simulation.measure_virial(cell_probes && probe_step); // the cell's stress reads it
       inside_step = true;
       simulation.step();
       inside_step = false;
       budget.after_step(simulation);
-      const bool probe_step = step % every == 0 || step == steps;
       {
         const StageScope stage(Stage::output);
         probes->accumulate(simulation.last_report());

@@ -5,6 +5,7 @@
 #include "lammps_data.hpp"
 #include "lattice_particles.hpp"
 #include "scene_checks.hpp"
+#include "scene_domain.hpp"
 #include "toml_table.hpp"
 
 #include <fmt/format.h>
@@ -493,9 +494,10 @@ std::uint64_t steps_for(double duration, double dt) {
 }
 
 OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, double dt,
-                           std::uint64_t steps, const ModelChoice& model) {
+                           std::uint64_t steps, const ModelChoice& model, bool periodic) {
   OutputSettings output;
   output.probes.multi_contact = model.induced_overlap();
+  output.probes.cell = periodic;
   // A hundred rows by default: enough for a curve, small enough to read by eye.
   output.every = std::max<std::uint64_t>(1, steps / 100);
   auto table = top.optional_table("output");
@@ -516,7 +518,7 @@ OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, 
   }
   if (table->contains("probes")) {
     ProbeSelection& p = output.probes;
-    p = {false, false, false, false};
+    p = {false, false, false, false, false};
     for (const std::string& name : table->strings("probes")) {
       if (name == "kinetic_energy")
         p.kinetic_energy = true;
@@ -529,9 +531,13 @@ OutputSettings read_output(TomlTable& top, const std::filesystem::path& folder, 
       else if (name == "multi_contact")
         table->fail("probes", "multi_contact probes need the multiple-contact model "
                               "([model.multi_contact])");
+      else if (name == "cell" && periodic)
+        p.cell = true;
+      else if (name == "cell")
+        table->fail("probes", "cell probes need a periodic cell ([domain])");
       else
         table->fail("probes", fmt::format("unknown probe '{}' (kinetic_energy, contacts, walls, "
-                                          "multi_contact)",
+                                          "multi_contact, cell)",
                                           name));
     }
   }
@@ -563,6 +569,7 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   const auto interactions = read_interactions(top, names, model.model);
   const ParticleInput particles = read_particles(top, folder, names);
   WallInput walls = read_walls(top, names);
+  const DomainInput domain = read_domain(top, particles.grains);
   const Vec3 gravity = top.optional_vector("gravity").value_or(Vec3{});
   TimeInput time = read_time(top);
   const auto fail_for_generated = [&](std::string_view message) {
@@ -596,6 +603,9 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   setup.materials = MaterialTable(
       names.materials, pairs, {normal.name, normal.damping_factor, model.model.normal_stiffness});
   setup.walls = std::move(walls.walls);
+  setup.domain = domain.domain;
+  setup.cell_motion = domain.motion;
+  if (setup.domain.any_periodic()) set_images(particles.grains, setup.particles);
   setup.gravity = gravity;
   setup.model = model.model;
   setup.multi_contact = model.multi_contact;
@@ -632,7 +642,11 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
       particles.grains, gravity, setup.dt,
       [&](std::string_view message) { top.fail("gravity", message); }, fail_for_generated);
   scene.steps = time.steps.value_or(time.duration ? steps_for(*time.duration, setup.dt) : 0);
-  scene.output = read_output(top, folder, setup.dt, scene.steps, model.model);
+  check_domain(domain, particles.grains, setup.walls, setup.skin,
+               setup.skin + (setup.model.induced_overlap() ? setup.multi_contact.gap : 0.0),
+               setup.dt, static_cast<double>(scene.steps) * setup.dt, walls.fail_at);
+  scene.output =
+      read_output(top, folder, setup.dt, scene.steps, model.model, setup.domain.any_periodic());
   scene.particle_source = particles.grains.source;
   top.reject_unknown_keys();
   return scene;

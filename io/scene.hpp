@@ -18,6 +18,7 @@ struct ProbeSelection {
   bool contacts = true;
   bool walls = true;
   bool multi_contact = false; // only with the multiple-contact model
+  bool cell = false;          // only with a periodic [domain]: the bulk measures
 };
 
 struct OutputSettings {

@@ -59,6 +59,16 @@ SceneFingerprint scene_fingerprint(const SimulationSetup& setup) {
               for (const Wall& w : setup.walls)
                 h.add(w.normal), h.add(w.initial_point), h.add(std::uint64_t{w.material});
             }),
+      entry("domain",
+            [&](Hash& h) {
+              const Domain& d = setup.domain;
+              for (bool periodic : d.periodic)
+                h.add(std::uint64_t{periodic});
+              if (!d.any_periodic()) return;
+              h.add(d.lo), h.add(d.length), h.add(d.xy), h.add(d.xz), h.add(d.yz);
+              for (double value : setup.cell_motion.definition())
+                h.add(value);
+            }),
       entry("model.skin", [&](Hash& h) { h.add(setup.skin); }),
       entry("model.multi_contact",
             [&](Hash& h) {

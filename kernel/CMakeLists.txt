@@ -4,7 +4,9 @@ add_library(mcdem_kernel
   contact_batch.cpp
   contact_blocks.cpp
   contact_state.cpp
+  cell_motion.cpp
   contact_tensors.cpp
+  domain.cpp
   key_order.cpp
   mapped_arrays.cpp
   materials.cpp

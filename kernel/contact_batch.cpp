@@ -24,21 +24,25 @@ template <class... Arrays> void prefetch(std::uint32_t grain, const Arrays*... a
 // within reach advances it. It loads each pair's centres and radii once, for the test and for
 // the kept pairs. The test is the item loop's first one, on the same bits (the separation's sign
 // does not change its square), so that loop still decides which of the kept items touch.
-std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restrict grain,
-                                 const std::uint32_t* __restrict partner,
-                                 const double* __restrict x, const double* __restrict y,
-                                 const double* __restrict z, const double* __restrict radius,
-                                 std::uint32_t* __restrict near_grain,
-                                 std::uint32_t* __restrict near_partner,
-                                 std::uint32_t* __restrict near_slot, double* __restrict sx,
-                                 double* __restrict sy, double* __restrict sz,
-                                 double* __restrict ra, double* __restrict rb) {
+template <bool periodic>
+std::size_t
+compact_within_reach(const Domain& domain, std::size_t items, const std::uint32_t* __restrict grain,
+                     const std::uint32_t* __restrict partner, const double* __restrict x,
+                     const double* __restrict y, const double* __restrict z,
+                     const double* __restrict radius, std::uint32_t* __restrict near_grain,
+                     std::uint32_t* __restrict near_partner, std::uint32_t* __restrict near_slot,
+                     double* __restrict sx, double* __restrict sy, double* __restrict sz,
+                     double* __restrict ra, double* __restrict rb) {
   std::size_t kept = 0;
   for (std::size_t k = 0; k < items; ++k) {
     const std::uint32_t i = grain[k], j = partner[k];
     prefetch(partner_ahead(k, items, partner), x, y, z, radius);
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
-    const double dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
+    double dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
+    if constexpr (periodic) {
+      const Vec3 shortest = domain.minimum_image({dx, dy, dz});
+      dx = shortest.x, dy = shortest.y, dz = shortest.z;
+    }
     const double radius_a = radius[a], radius_b = radius[b];
     const double reach = radius_a + radius_b;
     near_grain[kept] = i, near_partner[kept] = j;
@@ -53,7 +57,7 @@ std::size_t compact_within_reach(std::size_t items, const std::uint32_t* __restr
 [[gnu::optimize("no-tree-vectorize")]] void
 copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
                  const std::uint32_t* __restrict partner, const Particles& p, bool with_velocity,
-                 bool with_spin, KeptPairs& pairs) {
+                 bool with_spin, const VelocityGradient* flow, KeptPairs& pairs) {
   if (!with_velocity && !with_spin) return;
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
@@ -81,6 +85,12 @@ copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     if (with_velocity) {
       dvx[k] = vx[a] - vx[b], dvy[k] = vy[a] - vy[b], dvz[k] = vz[a] - vz[b];
+      if (flow) {
+        // In a deforming cell the velocities are relative to the affine flow, whose share of
+        // v_a − v_b is −G (x_b − x_a).
+        const Vec3 affine = *flow * Vec3{pairs.sx[k], pairs.sy[k], pairs.sz[k]};
+        dvx[k] -= affine.x, dvy[k] -= affine.y, dvz[k] -= affine.z;
+      }
       inverse_mass_a[k] = inverse_mass[a], inverse_mass_b[k] = inverse_mass[b];
     }
     if (with_spin) {
@@ -157,16 +167,18 @@ void move_kept_springs(std::size_t items, std::size_t kept, const std::uint32_t*
 
 // The kept items' springs move to near_spring and every slot is cleared: an entry out of reach
 // has no spring, and evaluate_batch puts the evaluated ones back.
-void ContactBatch::keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity,
-                                     bool with_spin) {
+void ContactBatch::keep_within_reach(const Particles& p, const Domain& domain, Vec3* springs,
+                                     bool with_velocity, bool with_spin) {
   KeptPairs& pairs = kept.pairs;
-  kept.size = compact_within_reach(
-      taken.size, taken.grain, taken.partner, p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
-      kept.grain.data(), kept.partner.data(), kept.slot.data(), pairs.sx.data(), pairs.sy.data(),
-      pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
+  const auto compact =
+      domain.any_periodic() ? compact_within_reach<true> : compact_within_reach<false>;
+  kept.size =
+      compact(domain, taken.size, taken.grain, taken.partner, p.x.data(), p.y.data(), p.z.data(),
+              p.radius.data(), kept.grain.data(), kept.partner.data(), kept.slot.data(),
+              pairs.sx.data(), pairs.sy.data(), pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
   move_kept_springs(taken.size, kept.size, kept.slot.data(), springs, kept.spring.data());
   copy_kept_motion(kept.size, kept.grain.data(), kept.partner.data(), p, with_velocity, with_spin,
-                   pairs);
+                   domain.deforming() ? &domain.gradient : nullptr, pairs);
 }
 
 void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,

@@ -14,6 +14,7 @@
 #include "contact_blocks.hpp"
 #include "contact_lever.hpp"
 #include "contact_state.hpp"
+#include "domain.hpp"
 #include "materials.hpp"
 #include "model/contact_model.hpp"
 #include "neighbor_list.hpp"
@@ -31,6 +32,9 @@ namespace mcdem {
 struct MultiContactPass {
   MultiContactRows* rows = nullptr;
   double gap = 0.0; // candidates have δ_L > −gap
+  // In a deforming cell: the affine flow, whose share of a pair's relative velocity the law
+  // adds to the grains' own (kernel/domain.hpp).
+  const VelocityGradient* flow = nullptr;
 };
 
 // A run of items (kernel/contact_blocks.hpp): their row's grain, partner and, for the
@@ -129,7 +133,9 @@ struct ContactBatch {
   // kept.pairs, with the velocities or the spins only where the law reads them. The inverse masses
   // go with the velocities, though only damping reads them: friction without damping copying
   // none measured no faster (mcdem_stages, contact_forces/hertz_mindlin at 10⁵ grains).
-  void keep_within_reach(const Particles& p, Vec3* springs, bool with_velocity, bool with_spin);
+  // In a periodic cell the separations are the nearest images' (kernel/domain.hpp).
+  void keep_within_reach(const Particles& p, const Domain& domain, Vec3* springs,
+                         bool with_velocity, bool with_spin);
   // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated
   // as the sweeps left it) and keeps only those that touch. An item that does not touch needs
@@ -182,6 +188,8 @@ template <class Model, bool one_material>
   double* __restrict normal_force = out.normal_force.data();
   // Loop-invariant: GCC unswitches the loop, so a step without a record stores nothing more.
   const bool recording = batch.recording;
+  const bool affine = mc.flow != nullptr;
+  const VelocityGradient flow = affine ? *mc.flow : VelocityGradient{};
   [[maybe_unused]] const std::uint32_t* __restrict entry = batch.kept.entry.data();
   [[maybe_unused]] const double* __restrict kept_effective = batch.kept.effective.data();
   [[maybe_unused]] double* __restrict kept_elastic = batch.kept.elastic.data();
@@ -247,6 +255,7 @@ template <class Model, bool one_material>
         const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
         motion_a.velocity = {pick_a(vxi, vxj), pick_a(vyi, vyj), pick_a(vzi, vzj)};
         motion_b.velocity = {pick_b(vxi, vxj), pick_b(vyi, vyj), pick_b(vzi, vzj)};
+        if (affine) motion_b.velocity += flow * ((radius_sum - lever_overlap) * normal);
         const double inv_mass_j = inv_mass[j];
         inverse_mass_a = pick_a(inv_mass[i], inv_mass_j);
         inverse_mass_b = pick_b(inv_mass[i], inv_mass_j);
@@ -315,8 +324,8 @@ template <class Model, bool one_material>
 // state.items.offsets[first_grain] on.
 template <class Model, bool one_material>
 void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Particles& p,
-                    const MaterialTable& materials, ContactState& state, double dt,
-                    const MultiContactPass& mc, ContactBatch& batch) {
+                    const MaterialTable& materials, ContactState& state, const Domain& domain,
+                    double dt, const MultiContactPass& mc, ContactBatch& batch) {
   const std::size_t first_item = state.items.offsets[first_grain];
   batch.take(state.items, first_item, state.items.offsets[last_grain]);
   Vec3* first_spring = nullptr;
@@ -325,7 +334,7 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
     batch.keep_touching(p, *mc.rows, Model::Overlap::lagged, mc.gap, first_spring,
                         Model::needs.velocity, Model::needs.spin);
   else
-    batch.keep_within_reach(p, first_spring, Model::needs.velocity, Model::needs.spin);
+    batch.keep_within_reach(p, domain, first_spring, Model::needs.velocity, Model::needs.spin);
   evaluate_items<Model, one_material>(p, materials, dt, batch.kept.spring.data(), mc, batch);
   batch.restore_kept(first_spring, Model::Overlap::lagged);
 }

@@ -36,15 +36,21 @@ public:
     ContactReport report;
     if constexpr (Model::induced_overlap) {
       const StageScope stage(Stage::multi_contact);
-      const MultiContactInputs in{p, walls, materials, list};
+      const MultiContactInputs in{p, walls, materials, list, settings.domain};
       Model::Overlap::template overlaps<typename Model::Normal>(in, settings.multi_contact,
                                                                 state.multi, report.multi);
     }
     MultiContactPass mc;
-    if constexpr (Model::induced_overlap) mc = {&state.multi, settings.multi_contact.gap};
+    if constexpr (Model::induced_overlap)
+      mc = {&state.multi, settings.multi_contact.gap,
+            settings.domain.deforming() ? &settings.domain.gradient : nullptr};
     // Each block records its own contacts; joined in block order they are in grain order.
     std::vector<ContactForceRecord> block_records;
     if (record) block_records.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
+    // Each block sums its contacts' virial, and the blocks are added in block order.
+    std::vector<Virial> block_virials;
+    if (settings.virial)
+      block_virials.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
     const Tally tally = parallel_tally_ranges(
         p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
           static thread_local ContactBatch batch;
@@ -55,15 +61,22 @@ public:
           batch.recording = block_record != nullptr;
           for (std::size_t run = first; run < last; run += batch_grains) {
             const std::size_t run_end = std::min(run + batch_grains, last);
-            evaluate_batch<Model, one_material>(run, run_end, p, materials, state, settings.dt, mc,
-                                                batch);
+            evaluate_batch<Model, one_material>(run, run_end, p, materials, state, settings.domain,
+                                                settings.dt, mc, batch);
             if (block_record) record_batch(batch, p, mc, *block_record);
+            if (settings.virial)
+              add_pair_virial(batch, p, mc, block_virials[first / contact_block_grains]);
             add_batch(batch, first, last, mc, block.data(), t);
           }
           for (std::size_t i = first; i < last; ++i)
             finish_grain(i, block[i - first], p, walls, materials, list, state, settings,
                          block_record, t);
+          if (settings.virial)
+            add_wall_virial(first, last, p, walls, list, state,
+                            block_virials[first / contact_block_grains]);
         });
+    for (const Virial& v : block_virials)
+      report.virial += v;
     if (record) record->join(block_records);
     report.coincident_centres = tally.counts[coincident];
     if constexpr (Model::Overlap::lagged) {
@@ -147,6 +160,43 @@ private:
                                     p.position(i) + contact_lever(p.radius[i], geometric) * normal,
                                     normal_force, force - normal_force, geometric, law_overlap});
     }
+  }
+
+  // Σ (x_b − x_a) ⊗ F_a over the batch's touching pairs, each once (at its lower grain), with the
+  // separation the law saw.
+  static void add_pair_virial(const ContactBatch& batch, const Particles& p,
+                              const MultiContactPass& mc, Virial& out) {
+    for (std::size_t k = 0; k < batch.kept.size; ++k) {
+      const std::uint32_t i = batch.kept.grain[k], j = batch.kept.partner[k];
+      if (!batch.forces.touching[k] || j < i) continue;
+      Vec3 separation;
+      if constexpr (Model::induced_overlap) {
+        const std::uint32_t s = batch.kept.entry[k];
+        separation = (p.radius[i] + p.radius[j] - mc.rows->overlap[s]) * mc.rows->normal[s];
+      } else {
+        const KeptPairs& pairs = batch.kept.pairs;
+        separation = {pairs.sx[k], pairs.sy[k], pairs.sz[k]};
+      }
+      out.add(separation, {batch.forces.fx[k], batch.forces.fy[k], batch.forces.fz[k]});
+    }
+  }
+
+  // Σ (x_c − x_i) ⊗ F_i over the block's grain–wall contacts.
+  static void add_wall_virial(std::size_t first, std::size_t last, const Particles& p,
+                              const std::vector<Wall>& walls, const NeighborList& list,
+                              const ContactState& state, Virial& out) {
+    for (std::size_t i = first; i < last; ++i)
+      for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w) {
+        const Vec3& force = state.wall_forces[w];
+        if (force == Vec3{}) continue;
+        const Wall& wall = walls[list.walls[w]];
+        double geometric;
+        if constexpr (Model::induced_overlap)
+          geometric = state.multi.wall_overlap[w];
+        else
+          geometric = p.radius[i] - wall.signed_distance(p.position(i));
+        out.add(-contact_lever(p.radius[i], geometric) * wall.normal, force);
+      }
   }
 
   // Under lagged multiple-contact coupling each taken item's δ_eff and elastic force (0 for one

@@ -18,12 +18,13 @@ void add_outer(StressTensor& sum, const Vec3& lever, const Vec3& force) {
 
 } // namespace
 
-std::vector<StressTensor> grain_stress(const ContactForceRecord& record, const Particles& p) {
+std::vector<StressTensor> grain_stress(const ContactForceRecord& record, const Particles& p,
+                                       const Domain& domain) {
   std::vector<StressTensor> stress(p.size(), StressTensor{});
   for (const GrainContactRecord& c : record.grain_contacts) {
     const Vec3 force = c.normal_force + c.tangential_force;
-    add_outer(stress[c.a], c.point - p.position(c.a), force);
-    add_outer(stress[c.b], c.point - p.position(c.b), -force);
+    add_outer(stress[c.a], domain.minimum_image(c.point - p.position(c.a)), force);
+    add_outer(stress[c.b], domain.minimum_image(c.point - p.position(c.b)), -force);
   }
   for (const WallContactRecord& c : record.wall_contacts)
     add_outer(stress[c.grain], c.point - p.position(c.grain), c.normal_force + c.tangential_force);
@@ -35,11 +36,12 @@ std::vector<StressTensor> grain_stress(const ContactForceRecord& record, const P
   return stress;
 }
 
-std::vector<FabricTensor> grain_fabric(const ContactForceRecord& record, const Particles& p) {
+std::vector<FabricTensor> grain_fabric(const ContactForceRecord& record, const Particles& p,
+                                       const Domain& domain) {
   std::vector<FabricTensor> fabric(p.size(), FabricTensor{});
   std::vector<std::uint32_t> contacts(p.size(), 0);
   const auto add = [&](std::uint32_t grain, const Vec3& point) {
-    const Vec3 lever = point - p.position(grain);
+    const Vec3 lever = domain.minimum_image(point - p.position(grain));
     const double length = norm(lever);
     if (!(length > 0.0)) return;
     add_outer(fabric[grain], (1.0 / length) * lever, (1.0 / length) * lever);

@@ -195,20 +195,21 @@ template <class Real> void accumulate_induced_sums(GrainContacts<Real>& g, doubl
 
 // The geometry of row entries [first, last) of grain i, in canonical order, with restrict
 // parameters so that the loop vectorises. Returns how many pairs have coincident centres.
-std::uint64_t row_geometry(std::size_t i, std::uint32_t first, std::uint32_t last,
-                           const std::uint32_t* __restrict partners, const double* __restrict x,
-                           const double* __restrict y, const double* __restrict z,
-                           const double* __restrict radius, Vec3* __restrict normal,
-                           double* __restrict overlap) {
+template <bool periodic>
+std::uint64_t row_geometry(const Domain& domain, std::size_t i, std::uint32_t first,
+                           std::uint32_t last, const std::uint32_t* __restrict partners,
+                           const double* __restrict x, const double* __restrict y,
+                           const double* __restrict z, const double* __restrict radius,
+                           Vec3* __restrict normal, double* __restrict overlap) {
   const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
   std::uint64_t coincident_pairs = 0;
   for (std::uint32_t s = first; s < last; ++s) {
     const std::uint32_t j = partners[s];
     const bool i_is_a = i < j;
-    const double sx = i_is_a ? x[j] - xi : xi - x[j];
-    const double sy = i_is_a ? y[j] - yi : yi - y[j];
-    const double sz = i_is_a ? z[j] - zi : zi - z[j];
-    const PairGeometry g = pair_geometry({sx, sy, sz}, ri + radius[j]);
+    Vec3 separation{i_is_a ? x[j] - xi : xi - x[j], i_is_a ? y[j] - yi : yi - y[j],
+                    i_is_a ? z[j] - zi : zi - z[j]};
+    if constexpr (periodic) separation = domain.minimum_image(separation);
+    const PairGeometry g = pair_geometry(separation, ri + radius[j]);
     normal[s].x = i_is_a ? g.normal.x : -g.normal.x;
     normal[s].y = i_is_a ? g.normal.y : -g.normal.y;
     normal[s].z = i_is_a ? g.normal.z : -g.normal.z;
@@ -269,8 +270,11 @@ void induced_sums(const MultiContactInputs& in, const MultiContactSettings& sett
         settings.geometric_factor, material.youngs_modulus, material.poisson_ratio);
     if constexpr (with_geometry)
       t.counts[coincident] +=
-          row_geometry(i, row_begin, row_end, list.partners.data(), p.x.data(), p.y.data(),
-                       p.z.data(), p.radius.data(), rows.normal.data(), rows.overlap.data());
+          (in.domain.any_periodic() ? row_geometry<true>
+                                    : row_geometry<false>)(in.domain, i, row_begin, row_end,
+                                                           list.partners.data(), p.x.data(),
+                                                           p.y.data(), p.z.data(), p.radius.data(),
+                                                           rows.normal.data(), rows.overlap.data());
     set_row_contacts(grain_entries, ri, unit, gap, compliance, list.partners.data() + row_begin,
                      p.radius.data(), rows.normal.data() + row_begin,
                      rows.overlap.data() + row_begin, rows.elastic_force.data() + row_begin,

@@ -5,6 +5,7 @@
 // the twin of a pair reads the partner's sum through the mirror index only after the sums stage
 // has finished, and computes δ_eff in canonical order so both sides agree exactly.
 #include "contact_state.hpp"
+#include "domain.hpp"
 #include "materials.hpp"
 #include "neighbor_list.hpp"
 #include "particles.hpp"
@@ -58,6 +59,7 @@ struct MultiContactInputs {
   const std::vector<Wall>& walls;
   const MaterialTable& materials;
   const NeighborList& list;
+  const Domain& domain;
 };
 
 // A wall contact's target overlap; a pair's is summed in canonical order by the contact items

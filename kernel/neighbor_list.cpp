@@ -18,14 +18,16 @@ double largest_radius(const Particles& particles) {
   return parallel_max(particles.size(), [&](std::size_t i) { return particles.radius[i]; });
 }
 
-template <class Visit>
-void visit_partners(const Particles& p, const CellGrid& grid, std::size_t i, double margin,
-                    Visit&& visit) {
+template <bool periodic, class Visit>
+void visit_partners(const Particles& p, const CellGrid& grid, const Domain& domain, std::size_t i,
+                    double margin, Visit&& visit) {
   const Vec3 xi = p.position(i);
   grid.for_each_candidate(xi, [&](std::uint32_t j) {
     if (j == i) return;
     const double reach = p.radius[i] + p.radius[j] + margin;
-    if (squared_norm(p.position(j) - xi) < reach * reach) visit(j);
+    Vec3 separation = p.position(j) - xi;
+    if constexpr (periodic) separation = domain.minimum_image(separation);
+    if (squared_norm(separation) < reach * reach) visit(j);
   });
 }
 
@@ -36,19 +38,18 @@ void visit_walls(const Particles& p, const std::vector<Wall>& walls, std::size_t
     if (p.radius[i] - walls[w].signed_distance(p.position(i)) > -margin)
       visit(static_cast<std::uint32_t>(w));
 }
-} // namespace
-
-NeighborList build_neighbor_list(const Particles& particles, const std::vector<Wall>& walls,
-                                 double margin, CellGrid& grid) {
+template <bool periodic>
+NeighborList build_rows(const Particles& particles, const std::vector<Wall>& walls, double margin,
+                        CellGrid& grid, const Domain& domain) {
   const std::size_t n = particles.size();
-  grid.build(particles, 2.0 * largest_radius(particles) + margin);
+  grid.build(particles, 2.0 * largest_radius(particles) + margin, domain);
   NeighborList list;
   resize_for_parallel_fill(list.offsets, n + 1);
   resize_for_parallel_fill(list.wall_offsets, n + 1);
   list.offsets[0] = list.wall_offsets[0] = 0;
   parallel_for(n, [&](std::size_t i) {
     std::uint32_t count = 0, wall_count = 0;
-    visit_partners(particles, grid, i, margin, [&](std::uint32_t) { ++count; });
+    visit_partners<periodic>(particles, grid, domain, i, margin, [&](std::uint32_t) { ++count; });
     visit_walls(particles, walls, i, margin, [&](std::uint32_t) { ++wall_count; });
     list.offsets[i + 1] = count;
     list.wall_offsets[i + 1] = wall_count;
@@ -60,13 +61,22 @@ NeighborList build_neighbor_list(const Particles& particles, const std::vector<W
   parallel_for(n, [&](std::size_t i) {
     std::uint32_t* row = list.partners.data() + list.offsets[i];
     std::uint32_t k = 0;
-    visit_partners(particles, grid, i, margin, [&](std::uint32_t j) { row[k++] = j; });
+    visit_partners<periodic>(particles, grid, domain, i, margin,
+                             [&](std::uint32_t j) { row[k++] = j; });
     std::sort(row, row + k);
     std::uint32_t* wall_row = list.walls.data() + list.wall_offsets[i];
     std::uint32_t w = 0;
     visit_walls(particles, walls, i, margin, [&](std::uint32_t wall) { wall_row[w++] = wall; });
   });
   return list;
+}
+
+} // namespace
+
+NeighborList build_neighbor_list(const Particles& particles, const std::vector<Wall>& walls,
+                                 double margin, CellGrid& grid, const Domain& domain) {
+  return (domain.any_periodic() ? build_rows<true> : build_rows<false>)(particles, walls, margin,
+                                                                        grid, domain);
 }
 
 AlignedVector<std::uint32_t> mirror_entries(const NeighborList& list) {

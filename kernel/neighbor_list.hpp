@@ -24,9 +24,11 @@ struct NeighborList {
   std::size_t bytes() const;
 };
 
-// Pairs are kept while r_i + r_j − |x_j − x_i| > −margin, walls while r_i − h > −margin.
+// Pairs are kept while r_i + r_j − |x_j − x_i| > −margin, walls while r_i − h > −margin; in a
+// periodic cell x_j − x_i is the nearest image's separation. A cell at least twice the reach
+// across leaves each pair one image within reach, so a row holds each partner once.
 NeighborList build_neighbor_list(const Particles& particles, const std::vector<Wall>& walls,
-                                 double margin, CellGrid& grid);
+                                 double margin, CellGrid& grid, const Domain& domain = {});
 
 // For a grain row entry, the index of the twin entry in the partner's row.
 AlignedVector<std::uint32_t> mirror_entries(const NeighborList& list);

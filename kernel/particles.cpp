@@ -52,6 +52,8 @@ void Particles::permute(const AlignedVector<std::uint32_t>& new_to_old) {
     permute_array(*a, new_to_old);
   permute_array(material, new_to_old);
   permute_array(tag, new_to_old);
+  for (auto* a : {&image_a, &image_b, &image_c})
+    if (!a->empty()) permute_array(*a, new_to_old);
 }
 
 std::size_t Particles::bytes() const {
@@ -59,7 +61,8 @@ std::size_t Particles::bytes() const {
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                   &inv_mass, &inv_inertia})
     total += capacity_bytes(*a);
-  return total + capacity_bytes(material) + capacity_bytes(tag);
+  return total + capacity_bytes(material) + capacity_bytes(tag) + capacity_bytes(image_a) +
+         capacity_bytes(image_b) + capacity_bytes(image_c);
 }
 
 } // namespace mcdem

@@ -28,6 +28,10 @@ public:
   AlignedVector<double> tx, ty, tz;
   AlignedVector<double> radius, inv_mass, inv_inertia;
   AlignedVector<std::uint32_t> material, tag;
+  // Periodic cells only (empty otherwise): how many times each grain was wrapped back across
+  // each pair of faces, along the cell's edges a, b, c, so that x + n_a a + n_b b + n_c c is its
+  // unwrapped position (kernel/domain.hpp).
+  AlignedVector<std::int32_t> image_a, image_b, image_c;
 
   std::size_t size() const { return x.size(); }
   void add(const ParticleInit& init);

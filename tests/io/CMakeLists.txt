@@ -9,6 +9,7 @@ mcdem_add_test_suite(io_tests
   hostile_scene_test.cpp
   pack_test.cpp
   particle_files_test.cpp
+  periodic_scene_test.cpp
   probes_test.cpp
   progress_test.cpp
   run_summary_test.cpp

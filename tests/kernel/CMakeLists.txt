@@ -9,6 +9,7 @@ mcdem_add_test_suite(kernel_tests
   mapped_arrays_test.cpp
   packing_test.cpp
   parallel_rebuild_test.cpp
+  periodic_cell_test.cpp
   reorder_test.cpp
   serial_environment.cpp
   stage_timer_test.cpp

@@ -24,7 +24,8 @@ struct SumsInBoth {
 
 // The sums of the state's forces in each precision, the geometry recomputed from the positions.
 SumsInBoth sums_in_both(const Simulation& sim) {
-  const MultiContactInputs in{sim.particles(), sim.walls(), sim.materials(), sim.neighbor_list()};
+  const MultiContactInputs in{sim.particles(), sim.walls(), sim.materials(), sim.neighbor_list(),
+                              sim.domain()};
   MultiContactSettings settings = sim.multi_contact();
   settings.coupling = Coupling::lagged;
   SumsInBoth out{sim.contact_state().multi, sim.contact_state().multi, {}, {}};

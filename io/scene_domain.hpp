@@ -1,0 +1,41 @@
+#pragma once
+// The scene's [domain] table (docs/user-guide.md, "Periodic and deforming cells"): the cell's
+// bounds, taken from the keys or from the particle file's box, which axes are periodic, its
+// tilts, and [domain.deformation], the cell's strain program. Everything a periodic cell needs
+// of the rest of the scene (the grains, the walls, the skin, the time step) is checked by
+// check_domain once those are known.
+#include "kernel/cell_motion.hpp"
+#include "kernel/domain.hpp"
+#include "kernel/walls.hpp"
+#include "particle_records.hpp"
+#include "scene_checks.hpp"
+#include "toml_table.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace mcdem::io {
+
+struct DomainInput {
+  Domain domain; // no periodic axis when the scene has no [domain]
+  CellMotion motion;
+  std::vector<double> knot_times; // t = 0 and the program's knots
+  std::optional<TomlTable> table, deformation;
+  bool program = false; // the deformation is a program of knots, not constant rates
+};
+
+DomainInput read_domain(TomlTable& top, const ParticleRecords& grains);
+
+// Refuses, naming the key: a wall facing along a periodic axis; a cell narrower along a periodic
+// axis, at any time of the run, than twice the list's reach (two largest diameters plus the
+// margin), so that a pair has one image within reach; a deformation that carries a grain more
+// than half the skin in one step; grains outside a bound that is not periodic; image flags in a
+// file without a periodic cell.
+void check_domain(const DomainInput& input, const ParticleRecords& grains,
+                  const std::vector<Wall>& walls, double skin, double margin, double dt,
+                  double duration, const std::vector<FailAtKey>& fail_at_wall);
+
+// The grains' image flags from the particle file, for a periodic cell.
+void set_images(const ParticleRecords& grains, Particles& particles);
+
+} // namespace mcdem::io
