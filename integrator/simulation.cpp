@@ -237,10 +237,8 @@ void Simulation::wrap_into_cell() {
   const Domain& cell = force_settings_.domain;
   Particles& p = particles_;
   parallel_for(p.size(), [&](std::size_t i) {
-    const Vec3 s = cell.fractional(p.position(i));
-    const double na = cell.periodic[0] ? std::floor(s.x) : 0.0;
-    const double nb = cell.periodic[1] ? std::floor(s.y) : 0.0;
-    const double nc = cell.periodic[2] ? std::floor(s.z) : 0.0;
+    const Vec3 n = cell.images_outside(p.position(i));
+    const double na = n.x, nb = n.y, nc = n.z;
     if (na == 0.0 && nb == 0.0 && nc == 0.0) return;
     const Vec3 shift = cell.lattice(na, nb, nc);
     p.x[i] -= shift.x, p.y[i] -= shift.y, p.z[i] -= shift.z;

@@ -116,6 +116,9 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
                    "at most 1e9)")
       ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
+  pack->add_flag("--periodic", a.periodic,
+                 "pack in a periodic cell instead of a box of walls; the scene written beside it "
+                 "runs it periodic");
   pack->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
       ->check(thread_count_check);
   return pack;

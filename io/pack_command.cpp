@@ -86,10 +86,11 @@ std::string describe_radii(const RadiusDistribution& radii) {
 
 std::string describe_recipe(const PackingRecipe& r) {
   const Material& m = r.material;
-  return fmt::format("{} grains, {}, {} (E = {} Pa, nu = {}, density {} kg/m^3), seed {}, box "
+  return fmt::format("{} grains, {}, {} (E = {} Pa, nu = {}, density {} kg/m^3), seed {}, {} "
                      "proportions {}:{}:{}, mean overlap {} r",
                      r.count, describe_radii(r.radii), m.name, m.youngs_modulus, m.poisson_ratio,
-                     m.density, r.seed, r.aspect.x, r.aspect.y, r.aspect.z, r.overlap);
+                     m.density, r.seed, r.periodic ? "periodic cell" : "box", r.aspect.x,
+                     r.aspect.y, r.aspect.z, r.overlap);
 }
 
 ParticleRecords records_of(const Particles& p, double density) {
@@ -174,12 +175,16 @@ material = "{}"
                         "material = \"{}\"\n",
                         name, point.x, point.y, point.z, normal.x, normal.y, normal.z, m.name);
   };
-  wall("xlo", g.box_low, {1.0, 0.0, 0.0});
-  wall("xhi", g.box_high, {-1.0, 0.0, 0.0});
-  wall("ylo", g.box_low, {0.0, 1.0, 0.0});
-  wall("yhi", g.box_high, {0.0, -1.0, 0.0});
-  wall("zlo", g.box_low, {0.0, 0.0, 1.0});
-  wall("zhi", g.box_high, {0.0, 0.0, -1.0});
+  if (recipe.periodic) {
+    text += "\n[domain]\nperiodic = [\"x\", \"y\", \"z\"] # the cell: the data file's box\n";
+  } else {
+    wall("xlo", g.box_low, {1.0, 0.0, 0.0});
+    wall("xhi", g.box_high, {-1.0, 0.0, 0.0});
+    wall("ylo", g.box_low, {0.0, 1.0, 0.0});
+    wall("yhi", g.box_high, {0.0, -1.0, 0.0});
+    wall("zlo", g.box_low, {0.0, 0.0, 1.0});
+    wall("zhi", g.box_high, {0.0, 0.0, -1.0});
+  }
   text += R"(
 [time]
 dt = "auto"   # the safe bound, 0.2 Rayleigh times of the smallest grain
@@ -191,7 +196,13 @@ steps = 1000
 void print_summary(std::ostream& out, const PackingRecipe& recipe, const GeneratedPacking& g,
                    const std::filesystem::path& file, double seconds) {
   const Particles& p = g.particles;
-  const ContactMeasures m = measure_contacts(p, g.walls);
+  Domain cell;
+  if (recipe.periodic) {
+    cell.periodic = {true, true, true};
+    cell.lo = g.box_low, cell.length = g.box_high - g.box_low;
+    cell.update_shifts();
+  }
+  const ContactMeasures m = measure_contacts(p, g.walls, cell);
   double largest = 0.0;
   for (double r : p.radius)
     largest = std::max(largest, r);
@@ -200,7 +211,10 @@ void print_summary(std::ostream& out, const PackingRecipe& recipe, const Generat
   fmt::print(out, "box             [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] m\n",
              g.box_low.x, g.box_high.x, g.box_low.y, g.box_high.y, g.box_low.z, g.box_high.z);
   const double bulk = bulk_solid_fraction(p, g.box_low, g.box_high, margin);
-  if (bulk > 0.0)
+  if (recipe.periodic)
+    fmt::print(out, "solid fraction  {:.4f} of the periodic cell\n",
+               solid_fraction(p, g.box_low, g.box_high));
+  else if (bulk > 0.0)
     fmt::print(out,
                "solid fraction  {:.4f} of the box; {:.4f} more than 4 largest radii ({:.3g} m) "
                "from the walls\n",
@@ -263,6 +277,7 @@ PackingRecipe pack_recipe(const PackArguments& a) {
   r.overlap = a.overlap;
   r.force_tolerance = a.tolerance;
   r.settle_steps = a.settle_steps;
+  r.periodic = a.periodic;
   if (std::string problem = packing_recipe_problem(r); !problem.empty()) throw InputError(problem);
   return r;
 }

@@ -31,6 +31,7 @@ struct PackArguments {
   double overlap = PackingRecipe{}.overlap;
   double tolerance = PackingRecipe{}.force_tolerance;
   std::uint64_t settle_steps = PackingRecipe{}.settle_steps;
+  bool periodic = false;
   int threads = 0; // 0: the OpenMP default
 };
 

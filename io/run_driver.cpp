@@ -75,6 +75,17 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
                w.motion.moves() ? "moving" : "fixed");
   fmt::print(out, "gravity        ({:.6g}, {:.6g}, {:.6g}) m/s^2\n", s.gravity.x, s.gravity.y,
              s.gravity.z);
+  if (s.domain.any_periodic()) {
+    const Domain& d = s.domain;
+    std::string axes;
+    for (int axis = 0; axis < 3; ++axis)
+      if (d.periodic[axis]) axes += "xyz"[axis];
+    fmt::print(out,
+               "domain         periodic {}, lo ({:.6g}, {:.6g}, {:.6g}) m, edges {:.6g} × {:.6g} × "
+               "{:.6g} m, tilts ({:.6g}, {:.6g}, {:.6g}) m, {}\n",
+               axes, d.lo.x, d.lo.y, d.lo.z, d.length.x, d.length.y, d.length.z, d.xy, d.xz, d.yz,
+               s.cell_motion.moves() ? "deforming" : "fixed");
+  }
   const TimeStepBound& bound = scene.time_step_bound;
   fmt::print(out, "time step      {:.6g} s{} = {:.3g} of the safe bound {:.6g} s ({})\n",
              simulation.dt(), scene.automatic_dt ? " (auto)" : "", simulation.dt() / bound.safe_dt,

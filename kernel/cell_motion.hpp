@@ -1,5 +1,5 @@
 #pragma once
-// How a deforming cell's shape follows time (docs/model.md §7): the true strains ln(l/l₀) of its
+// How a deforming cell's shape follows time (docs/model.md §6): the true strains ln(l/l₀) of its
 // three edges and the shear strains γxy, γxz, γyz (the tilt added over the edge it leans across:
 // xy/ly, xz/lz, yz/lz), at constant rates or piecewise linear between (time, strain) knots, held
 // after the last one like a wall's program. The cell at any time is computed from the time alone,

@@ -28,7 +28,7 @@ struct ForceSettings {
 // Σ l ⊗ F over contacts, row-major: for a pair l = x_b − x_a and F the force on a, for a wall
 // contact l the lever from the grain's centre to the contact point and F the force on the grain.
 // Over the cell's volume it is the contact part of the cell's stress, tension positive as the
-// per-grain stress (docs/model.md §7).
+// per-grain stress (docs/model.md §6).
 struct Virial {
   std::array<double, 9> sum{};
   void add(const Vec3& l, const Vec3& f) {

@@ -1,5 +1,5 @@
 #pragma once
-// The simulation cell at one instant (docs/model.md §7): its lower corner and edge vectors
+// The simulation cell at one instant (docs/model.md §6): its lower corner and edge vectors
 // a = (lx, 0, 0), b = (xy, ly, 0), c = (xz, yz, lz) (LAMMPS' triclinic convention), which axes are
 // periodic, and the velocity gradient of the affine flow while it deforms. On a periodic axis a
 // grain's partner is its nearest image: the pair's separation is shifted by whole edge vectors,
@@ -53,6 +53,13 @@ struct Domain {
   Vec3 widths() const;
   // Fractional coordinates s of a point, x = lo + s_a a + s_b b + s_c c.
   Vec3 fractional(const Vec3& x) const;
+  // How many edges a, b, c lie between the cell and x along its periodic axes (0 along the
+  // others): x − lattice(n) is inside the cell.
+  Vec3 images_outside(const Vec3& x) const {
+    const Vec3 s = fractional(x);
+    return {periodic[0] ? std::floor(s.x) : 0.0, periodic[1] ? std::floor(s.y) : 0.0,
+            periodic[2] ? std::floor(s.z) : 0.0};
+  }
   // The edge vector combination n_a a + n_b b + n_c c.
   Vec3 lattice(double na, double nb, double nc) const {
     return {na * length.x + nb * xy + nc * xz, nb * length.y + nc * yz, nc * length.z};

@@ -111,7 +111,8 @@ ContactSums contact_sums(const ContactForceRecord& record, const Particles& p) {
 } // namespace
 
 RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls,
-                                const Material& material, const RelaxationSettings& settings) {
+                                const Material& material, const RelaxationSettings& settings,
+                                const Domain& domain) {
   const std::size_t n = p.size();
   RelaxationReport report;
   for (auto* v : {&p.vx, &p.vy, &p.vz})
@@ -127,7 +128,8 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
   // then δ √(R* δ) / r whatever the material, the units the steps above are in.
   const double mass_per_radius =
       model::HertzNormal::respond(materials.pair(0, 0), 1.0, 1.0).elastic_force;
-  const ForceSettings forces{};        // no gravity; dt unused without damping or springs
+  ForceSettings forces{}; // no gravity; dt unused without damping or springs
+  forces.domain = domain;
   std::vector<Wall> walls = box_walls; // the loop sets their totals
   // Ordered once: within one relaxation a grain moves a few radii at most, so its partners
   // stay near it in memory, and reordering at every rebuild would cost more than the force
@@ -140,9 +142,15 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
   ContactState state;
   AlignedVector<double> x_at_rebuild, y_at_rebuild, z_at_rebuild;
   const auto rebuild = [&] {
+    if (domain.any_periodic())
+      parallel_for(n, [&](std::size_t i) {
+        const Vec3 n_outside = domain.images_outside(p.position(i));
+        const Vec3 x = p.position(i) - domain.lattice(n_outside.x, n_outside.y, n_outside.z);
+        p.x[i] = x.x, p.y[i] = x.y, p.z[i] = x.z;
+      });
     x_at_rebuild = p.x, y_at_rebuild = p.y, z_at_rebuild = p.z;
     ++report.rebuilds;
-    list = build_neighbor_list(p, walls, settings.skin, grid);
+    list = build_neighbor_list(p, walls, settings.skin, grid, domain);
     // The model keeps nothing between evaluations: the state is laid out anew, from no list.
     state.rebuild(NeighborList{}, list, unchanged_order, model.history);
   };

@@ -14,6 +14,7 @@
 // radius, which makes every grain's contact frequency the same (Hertz stiffness grows like r at
 // a given δ/r), so a small grain does not set the step of all. The result is the same for any
 // thread count: the loop's forces are, and the sums over the grains run in grain order.
+#include "kernel/domain.hpp"
 #include "kernel/materials.hpp"
 #include "kernel/particles.hpp"
 #include "kernel/walls.hpp"
@@ -49,7 +50,10 @@ struct RelaxationReport {
 // Moves the grains, which with the walls are all of material 0, `material` (velocities are used as
 // FIRE's and left at zero, forces left as the last evaluation's, memory reordered along a
 // space-filling curve at the start).
+// In a periodic domain the grains interact through its faces and are wrapped back into it at
+// each list rebuild (no image counts: a packing has no history to unwrap).
 RelaxationReport relax_overlaps(Particles& particles, const std::vector<Wall>& walls,
-                                const Material& material, const RelaxationSettings& settings);
+                                const Material& material, const RelaxationSettings& settings,
+                                const Domain& domain = {});
 
 } // namespace mcdem

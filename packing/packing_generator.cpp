@@ -102,6 +102,21 @@ std::vector<Wall> box_walls(const Box& box) {
   return walls;
 }
 
+// The box as a periodic cell, for a recipe that asks for one; otherwise no periodic axis.
+Domain cell_of(const Box& box, bool periodic) {
+  Domain d;
+  if (!periodic) return d;
+  d.periodic = {true, true, true};
+  d.lo = box.low;
+  d.length = box.high - box.low;
+  d.update_shifts();
+  return d;
+}
+
+std::vector<Wall> walls_of(const Box& box, bool periodic) {
+  return periodic ? std::vector<Wall>{} : box_walls(box);
+}
+
 double volume_of(const std::vector<double>& radii) {
   double v = 0.0;
   for (double r : radii)
@@ -182,11 +197,12 @@ double mean_radius(const Particles& p) {
 // it creeping (a tenth of a radius in 1000 steps at a residual of 1e-2), while the tangential
 // springs stiffen those modes, and the same state then moves by about a thousandth of a radius
 // and loses its kinetic energy within a few contact periods.
-std::pair<double, double> settle(Particles& p, const std::vector<Wall>& walls,
+std::pair<double, double> settle(Particles& p, const std::vector<Wall>& walls, const Domain& cell,
                                  const PackingRecipe& recipe) {
   SimulationSetup setup;
   setup.particles = p;
   setup.walls = walls;
+  setup.domain = cell;
   setup.materials =
       MaterialTable({recipe.material}, {{0, 0, settle_restitution, settle_friction, 0.0}});
   setup.model = ModelChoice{};
@@ -202,9 +218,12 @@ std::pair<double, double> settle(Particles& p, const std::vector<Wall>& walls,
   double largest = 0.0;
   for (std::size_t k = 0; k < settled.size(); ++k) {
     const std::size_t i = index_of_tag.at(settled.tag[k]);
-    largest = std::max(largest, norm(settled.position(k) - p.position(i)) / p.radius[i]);
+    largest = std::max(largest,
+                       norm(cell.minimum_image(settled.position(k) - p.position(i))) / p.radius[i]);
   }
   p = settled;
+  for (auto* images : {&p.image_a, &p.image_b, &p.image_c})
+    free_storage(*images);
   return {kinetic, largest};
 }
 
@@ -258,7 +277,8 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
         mean_radius(particles);
     relaxation.force_tolerance = std::max(stage_tolerance, recipe.force_tolerance);
     RelaxationReport report =
-        relax_overlaps(particles, box_walls(box), recipe.material, relaxation);
+        relax_overlaps(particles, walls_of(box, recipe.periodic), recipe.material, relaxation,
+                       cell_of(box, recipe.periodic));
     last_overlap = report.loose ? 0.0 : report.mean_overlap;
     const double error = std::abs(last_overlap - recipe.overlap);
     done = report.converged && error <= accepted_error * recipe.overlap;
@@ -268,7 +288,8 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
       // look again.
       relaxation.force_tolerance = recipe.force_tolerance;
       const RelaxationReport tight =
-          relax_overlaps(particles, box_walls(box), recipe.material, relaxation);
+          relax_overlaps(particles, walls_of(box, recipe.periodic), recipe.material, relaxation,
+                         cell_of(box, recipe.periodic));
       report.iterations += tight.iterations, report.rebuilds += tight.rebuilds;
       report.residual = tight.residual, report.converged = tight.converged;
       report.loose = tight.loose;
@@ -290,10 +311,11 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
     throw std::runtime_error("the box size did not converge to the target overlap in " +
                              std::to_string(max_stages) + " stages");
 
-  result.walls = box_walls(box);
+  result.walls = walls_of(box, recipe.periodic);
+  const Domain cell = cell_of(box, recipe.periodic);
   if (recipe.settle_steps > 0) {
     const Clock::time_point settle_start = Clock::now();
-    const auto [kinetic, displacement] = settle(particles, result.walls, recipe);
+    const auto [kinetic, displacement] = settle(particles, result.walls, cell, recipe);
     result.settle_kinetic_energy = kinetic;
     result.settle_largest_displacement = displacement;
     std::ostringstream line;
@@ -307,10 +329,15 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
        {&particles.vx, &particles.vy, &particles.vz, &particles.wx, &particles.wy, &particles.wz,
         &particles.fx, &particles.fy, &particles.fz, &particles.tx, &particles.ty, &particles.tz})
     std::fill(v->begin(), v->end(), 0.0);
-  for (std::size_t k = 0; k < particles.size(); ++k)
+  for (std::size_t k = 0; k < particles.size(); ++k) {
     particles.tag[k] = static_cast<std::uint32_t>(k + 1);
-  result.elastic_energy =
-      hertz_energy(particles, result.walls, effective_modulus(recipe.material, recipe.material));
+    // Inside the cell, so that the written box holds every grain.
+    const Vec3 outside = cell.images_outside(particles.position(k));
+    const Vec3 x = particles.position(k) - cell.lattice(outside.x, outside.y, outside.z);
+    particles.x[k] = x.x, particles.y[k] = x.y, particles.z[k] = x.z;
+  }
+  result.elastic_energy = hertz_energy(particles, result.walls,
+                                       effective_modulus(recipe.material, recipe.material), cell);
   result.particles = std::move(particles);
   result.box_low = box.low, result.box_high = box.high;
   std::ostringstream line;

@@ -46,6 +46,9 @@ struct PackingRecipe {
   // iterations as the whole packing took before it).
   double force_tolerance = 2e-2;
   std::uint64_t settle_steps = 100; // engine steps at the end, at half the safe time step
+  // A periodic cell instead of six walls: the packing is a piece of bulk, without the ordered
+  // layers walls make (docs/user-guide.md, "Periodic and deforming cells").
+  bool periodic = false;
 };
 
 // The pair constants of the settling steps: damped and frictional enough to bring the packing to
@@ -57,7 +60,8 @@ std::string packing_recipe_problem(const PackingRecipe& recipe);
 
 struct GeneratedPacking {
   Particles particles;     // at rest, tags 1 .. count in memory (space-filling) order
-  std::vector<Wall> walls; // x−, x+, y−, y+, z−, z+ on the box faces, normals inwards, fixed
+  std::vector<Wall> walls; // x−, x+, y−, y+, z−, z+ on the box faces, normals inwards, fixed;
+                           // none in a periodic cell, whose box is the cell
   Vec3 box_low, box_high;
 
   std::uint64_t relaxation_iterations = 0;  // FIRE iterations over all stages

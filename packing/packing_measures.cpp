@@ -12,13 +12,14 @@
 
 namespace mcdem {
 
-ContactMeasures measure_contacts(const Particles& p, const std::vector<Wall>& walls) {
+ContactMeasures measure_contacts(const Particles& p, const std::vector<Wall>& walls,
+                                 const Domain& domain) {
   ContactMeasures m;
   const std::size_t n = p.size();
   if (n == 0) return m;
   CellGrid grid;
   // With no margin the list holds exactly the pairs and walls with δ > 0.
-  const NeighborList list = build_neighbor_list(p, walls, 0.0, grid);
+  const NeighborList list = build_neighbor_list(p, walls, 0.0, grid, domain);
   double overlap_sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t contacts =
@@ -28,7 +29,7 @@ ContactMeasures measure_contacts(const Particles& p, const std::vector<Wall>& wa
       const std::uint32_t j = list.partners[s];
       if (j < i) continue;
       const double reach = p.radius[i] + p.radius[j];
-      const double overlap = reach - norm(p.position(j) - p.position(i));
+      const double overlap = reach - norm(domain.minimum_image(p.position(j) - p.position(i)));
       const double relative = overlap / (0.5 * reach);
       ++m.touching_pairs;
       overlap_sum += relative;
@@ -41,15 +42,17 @@ ContactMeasures measure_contacts(const Particles& p, const std::vector<Wall>& wa
   return m;
 }
 
-double hertz_energy(const Particles& p, const std::vector<Wall>& walls, double effective_modulus) {
+double hertz_energy(const Particles& p, const std::vector<Wall>& walls, double effective_modulus,
+                    const Domain& domain) {
   CellGrid grid;
-  const NeighborList list = build_neighbor_list(p, walls, 0.0, grid);
+  const NeighborList list = build_neighbor_list(p, walls, 0.0, grid, domain);
   double energy = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
       const std::uint32_t j = list.partners[s];
       if (j < i) continue;
-      const double overlap = p.radius[i] + p.radius[j] - norm(p.position(j) - p.position(i));
+      const double overlap =
+          p.radius[i] + p.radius[j] - norm(domain.minimum_image(p.position(j) - p.position(i)));
       energy += laws::Hertz::elastic_energy(effective_modulus,
                                             effective_radius(p.radius[i], p.radius[j]), overlap);
     }

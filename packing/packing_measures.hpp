@@ -2,6 +2,7 @@
 // What describes a static packing: how much of its box the grains fill, how many contacts hold
 // it together and how deep they are. Purely geometric (a contact is δ > 0), so it reads the same
 // for a packing made here, read from a file or left by a run.
+#include "kernel/domain.hpp"
 #include "kernel/particles.hpp"
 #include "kernel/vec3.hpp"
 #include "kernel/walls.hpp"
@@ -22,12 +23,14 @@ struct ContactMeasures {
   double mean_overlap = 0.0, largest_overlap = 0.0;
 };
 
-ContactMeasures measure_contacts(const Particles& particles, const std::vector<Wall>& walls);
+// In a periodic domain a pair through a face counts as any other.
+ContactMeasures measure_contacts(const Particles& particles, const std::vector<Wall>& walls,
+                                 const Domain& domain = {});
 
 // The Hertz energy stored in the contacts of grains and walls that share one material of
 // effective modulus E* [J] (laws/hertz.hpp).
 double hertz_energy(const Particles& particles, const std::vector<Wall>& walls,
-                    double effective_modulus);
+                    double effective_modulus, const Domain& domain = {});
 
 // Σ (4/3)π r³ over the box volume (overlaps are not subtracted: at δ/r ~ 1e-3 they remove about
 // 1e-5 of the grain volume).
