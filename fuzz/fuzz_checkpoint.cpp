@@ -111,7 +111,8 @@ const Fixture& fixture() {
     Simulation simulation{SimulationSetup(f.setup)};
     simulation.run(40);
     const auto file = scene_file.parent_path() / "valid.h5";
-    io::write_checkpoint(file, simulation, io::scene_fingerprint(f.setup));
+    io::write_checkpoint(file, simulation, io::scene_fingerprint(f.setup),
+                         io::new_run_identity("fuzz.toml"));
     std::ifstream in(file, std::ios::binary);
     f.checkpoint.assign(std::istreambuf_iterator<char>(in), {});
     return f;

@@ -22,6 +22,7 @@ add_library(mcdem_io
   probes.cpp
   progress.cpp
   run_driver.cpp
+  run_identity.cpp
   run_summary.cpp
   scene.cpp
   scene_checks.cpp

@@ -156,7 +156,7 @@ void sync_file(const std::filesystem::path& file) {
 } // namespace
 
 void write_checkpoint(const std::filesystem::path& file, const Simulation& simulation,
-                      const SceneFingerprint& scene) {
+                      const SceneFingerprint& scene, const RunIdentity& run) {
   const std::filesystem::path temporary = file.string() + ".tmp";
   try {
     const SimulationState state = simulation.state();
@@ -174,6 +174,7 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
     hdf5::write_string_attribute(root, "wall_names", wall_names(simulation.walls()));
     for (const FingerprintEntry& entry : scene)
       hdf5::write_attribute<std::uint64_t>(root, "scene." + entry.field, entry.hash);
+    write_checkpoint_run(root, run);
     const ContactReport& r = state.report;
     hdf5::write_attribute<std::uint64_t>(root, "report.coincident_centres", r.coincident_centres);
     hdf5::write_attribute<std::int32_t>(root, "report.multi.sweeps", r.multi.sweeps);

@@ -4,6 +4,7 @@
 // stopped. A checkpoint is written under a temporary name, synced and renamed over the old one, so
 // a crash at any moment leaves either the previous checkpoint or the new one, never a torn file.
 #include "integrator/simulation.hpp"
+#include "run_identity.hpp"
 #include "scene_fingerprint.hpp"
 
 #include <filesystem>
@@ -13,10 +14,10 @@ namespace mcdem::io {
 inline constexpr const char* checkpoint_file_name = "checkpoint.h5";
 inline constexpr std::uint32_t checkpoint_format_version = 2;
 
-// `scene` is the fingerprint of the setup the run started from. Throws hdf5::Hdf5Error when the
-// file cannot be written.
+// `scene` is the fingerprint of the setup the run started from, `run` the run's identity.
+// Throws hdf5::Hdf5Error when the file cannot be written.
 void write_checkpoint(const std::filesystem::path& file, const Simulation& simulation,
-                      const SceneFingerprint& scene);
+                      const SceneFingerprint& scene, const RunIdentity& run);
 
 // Throws InputError, naming the dataset or the scene field, when the file is not a checkpoint,
 // holds a state the engine could not run (an index out of range, lengths that do not match, a

@@ -5,6 +5,7 @@
 #include "hdf5_frames.hpp"
 #include "input_error.hpp"
 #include "output_error.hpp"
+#include "run_identity.hpp"
 #include "run_summary.hpp"
 
 #include <fmt/format.h>
@@ -22,7 +23,7 @@ constexpr const char* probes_name = "probes.csv";
 bool is_run_file(const std::string& name) {
   const auto starts = [&](std::string_view prefix) { return name.starts_with(prefix); };
   return name == probes_name || name == summary_file_name || name == frames_file_name ||
-         name == xdmf_file_name || name == checkpoint_file_name ||
+         name == xdmf_file_name || name == checkpoint_file_name || name == run_identity_file_name ||
          name == std::string(checkpoint_file_name) + ".tmp" || starts("probes-until-step-") ||
          starts("summary-until-step-") || starts("frames-until-step-") ||
          starts("checkpoint-until-step-");
@@ -86,9 +87,44 @@ void refuse_a_used_folder(const std::filesystem::path& directory) {
                                (directory / checkpoint_file_name).string()));
 }
 
-void remove_run_files(const std::filesystem::path& directory) {
-  for (const auto& file : run_files_in(directory))
+std::optional<std::string> another_run_in(const std::filesystem::path& directory,
+                                          const std::filesystem::path& checkpoint) {
+  const auto found = run_files_in(directory);
+  if (found.empty()) return std::nullopt;
+  const std::optional<RunIdentity> folder = folder_run(directory);
+  const std::optional<RunIdentity> continued = checkpoint_run(checkpoint);
+  if (folder && continued) {
+    if (folder->id == continued->id) return std::nullopt;
+  } else {
+    std::error_code error;
+    const std::filesystem::path parent =
+        checkpoint.has_parent_path() ? checkpoint.parent_path() : std::filesystem::path(".");
+    if (std::filesystem::equivalent(parent, directory, error)) return std::nullopt;
+  }
+  return fmt::format("{} holds {}, and {} belongs to {}", directory.string(),
+                     folder ? folder->describe()
+                            : fmt::format("the files of a run that records no identity ({})",
+                                          found.front().filename().string()),
+                     checkpoint.string(),
+                     continued ? continued->describe()
+                               : std::string("a run that records no identity"));
+}
+
+void refuse_another_runs_folder(const std::filesystem::path& directory,
+                                const std::filesystem::path& checkpoint) {
+  if (const auto other = another_run_in(directory, checkpoint))
+    throw InputError(fmt::format("{}: a restart continues its checkpoint's run only in the folder "
+                                 "of that run or an empty one; give another --out, or add "
+                                 "--overwrite to replace the folder's files",
+                                 *other));
+}
+
+void remove_run_files(const std::filesystem::path& directory, const std::filesystem::path& keep) {
+  for (const auto& file : run_files_in(directory)) {
+    std::error_code error;
+    if (!keep.empty() && std::filesystem::equivalent(file, keep, error)) continue;
     std::filesystem::remove(file);
+  }
 }
 
 std::filesystem::path unused_name(const std::filesystem::path& directory, const std::string& stem,

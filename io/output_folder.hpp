@@ -1,11 +1,14 @@
 #pragma once
 // What a run may do to the files already in its output folder. Nothing written by a run is lost
 // or overwritten by a later one: a new run into a folder that holds another run's files is
-// refused unless the user asks to overwrite them (--overwrite); a restart continues the folder's
-// files and sets the ones it cannot continue aside under names no other file has. Every check
+// refused unless the user asks to overwrite them (--overwrite); a restart continues the files of
+// its own run (an empty folder too) and sets the ones it cannot continue aside under names no
+// other file has, and is refused, as a new run is, in the folder of another run. Every check
 // that can refuse a run comes before any of these, so a refused run leaves the folder as it was.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace mcdem::io {
@@ -17,8 +20,21 @@ std::vector<std::filesystem::path> run_files_in(const std::filesystem::path& dir
 // Throws InputError naming the files when `directory` holds another run's files.
 void refuse_a_used_folder(const std::filesystem::path& directory);
 
-// Deletes those files, for a new run the user asked to write over them.
-void remove_run_files(const std::filesystem::path& directory);
+// Before a restart from `checkpoint`: what stands against continuing in `directory`, when it
+// holds the files of another run than the checkpoint's (run_identity.hpp): which run the folder
+// holds and which the checkpoint belongs to. A folder or a checkpoint that records no identity
+// (written before runs had one) is taken for the run of the folder the checkpoint lies in.
+std::optional<std::string> another_run_in(const std::filesystem::path& directory,
+                                          const std::filesystem::path& checkpoint);
+
+// Throws InputError, saying what to do, when another_run_in finds another run.
+void refuse_another_runs_folder(const std::filesystem::path& directory,
+                                const std::filesystem::path& checkpoint);
+
+// Deletes those files, for a run the user asked to write over them; `keep`, the checkpoint a
+// restart continues from, stays even when it lies among them.
+void remove_run_files(const std::filesystem::path& directory,
+                      const std::filesystem::path& keep = {});
 
 // `directory`/`stem``extension`, or with -2, -3, … after the stem when that name is taken.
 std::filesystem::path unused_name(const std::filesystem::path& directory, const std::string& stem,

@@ -14,6 +14,7 @@
 #include "output_folder.hpp"
 #include "probes.hpp"
 #include "progress.hpp"
+#include "run_identity.hpp"
 #include "run_summary.hpp"
 #include "scene.hpp"
 #include "scene_fingerprint.hpp"
@@ -220,6 +221,11 @@ void describe_output(const Scene& scene, const std::filesystem::path& directory,
     fmt::print(out, "restart        from step {} (t = {:.6g} s) of {}, {} steps left\n",
                restart_state->step, restart_state->time, options.restart->string(),
                scene.steps - restart_state->step);
+    if (const auto other = another_run_in(directory, *options.restart))
+      fmt::print(out,
+                 "output folder  {}: `mcdem run` refuses the restart unless given another --out "
+                 "or --overwrite\n",
+                 *other);
   } else if (!run_files_in(directory).empty()) {
     fmt::print(out,
                "output folder  {} holds another run's files: `mcdem run` refuses it unless "
@@ -314,15 +320,28 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   std::filesystem::path directory;
   std::optional<SimulationState> restart_state;
   SceneFingerprint fingerprint;
+  RunIdentity run;
+  // Whether the folder's files are another run's that the user asked to replace.
+  bool replace_files = false;
   // Everything that can refuse the run comes before the first change to the output folder.
   try {
     scene = read_scene(scene_file);
     directory = output_directory(scene, options);
     fingerprint = scene_fingerprint(scene.setup);
-    if (options.restart)
+    if (options.restart) {
       restart_state = restart_from(*options.restart, scene);
-    else if (!options.overwrite)
-      refuse_a_used_folder(directory);
+      replace_files = options.overwrite && another_run_in(directory, *options.restart);
+      if (!options.overwrite) refuse_another_runs_folder(directory, *options.restart);
+      // A checkpoint written before runs had identities continues the run of the folder it lies
+      // in, and gets one when that folder has none.
+      std::optional<RunIdentity> continued = checkpoint_run(*options.restart);
+      if (!continued && !replace_files) continued = folder_run(directory);
+      run = continued ? *continued : new_run_identity(scene_file);
+    } else {
+      if (!options.overwrite) refuse_a_used_folder(directory);
+      replace_files = options.overwrite;
+      run = new_run_identity(scene_file);
+    }
   } catch (const InputError& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
     return ExitStatus::refused;
@@ -362,7 +381,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     if (error)
       throw InputError(fmt::format("{}: cannot create the output directory: {}", directory.string(),
                                    error.message()));
-    if (!restart_state && options.overwrite) remove_run_files(directory);
+    if (replace_files) remove_run_files(directory, options.restart.value_or(""));
     if (frame_settings.enabled) {
       // A restart replaces the frames after its step: a copy keeps them, and goes back in the
       // file's place when the restart cannot continue it (a file of other grains, a full disk).
@@ -398,6 +417,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       rename_other_checkpoint_aside(directory, *options.restart);
     }
     probes.emplace(probes_file, scene.output.probes, started->walls());
+    if (const auto kept = folder_run(directory); !kept || kept->id != run.id)
+      write_folder_run(directory, run);
   } catch (const std::invalid_argument& error) {
     fmt::print(stderr, "mcdem: {}: {}\n", options.restart.value_or(scene_file).string(),
                error.what());
@@ -475,7 +496,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   };
   const auto write_the_checkpoint = [&] {
     write_output(checkpoint_file,
-                 [&] { write_checkpoint(checkpoint_file, simulation, fingerprint); });
+                 [&] { write_checkpoint(checkpoint_file, simulation, fingerprint, run); });
   };
   bool inside_step = false; // a step that fails midway may leave its contact state torn
   try {

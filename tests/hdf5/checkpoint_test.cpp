@@ -56,7 +56,7 @@ TEST_P(Restart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
   Simulation first{SimulationSetup(setup)};
   first.run(70);
   const auto file = folder.path() / checkpoint_file_name;
-  write_checkpoint(file, first, scene_fingerprint(setup));
+  write_checkpoint(file, first, scene_fingerprint(setup), new_run_identity("scene.toml"));
   const std::uint64_t rebuilds_before = first.rebuild_count();
   Simulation continued(SimulationSetup(setup), read_checkpoint(file, setup));
   expect_same_state(first, continued);
@@ -74,7 +74,8 @@ TEST(Checkpoint, OfAnotherSceneIsRefused) {
   io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
   const auto file = folder.path() / checkpoint_file_name;
-  write_checkpoint(file, Simulation(SimulationSetup(setup)), scene_fingerprint(setup));
+  write_checkpoint(file, Simulation(SimulationSetup(setup)), scene_fingerprint(setup),
+                   new_run_identity("scene.toml"));
 
   SimulationSetup other_dt = setup;
   other_dt.dt *= 0.5;
@@ -104,11 +105,11 @@ TEST(Checkpoint, ReplacesTheOldOneThroughATemporaryName) {
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
   const auto file = folder.path() / checkpoint_file_name;
   Simulation simulation{SimulationSetup(setup)};
-  write_checkpoint(file, simulation, scene_fingerprint(setup));
+  write_checkpoint(file, simulation, scene_fingerprint(setup), new_run_identity("scene.toml"));
   simulation.run(5);
   // What a crash during an earlier write would have left.
   folder.write(std::string(checkpoint_file_name) + ".tmp", "half a file");
-  write_checkpoint(file, simulation, scene_fingerprint(setup));
+  write_checkpoint(file, simulation, scene_fingerprint(setup), new_run_identity("scene.toml"));
   EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
   EXPECT_EQ(read_checkpoint(file, setup).step, 5u);
 }

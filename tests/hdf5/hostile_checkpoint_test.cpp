@@ -29,7 +29,7 @@ protected:
     setup = hdf5_testing::dense_setup(effects);
     Simulation simulation{SimulationSetup(setup)};
     simulation.run(30);
-    write_checkpoint(file, simulation, scene_fingerprint(setup));
+    write_checkpoint(file, simulation, scene_fingerprint(setup), new_run_identity("scene.toml"));
   }
 
   template <class T> std::vector<T> stored(const std::string& dataset) {

@@ -1,7 +1,9 @@
 // `mcdem run` and its output folder: nothing a run wrote is lost or overwritten by a later run
 // or restart, a refused run or restart leaves every file as it was, a restart from a checkpoint
 // of another scene is refused naming the field that differs (gravity may change), and the
-// command printed after an interrupt continues the run as printed.
+// command printed after an interrupt continues the run as printed. A restart continues only its
+// checkpoint's run: it refuses the folder of another run, even of the same scene, and leaves it
+// as it was.
 #include "io/checkpoint.hpp"
 #include "io/folder_snapshot.hpp"
 #include "io/hdf5_file.hpp"
@@ -57,13 +59,14 @@ protected:
   }
 
   // Runs `arguments`, expects exit 2 with `reason` on stderr, and the folder as it was.
-  void expect_refused_untouched(const std::string& arguments, std::string_view reason) {
+  Outcome expect_refused_untouched(const std::string& arguments, std::string_view reason) {
     const FolderSnapshot before = snapshot(out);
     const Outcome outcome = run_mcdem(folder, arguments);
     EXPECT_EQ(outcome.status, 2) << outcome.err;
     EXPECT_EQ(outcome.err.rfind("mcdem: ", 0), 0u) << outcome.err;
     EXPECT_NE(outcome.err.find(reason), std::string::npos) << outcome.err << "\nwanted " << reason;
     EXPECT_TRUE(snapshot(out) == before) << arguments << " changed the folder";
+    return outcome;
   }
 
   ScratchFolder folder;
@@ -73,7 +76,7 @@ protected:
 TEST_F(HostileRestart, ANewRunIntoAFolderOfAnotherRunIsRefusedUnlessToldToOverwrite) {
   expect_refused_untouched("run long.toml --out out --threads 1",
                            "holds the files of another run (checkpoint.h5, frames.h5, "
-                           "frames.xdmf, probes.csv and 1 more)");
+                           "frames.xdmf, probes.csv and 2 more)");
   const Outcome overwritten = run_mcdem(folder, "run long.toml --out out --threads 1 --overwrite");
   ASSERT_EQ(overwritten.status, 0) << overwritten.err;
   const h5::Handle frames = h5::open_file(out / "frames.h5", false);
@@ -110,6 +113,92 @@ TEST_F(HostileRestart, RestartingTwiceFromTheSameCheckpointKeepsEveryProbeRowAnd
   const h5::Handle kept = h5::open_file(out / "frames-until-step-300.h5", false);
   EXPECT_EQ(h5::read_all<std::uint64_t>(kept.get(), "step"),
             (std::vector<std::uint64_t>{0, 50, 100, 150, 200, 250, 300}));
+}
+
+// The same scene with another friction, which a restart may change: the scene's fingerprint
+// matches the checkpoint's, and only the run's identity tells the two runs apart.
+std::string with_other_friction(std::string text) {
+  const std::string friction = "friction = 0.3";
+  return text.replace(text.find(friction), friction.size(), "friction = 0.5");
+}
+
+std::vector<std::uint64_t> frame_steps(const std::filesystem::path& frames) {
+  const h5::Handle file = h5::open_file(frames, false);
+  return h5::read_all<std::uint64_t>(file.get(), "step");
+}
+
+TEST_F(HostileRestart, ARestartIntoTheFolderOfAnotherRunIsRefusedAndChangesNothing) {
+  folder.write("slippery.toml", with_other_friction(scene(300)));
+  ASSERT_EQ(run_mcdem(folder, "run slippery.toml --out other --threads 1").status, 0);
+  out = folder.path() / "other";
+  // Continuing saved.h5 there would put its frames after those of the other run.
+  const Outcome refused =
+      expect_refused_untouched("run long.toml --out other --threads 1 --restart saved.h5",
+                               "other holds the run of slippery.toml started ");
+  for (const std::string part : {", and saved.h5 belongs to the run of short.toml started ",
+                                 "give another --out, or add --overwrite"})
+    EXPECT_NE(refused.err.find(part), std::string::npos) << part << "\n" << refused.err;
+  // The folder's own run continues there.
+  folder.write("slippery_longer.toml", with_other_friction(scene(400)));
+  EXPECT_EQ(run_mcdem(folder, "run slippery_longer.toml --out other --threads 1 --restart "
+                              "other/checkpoint.h5")
+                .status,
+            0);
+  const Outcome check =
+      run_mcdem(folder, "check long.toml --out other --threads 1 --restart saved.h5");
+  EXPECT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("refuses the restart unless given another --out"), std::string::npos)
+      << check.out;
+}
+
+TEST_F(HostileRestart, OverwriteReplacesAnotherRunsFilesBeforeARestart) {
+  folder.write("slippery.toml", with_other_friction(scene(300)));
+  ASSERT_EQ(run_mcdem(folder, "run slippery.toml --out other --threads 1").status, 0);
+  const Outcome replaced =
+      run_mcdem(folder, "run long.toml --out other --threads 1 --restart saved.h5 --overwrite");
+  ASSERT_EQ(replaced.status, 0) << replaced.err;
+  // Only the continuation of saved.h5: its frames from the restart step on, and nothing of the
+  // other run set aside.
+  EXPECT_EQ(frame_steps(folder.path() / "other" / "frames.h5"),
+            (std::vector<std::uint64_t>{100, 150, 200, 250, 300}));
+  for (const auto& entry : std::filesystem::directory_iterator(folder.path() / "other"))
+    EXPECT_EQ(entry.path().filename().string().find("-until-step-"), std::string::npos)
+        << entry.path();
+  EXPECT_EQ(contents(folder.path() / "other" / "run.toml"), contents(out / "run.toml"));
+}
+
+TEST_F(HostileRestart, ARestartContinuesItsRunInAnEmptyFolderAndThenThere) {
+  ASSERT_EQ(run_mcdem(folder, "run long.toml --out copy --threads 1 --restart saved.h5").status, 0);
+  EXPECT_EQ(contents(folder.path() / "copy" / "run.toml"), contents(out / "run.toml"));
+  // The same checkpoint again, and the copy's own: both belong to the run the folder holds.
+  const Outcome again =
+      run_mcdem(folder, "run long.toml --out copy --threads 1 --restart saved.h5");
+  EXPECT_EQ(again.status, 0) << again.err;
+  folder.write("longer.toml", scene(400));
+  const Outcome back =
+      run_mcdem(folder, "run longer.toml --out out --threads 1 --restart copy/checkpoint.h5");
+  EXPECT_EQ(back.status, 0) << back.err;
+}
+
+TEST_F(HostileRestart, ACheckpointWithoutARunIdentityContinuesOnlyTheFolderItLiesIn) {
+  folder.write("longer.toml", scene(400));
+  // As written before runs had identities.
+  for (const auto& checkpoint : {folder.path() / "saved.h5", out / checkpoint_file_name}) {
+    const h5::Handle file = h5::open_file(checkpoint, true);
+    for (const char* attribute : {"run.id", "run.scene", "run.started"})
+      ASSERT_GE(H5Adelete(file.get(), attribute), 0);
+  }
+  expect_refused_untouched("run long.toml --out out --threads 1 --restart saved.h5",
+                           "saved.h5 belongs to a run that records no identity");
+  std::filesystem::remove(out / "run.toml");
+  const Outcome own = run_mcdem(folder, "run long.toml --out out --threads 1 --restart "
+                                        "out/checkpoint.h5");
+  EXPECT_EQ(own.status, 0) << own.err;
+  // The continuation now has an identity, which its checkpoints carry.
+  EXPECT_NE(contents(out / "run.toml").find("scene = 'long.toml'"), std::string::npos);
+  EXPECT_EQ(run_mcdem(folder, "run long.toml --out other --threads 1").status, 0);
+  expect_refused_untouched("run longer.toml --out out --threads 1 --restart other/checkpoint.h5",
+                           "out holds the run of long.toml started ");
 }
 
 TEST_F(HostileRestart, ARestartWithNothingLeftToRunIsRefusedAndChangesNothing) {

@@ -153,6 +153,7 @@ TEST(RunSummary, ItsSummaryMakesAFolderUsed) {
   folder.write("scene.toml", base_scene);
   ASSERT_EQ(run_mcdem(folder, "run scene.toml --threads 1").status, 0);
   std::filesystem::remove(folder.path() / "out/probes.csv");
+  std::filesystem::remove(folder.path() / "out/run.toml");
   const Outcome again = run_mcdem(folder, "run scene.toml --threads 1");
   EXPECT_EQ(again.status, 2);
   EXPECT_NE(again.err.find("holds the files of another run (summary.toml)"), std::string::npos)
