@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <fstream>
 #include <string>
 
 namespace mcdem::io {
@@ -49,6 +50,35 @@ std::string checkpoint_step(const std::filesystem::path& checkpoint) {
   } catch (const hdf5::Hdf5Error&) {
     return "unknown";
   }
+}
+
+// The step of the last whole row of a probes file, as text for a file name; "unknown" when it
+// has none. A row cut short by a signal has no line end. Only the file's end is read: a long
+// run's probes can be large, and a row is a few hundred bytes.
+std::string last_probe_step(const std::filesystem::path& probes) {
+  constexpr std::streamoff tail_bytes = 1 << 20;
+  std::ifstream in(probes, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (!in || size <= 0) return "unknown";
+  const std::streamoff tail = std::min(size, tail_bytes);
+  std::string text(static_cast<std::size_t>(tail), '\0');
+  in.seekg(size - tail);
+  in.read(text.data(), tail);
+  std::string step = "unknown";
+  std::size_t start = 0;
+  // A tail that starts inside a row starts after that row's end.
+  if (tail < size) {
+    start = text.find('\n');
+    if (start == std::string::npos) return step;
+    ++start;
+  }
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    const std::string_view line(text.data() + start, end - start);
+    const std::string_view first = line.substr(0, line.find(','));
+    if (!first.empty() && first.find_first_not_of("0123456789") == std::string_view::npos)
+      step = first;
+  }
+  return step;
 }
 
 // The last step a run summary names, as text for a file name; "unknown" when it cannot be read.
@@ -153,11 +183,11 @@ std::filesystem::path copy_later_frames_aside(const std::filesystem::path& direc
   return copy;
 }
 
-std::filesystem::path rename_probes_aside(const std::filesystem::path& directory,
-                                          std::uint64_t step) {
+std::filesystem::path rename_probes_aside(const std::filesystem::path& directory) {
   const auto probes = directory / probes_name;
   if (!std::filesystem::exists(probes)) return {};
-  const auto kept = unused_name(directory, fmt::format("probes-until-step-{}", step), ".csv");
+  const auto kept =
+      unused_name(directory, fmt::format("probes-until-step-{}", last_probe_step(probes)), ".csv");
   std::filesystem::rename(probes, kept);
   return kept;
 }

@@ -13,8 +13,8 @@
 
 namespace mcdem::io {
 
-// The files of an earlier run found in `directory` (probes, summary, frames, checkpoint and the
-// files a restart sets aside).
+// The files of an earlier run found in `directory` (probes, summary, frames, checkpoint, the
+// run's identity and the files a restart sets aside).
 std::vector<std::filesystem::path> run_files_in(const std::filesystem::path& directory);
 
 // Throws InputError naming the files when `directory` holds another run's files.
@@ -45,10 +45,9 @@ std::filesystem::path unused_name(const std::filesystem::path& directory, const 
 std::filesystem::path copy_later_frames_aside(const std::filesystem::path& directory,
                                               std::uint64_t step);
 
-// Renames probes.csv, whose rows a restart from `step` does not repeat, and returns the new name
-// (empty when there was no probes file).
-std::filesystem::path rename_probes_aside(const std::filesystem::path& directory,
-                                          std::uint64_t step);
+// Renames probes.csv, which a restart starts again, after the last step it has a row of, and
+// returns the new name (empty when there was no probes file).
+std::filesystem::path rename_probes_aside(const std::filesystem::path& directory);
 
 // Renames summary.toml, which describes the run a restart continues, after the last step it
 // names, and returns the new name (empty when there was no summary).

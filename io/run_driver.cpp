@@ -412,7 +412,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       }
     }
     if (restart_state) {
-      rename_probes_aside(directory, started->step_count());
+      rename_probes_aside(directory);
       rename_summary_aside(directory);
       rename_other_checkpoint_aside(directory, *options.restart);
     }
@@ -445,6 +445,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   }
   Simulation& simulation = *started;
   const std::uint64_t first = simulation.step_count();
+  const double first_time = simulation.time();
   if (!restart_state) probes->accumulate(simulation.last_report());
   // A restart counts the state it continues from as the start.
   EnergyBudget budget(simulation, gravity);
@@ -584,7 +585,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   if (checkpoint_written) written.push_back(checkpoint_file.string());
   fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "
              "wrote {}\n",
-             ran, simulation.time(), seconds, static_cast<double>(ran) / seconds, thread_count(),
+             ran, simulation.time() - first_time, seconds, static_cast<double>(ran) / seconds,
+             thread_count(),
              fmt::join(written, ", "));
   fmt::print("{}", timing_breakdown(done));
   return summary_written ? ExitStatus::done : ExitStatus::output_failed;

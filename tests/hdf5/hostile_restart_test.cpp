@@ -108,7 +108,8 @@ TEST_F(HostileRestart, RestartingTwiceFromTheSameCheckpointKeepsEveryProbeRowAnd
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(contents(out / "checkpoint-until-step-300.h5"), checkpoint_300);
   EXPECT_EQ(contents(out / "probes-until-step-100.csv"), first_rows);
-  EXPECT_EQ(contents(out / "probes-until-step-100-2.csv"), continued_rows);
+  // Named, like the frames and the summary kept aside, after the last step they hold.
+  EXPECT_EQ(contents(out / "probes-until-step-300.csv"), continued_rows);
   // The frames of steps 150 to 300 from the first restart, which the second one replaced.
   const h5::Handle kept = h5::open_file(out / "frames-until-step-300.h5", false);
   EXPECT_EQ(h5::read_all<std::uint64_t>(kept.get(), "step"),
@@ -199,6 +200,20 @@ TEST_F(HostileRestart, ACheckpointWithoutARunIdentityContinuesOnlyTheFolderItLie
   EXPECT_EQ(run_mcdem(folder, "run long.toml --out other --threads 1").status, 0);
   expect_refused_untouched("run longer.toml --out out --threads 1 --restart other/checkpoint.h5",
                            "out holds the run of long.toml started ");
+}
+
+TEST_F(HostileRestart, TheEndOfARestartSaysTheStepsAndTheTimeItRan) {
+  const Outcome continued = restart("long.toml");
+  ASSERT_EQ(continued.status, 0) << continued.err;
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(continued.out, match,
+                                std::regex(R"(mcdem: (\d+) steps \((\S+) s simulated\))")))
+      << continued.out;
+  EXPECT_EQ(match[1], "200");
+  const h5::Handle checkpoint = h5::open_file(folder.path() / "saved.h5", false);
+  const double dt = h5::read_attribute<double>(checkpoint.get(), "dt");
+  // Printed to 6 significant digits: the steps from 100 to 300, not the end time 300 dt.
+  EXPECT_NEAR(std::stod(match[2]), 200 * dt, 1e-5 * 200 * dt) << continued.out;
 }
 
 TEST_F(HostileRestart, ARestartWithNothingLeftToRunIsRefusedAndChangesNothing) {
@@ -320,7 +335,9 @@ TEST(RestartHint, TheCommandPrintedAfterAnInterruptContinuesTheRunAsPrinted) {
       std::regex_replace(hint, std::regex("^mcdem "), fmt::format("'{}' ", MCDEM_EXECUTABLE));
   const Outcome continued = run_mcdem(folder, command.substr(command.find(' ') + 1));
   EXPECT_EQ(continued.status, 0) << hint << "\n" << continued.err;
-  EXPECT_TRUE(std::filesystem::exists(out / fmt::format("probes-until-step-{}.csv", step)));
+  // Its last row is of the last step on the probes' grid of 10 the run made.
+  EXPECT_TRUE(
+      std::filesystem::exists(out / fmt::format("probes-until-step-{}.csv", step - step % 10)));
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "out")) << "the hint continued elsewhere";
 }
 

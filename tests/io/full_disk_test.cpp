@@ -136,7 +136,16 @@ TEST(HostileDisk, AFailedWriteKeepsTheLastCheckpointAndTheRunContinuesFromIt) {
   const std::string probes = contents(folder.path() / "out" / "probes.csv");
   expect_whole_rows(probes);
   EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1 + 1601) << "steps 400 to 2000";
-  EXPECT_TRUE(std::filesystem::exists(folder.path() / "out" / "probes-until-step-400.csv"));
+  // The earlier probes, named after their last whole row, which is past the restart's step.
+  std::filesystem::path kept;
+  for (const auto& entry : std::filesystem::directory_iterator(folder.path() / "out"))
+    if (entry.path().filename().string().starts_with("probes-until-step-")) kept = entry.path();
+  ASSERT_FALSE(kept.empty());
+  const std::string earlier = contents(kept);
+  const std::size_t last_row = earlier.rfind('\n', earlier.size() - 2) + 1;
+  const std::string last_step = earlier.substr(last_row, earlier.find(',', last_row) - last_row);
+  EXPECT_GT(std::stoul(last_step), 400u);
+  EXPECT_EQ(kept.filename(), fmt::format("probes-until-step-{}.csv", last_step));
 }
 
 TEST(HostileDisk, ACheckpointThatDoesNotFitLeavesNeitherACheckpointNorATornFile) {
