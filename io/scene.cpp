@@ -440,17 +440,25 @@ void check_interactions_cover(TomlTable& top, const std::vector<InteractionEntry
   std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   for (const auto& e : entries)
     listed.insert(std::minmax(e.pair.first, e.pair.second));
-  const auto require = [&](std::uint32_t a, std::uint32_t b, const std::string& why) {
+  // The refusal points at the key that brings the pair together: the grains' material, or the
+  // wall's.
+  const auto require = [&](std::uint32_t a, std::uint32_t b, TomlTable table, std::string_view key,
+                           const std::string& why) {
     if (!listed.contains(std::minmax(a, b)))
-      top.fail_here(fmt::format("no [[interactions]] entry for materials '{}' and '{}' ({})",
-                                names.materials[a].name, names.materials[b].name, why));
+      table.fail(key, fmt::format("no [[interactions]] entry for materials '{}' and '{}' ({})",
+                                  names.materials[a].name, names.materials[b].name, why));
   };
+  TomlTable particles = *top.optional_table("particles");
+  const char* grain_key =
+      particles.contains("materials_by_type") ? "materials_by_type" : "material";
   for (auto a : grain_materials)
     for (auto b : grain_materials)
-      require(a, b, "their grains can touch");
+      require(a, b, particles, grain_key, "their grains can touch");
+  const std::vector<TomlTable> wall_tables = top.tables("walls");
   for (auto a : grain_materials)
-    for (const Wall& w : walls)
-      require(a, w.material, fmt::format("grains meet wall '{}'", w.name));
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      require(a, walls[w].material, wall_tables[w], "material",
+              fmt::format("grains meet wall '{}'", walls[w].name));
 }
 
 struct TimeInput {

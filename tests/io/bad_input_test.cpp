@@ -151,7 +151,16 @@ TEST_F(BadInput, AMaterialPairWithoutInteraction) {
                "[[interactions]]"),
       "material = \"glass\"\n\n[[walls]]\nname = \"lid\"",
       "material = \"steel\"\n\n[[walls]]\nname = \"lid\"");
-  expect_refused_with(text, {"scene.toml", "'glass' and 'steel'", "wall 'floor'"});
+  expect_refused_at(text, "material = \"steel\"", "walls[0].material: no [[interactions]] entry",
+                    "materials 'glass' and 'steel' (grains meet wall 'floor')");
+  // Grains of a material that has no entry with itself: the grains' key is named.
+  const auto grains = replaced(
+      replaced(base, "[[interactions]]",
+               "[[materials]]\nname = \"steel\"\nyoungs_modulus = 2e11\npoisson_ratio = 0.3\n"
+               "density = 7800.0\n\n[[interactions]]"),
+      "[particles]\nmaterial = \"glass\"", "[particles]\nmaterial = \"steel\"");
+  expect_refused_at(grains, "material = \"steel\"", "particles.material: no [[interactions]]",
+                    "materials 'steel' and 'steel' (their grains can touch)");
 }
 
 TEST_F(BadInput, RollingWithoutFriction) {
