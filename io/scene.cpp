@@ -280,7 +280,10 @@ ParticleRecords read_lattice(TomlTable& lattice) {
     lattice.fail("spacing", fmt::format("is {} m, less than the largest diameter {} m: the "
                                         "generated grains would overlap",
                                         spec.spacing, 2.0 * spec.largest_radius));
-  if (auto seed = lattice.optional_integer("seed")) spec.seed = static_cast<std::uint64_t>(*seed);
+  if (auto seed = lattice.optional_integer("seed")) {
+    if (*seed < 0) lattice.fail("seed", fmt::format("is {}; it must be an integer ≥ 0", *seed));
+    spec.seed = static_cast<std::uint64_t>(*seed);
+  }
   spec.velocity = lattice.optional_vector("velocity").value_or(Vec3{});
   lattice.reject_unknown_keys();
   check_lattice_size(spec, [&](std::string_view message) { lattice.fail("counts", message); });

@@ -163,6 +163,12 @@ TEST_F(BadInput, AMaterialPairWithoutInteraction) {
                     "materials 'steel' and 'steel' (their grains can touch)");
 }
 
+TEST_F(BadInput, ANegativeSeed) {
+  // Cast to the generator's unsigned seed it would silently run another packing.
+  expect_refused_at(replaced(base, "radius = 0.01", "radius_range = [0.009, 0.01]\nseed = -1"),
+                    "seed", "particles.lattice.seed", "is -1; it must be an integer ≥ 0");
+}
+
 TEST_F(BadInput, RollingWithoutFriction) {
   const auto text = replaced(replaced(base, "friction = true", "friction = false"),
                              "rolling = false", "rolling = true");
