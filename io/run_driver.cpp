@@ -28,7 +28,9 @@
 #include <cerrno>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <new>
+#include <numbers>
 #include <system_error>
 
 namespace mcdem::io {
@@ -50,6 +52,40 @@ std::string describe_bytes(std::size_t bytes) {
   return fmt::format("{:.2f} MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
 }
 
+// The density the grains of `material` have, and whether the scene or the particle file gave it;
+// empty for a material no grain has (a wall's).
+std::string describe_density(const Scene& scene, const Particles& p, std::uint32_t material) {
+  double lowest = std::numeric_limits<double>::infinity(), highest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.material[i] != material) continue;
+    const double density = p.mass(i) / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3));
+    lowest = std::min(lowest, density), highest = std::max(highest, density);
+  }
+  if (highest == 0.0) return "";
+  // Mass and volume round apart: equal densities differ in the last digits only.
+  const std::string value = highest - lowest > 1e-9 * highest
+                                ? fmt::format("{:.6g} to {:.6g}", lowest, highest)
+                                : fmt::format("{:.6g}", highest);
+  if (!scene.densities_from_file.contains(material))
+    return fmt::format(", density {} kg/m^3 from the scene", value);
+  return fmt::format(
+      ", density {} kg/m^3 from {}{}", value, scene.particle_source.string(),
+      scene.setup.materials.material(material).density > 0.0 ? " (the scene's is not used)" : "");
+}
+
+// How a wall moves: fixed, at a constant velocity, or through the knots of its program.
+std::string describe_motion(const Wall& wall, const std::vector<double>& program_times) {
+  if (!wall.motion.moves()) return "fixed";
+  const auto vector = [](Vec3 v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); };
+  if (program_times.empty())
+    return fmt::format("moving at {} m/s", vector(wall.motion.velocity(0.0)));
+  std::string knots;
+  for (double t : program_times)
+    knots += fmt::format("{}t = {:.6g} s at {}", knots.empty() ? "" : ", ", t,
+                         vector(wall.initial_point + wall.motion.displacement(t)));
+  return fmt::format("programmed: {}, then held", knots);
+}
+
 void describe(const Scene& scene, const Simulation& simulation, const RunOptions& options,
               std::ostream& out) {
   const SimulationSetup& s = scene.setup;
@@ -65,15 +101,18 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "radius         {:.6g} to {:.6g} m (mean {:.6g} m)\n", *smallest, *largest, mean);
   for (std::size_t m = 0; m < simulation.materials().size(); ++m) {
     const Material& material = simulation.materials().material(static_cast<std::uint32_t>(m));
-    fmt::print(out, "material       {}: E = {:.6g} Pa, nu = {:.6g}\n", material.name,
-               material.youngs_modulus, material.poisson_ratio);
+    fmt::print(out, "material       {}: E = {:.6g} Pa, nu = {:.6g}{}\n", material.name,
+               material.youngs_modulus, material.poisson_ratio,
+               describe_density(scene, p, static_cast<std::uint32_t>(m)));
   }
-  for (const Wall& w : simulation.walls())
+  for (std::size_t k = 0; k < simulation.walls().size(); ++k) {
+    const Wall& w = simulation.walls()[k];
     fmt::print(out,
                "wall           {}: point ({:.6g}, {:.6g}, {:.6g}), normal ({:.3g}, {:.3g}, "
                "{:.3g}), {}\n",
                w.name, w.point.x, w.point.y, w.point.z, w.normal.x, w.normal.y, w.normal.z,
-               w.motion.moves() ? "moving" : "fixed");
+               describe_motion(w, scene.wall_program_times[k]));
+  }
   fmt::print(out, "gravity        ({:.6g}, {:.6g}, {:.6g}) m/s^2\n", s.gravity.x, s.gravity.y,
              s.gravity.z);
   const TimeStepBound& bound = scene.time_step_bound;
@@ -92,8 +131,9 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "compiled laws  {}\n", compiled);
   if (simulation.model().induced_overlap()) {
     const MultiContactSettings& mc = simulation.multi_contact();
-    fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, {} sums, gap {:.6g} m",
-               mc.geometric_factor, to_string(mc.coupling), to_string(mc.precision), mc.gap);
+    fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, {} sums, gap {:.6g} m {}",
+               mc.geometric_factor, to_string(mc.coupling), to_string(mc.precision), mc.gap,
+               mc.grow_gap ? "(grows to 1.5 x the largest induced overlap)" : "(fixed)");
     if (mc.coupling == Coupling::iterated)
       fmt::print(out, ", tolerance {:.3g}, at most {} sweeps, relaxation {:.3g}", mc.tolerance,
                  mc.max_sweeps, mc.relaxation);
@@ -301,6 +341,8 @@ ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOp
     const Simulation simulation(std::move(setup));
     describe(scene, simulation, options, out);
     describe_output(scene, directory, restart_state, options, out);
+    for (const std::string& warning : scene.warnings)
+      fmt::print(out, "warning        {}\n", warning);
     for (const std::string& warning : start_warnings(simulation))
       fmt::print(out, "warning        {}\n", warning);
     fmt::print(out, "ok\n");
@@ -373,6 +415,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       started.emplace(std::move(scene.setup), std::move(*restart_state));
     else
       started.emplace(std::move(scene.setup));
+    for (const std::string& warning : scene.warnings)
+      fmt::print(stderr, "mcdem: warning: {}\n", warning);
     if (!restart_state)
       for (const std::string& warning : start_warnings(*started))
         fmt::print(stderr, "mcdem: warning: {}\n", warning);
@@ -586,8 +630,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "
              "wrote {}\n",
              ran, simulation.time() - first_time, seconds, static_cast<double>(ran) / seconds,
-             thread_count(),
-             fmt::join(written, ", "));
+             thread_count(), fmt::join(written, ", "));
   fmt::print("{}", timing_breakdown(done));
   return summary_written ? ExitStatus::done : ExitStatus::output_failed;
 }

@@ -250,6 +250,7 @@ std::vector<InteractionEntry> read_interactions(TomlTable& top, const MaterialNa
 struct ParticleInput {
   ParticleRecords grains;
   std::set<std::uint32_t> materials_used;
+  std::set<std::uint32_t> densities_from_file;
 };
 
 ParticleRecords read_lattice(TomlTable& lattice) {
@@ -355,6 +356,8 @@ ParticleInput read_particles(TomlTable& top, const std::filesystem::path& folder
             by_type ? "materials_by_type" : "material",
             fmt::format("material '{}' needs a density: the grains' source gives none", m.name));
       r.init.density = m.density;
+    } else {
+      input.densities_from_file.insert(found->second);
     }
   }
   particles->reject_unknown_keys();
@@ -365,6 +368,7 @@ struct WallInput {
   std::vector<Wall> walls;
   std::vector<FailAtKey> fail_at;
   std::vector<double> knot_times;
+  std::vector<std::vector<double>> program_times; // per wall, as in Scene
 };
 
 void read_motion(TomlTable& wall_table, Wall& wall, std::optional<Vec3> point,
@@ -425,7 +429,10 @@ WallInput read_walls(TomlTable& top, const MaterialNames& names) {
     if (!(norm(normal) > 0.0)) t.fail("normal", "must not be the zero vector");
     wall.normal = (1.0 / norm(normal)) * normal;
     wall.material = names.lookup(t, "material", t.string("material"));
+    const std::size_t knots_before = input.knot_times.size();
     read_motion(t, wall, t.optional_vector("point"), input.knot_times);
+    input.program_times.emplace_back(input.knot_times.begin() + knots_before,
+                                     input.knot_times.end());
     t.reject_unknown_keys();
     input.walls.push_back(wall);
     input.fail_at.push_back([t](std::string_view message) { t.fail("name", message); });
@@ -645,6 +652,16 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   scene.steps = time.steps.value_or(time.duration ? steps_for(*time.duration, setup.dt) : 0);
   scene.output = read_output(top, folder, setup.dt, scene.steps, model.model);
   scene.particle_source = particles.grains.source;
+  scene.densities_from_file = particles.densities_from_file;
+  scene.wall_program_times = std::move(walls.program_times);
+  const std::vector<TomlTable> material_tables = top.tables("materials");
+  for (std::uint32_t m : particles.densities_from_file)
+    if (names.materials[m].density > 0.0)
+      scene.warnings.push_back(fmt::format(
+          "{}: {} kg/m^3 is not used: the grains of material '{}' take their densities from {}, "
+          "which wins over the scene",
+          material_tables[m].where("density"), names.materials[m].density, names.materials[m].name,
+          particles.grains.source.string()));
   top.reject_unknown_keys();
   return scene;
 }

@@ -9,7 +9,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <set>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace mcdem::io {
 
@@ -36,6 +39,12 @@ struct Scene {
   TimeStepBound time_step_bound;
   OutputSettings output;
   std::filesystem::path particle_source; // empty for generated grains
+  // Per wall, the knot times of its motion program; empty for a fixed wall or a constant velocity.
+  std::vector<std::vector<double>> wall_program_times;
+  // The materials whose grains take their density from the particle file, not the scene.
+  std::set<std::uint32_t> densities_from_file;
+  // What the scene gives that the run does not use, each naming the key.
+  std::vector<std::string> warnings;
 };
 
 Scene read_scene(const std::filesystem::path& file);

@@ -26,6 +26,13 @@ void TomlTable::fail_at(const toml::source_region& where, std::string_view key_p
   throw InputError(fmt::format("{}: {}: {}", location, key_path, message));
 }
 
+std::string TomlTable::where(std::string_view key) const {
+  const toml::node* node = table_->get(key);
+  const toml::source_region& at = node ? node->source() : table_->source();
+  return fmt::format("{}:{}:{}: {}", file_->string(), at.begin.line, at.begin.column,
+                     key_path(key));
+}
+
 void TomlTable::fail(std::string_view key, std::string_view message) const {
   const toml::node* node = table_->get(key);
   fail_at(node ? node->source() : table_->source(), key_path(key), message);

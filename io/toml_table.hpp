@@ -41,6 +41,9 @@ public:
   // Keys of the table in document order, each marked as known (for tables of free-form keys).
   std::vector<std::string> keys();
 
+  // "file:line:column: key_path", where `key` is (the table when it is absent), for a warning
+  // that points at a key as fail() does.
+  std::string where(std::string_view key) const;
   [[noreturn]] void fail(std::string_view key, std::string_view message) const;
   [[noreturn]] void fail_here(std::string_view message) const;
   void reject_unknown_keys() const;

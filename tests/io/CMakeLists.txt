@@ -2,6 +2,7 @@
 mcdem_add_test_suite(io_tests
   bad_input_test.cpp
   case_files_test.cpp
+  check_output_test.cpp
   command_line_test.cpp
   contact_law_scene_test.cpp
   full_disk_test.cpp
