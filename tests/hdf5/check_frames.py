@@ -10,6 +10,7 @@ every material /particles/material indexes. With --same-as, every dataset of bot
 equal bit for bit. Exits 1 and prints what is wrong otherwise.
 """
 import os
+import re
 import sys
 import xml.etree.ElementTree as ElementTree
 
@@ -150,6 +151,23 @@ def documented_example(file_name):
            "documented example fails on the contacts or the walls")
 
 
+def documented_probes_recipe(file_name):
+    """Runs the NumPy line of docs/user-guide.md that reads probes.csv, as printed there, on
+    `file_name`: every column must keep its name, dots included."""
+    guide = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
+                         "user-guide.md")
+    text = open(guide, encoding="utf-8").read()
+    recipe = re.search(r"`(probes = numpy\.genfromtxt\([^`]*\))`", text)
+    expect(recipe is not None, "the user guide's probes.csv recipe is gone")
+    if recipe is None:
+        return
+    names = {"numpy": np}
+    exec(recipe.group(1).replace('"out/probes.csv"', repr(file_name)), names)
+    header = open(file_name, encoding="utf-8").readline().strip().split(",")
+    expect(list(names["probes"].dtype.names) == header,
+           f"the recipe reads the columns {names['probes'].dtype.names}, not {header}")
+
+
 def all_datasets(f):
     names = []
     f.visititems(lambda name, node: names.append(name) if isinstance(node, h5py.Dataset) else None)
@@ -178,6 +196,8 @@ def main(arguments):
         check_xdmf(directory, frames, count)
         if "particles/stress" in frames:
             documented_example(os.path.join(directory, "frames.h5"))
+    if os.path.exists(os.path.join(directory, "probes.csv")):
+        documented_probes_recipe(os.path.join(directory, "probes.csv"))
     if len(arguments) == 3 and arguments[1] == "--same-as":
         compare(directory, arguments[2])
     for problem in problems:

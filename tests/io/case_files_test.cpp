@@ -132,6 +132,8 @@ TEST(SceneFormat, TheUserGuidesCompleteSceneIsValid) {
   const Scene scene = parse_scene(text, case_dir / "documented_example.toml");
   EXPECT_EQ(scene.setup.particles.size(), 514u);
   EXPECT_EQ(scene.setup.multi_contact.coupling, Coupling::iterated);
+  EXPECT_EQ(scene.setup.multi_contact.precision, SumPrecision::double_precision);
+  EXPECT_EQ(scene.setup.model.normal, "hertz");
   EXPECT_EQ(scene.steps, 60000u);
 }
 
