@@ -624,7 +624,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   if (summary_written) written.push_back(summary_file.string());
   if (frames) {
     written.push_back(frames_file.string());
-    written.push_back(xdmf_file.string());
+    // The XDMF's grids are the positions: without them there is none.
+    if (frame_settings.fields.has("position")) written.push_back(xdmf_file.string());
   }
   if (checkpoint_written) written.push_back(checkpoint_file.string());
   fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "

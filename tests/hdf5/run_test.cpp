@@ -140,6 +140,20 @@ TEST(Run, FramesOpenInH5pyAndTheXdmfNamesWhatTheFileHolds) {
   EXPECT_EQ(log.find("checkpoint"), std::string::npos) << log;
 }
 
+TEST(Run, FramesWithoutPositionsHaveNoXdmfAndTheSummaryNamesNone) {
+  mcdem::io::testing::ScratchFolder folder;
+  std::string text = scene(100, 50, 0);
+  const std::string fields = "fields = [\"position\", ";
+  text.replace(text.find(fields), fields.size(), "fields = [");
+  const auto out = folder.path() / "out";
+  ASSERT_EQ(run_mcdem(folder.write("scene.toml", text), out), done);
+  EXPECT_FALSE(std::filesystem::exists(out / "frames.xdmf"));
+  const std::string log = contents(out.string() + ".log");
+  EXPECT_NE(log.find(fmt::format(", {}\n", (out / "frames.h5").string())), std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("frames.xdmf"), std::string::npos) << log;
+}
+
 TEST(Run, TheSummaryNamesTheCheckpointItWrote) {
   mcdem::io::testing::ScratchFolder folder;
   const auto out = folder.path() / "out";
