@@ -12,6 +12,7 @@ mcdem_add_test_suite(io_tests
   particle_files_test.cpp
   probes_test.cpp
   progress_test.cpp
+  readme_scene_test.cpp
   run_summary_test.cpp
   wait_policy_test.cpp)
 target_link_libraries(io_tests PRIVATE mcdem::io)

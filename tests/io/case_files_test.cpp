@@ -1,6 +1,7 @@
 // The hydrogel compression case (docs/model.md §5) as the files in cases/ describe it.
 #include "io/lammps_data.hpp"
 #include "io/scene.hpp"
+#include "markdown_blocks.hpp"
 #include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 
 using namespace mcdem;
 using namespace mcdem::io;
+using mcdem::io::testing::first_toml_block;
 
 namespace {
 
@@ -107,22 +109,6 @@ TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
     mean_radius += r / 514.0;
   EXPECT_NEAR(multi.setup.skin, 0.1 * mean_radius, 1e-15);
   EXPECT_NEAR(multi.setup.multi_contact.gap, 0.05 * mean_radius, 1e-15);
-}
-
-// The first ```toml block of a Markdown file.
-std::string first_toml_block(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string text, line;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (line == "```toml")
-      inside = true;
-    else if (inside && line == "```")
-      break;
-    else if (inside)
-      text += line + "\n";
-  }
-  return text;
 }
 
 TEST(SceneFormat, TheUserGuidesCompleteSceneIsValid) {
