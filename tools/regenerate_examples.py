@@ -4,7 +4,8 @@ into them, so that what the pages print is what this build prints.
 
     tools/regenerate_examples.py [--build DIR]
 
-Each example fills the block between `<!-- begin example NAME -->` and `<!-- end example -->`:
+Each example fills the block between `<!-- begin example NAME (…) -->` and
+`<!-- end example -->`:
 
 - readme-first-scene (README.md): the README's first scene, run as the README says, with the
   line the run ends with and the last row of its probes;
@@ -81,7 +82,8 @@ def main():
         with tempfile.TemporaryDirectory() as scratch:
             block = example(binary, Path(scratch), made_at)
         text = page.read_text()
-        begin, end = f"<!-- begin example {name} -->\n", "<!-- end example -->"
+        begin = f"<!-- begin example {name} (tools/regenerate_examples.py writes this block) -->\n"
+        end = "<!-- end example -->"
         if begin not in text:
             sys.exit(f"regenerate_examples: {page} has no block {name}")
         head, rest = text.split(begin, 1)
