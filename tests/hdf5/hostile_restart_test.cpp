@@ -168,6 +168,29 @@ TEST_F(HostileRestart, OverwriteReplacesAnotherRunsFilesBeforeARestart) {
   EXPECT_EQ(contents(folder.path() / "other" / "run.toml"), contents(out / "run.toml"));
 }
 
+TEST_F(HostileRestart, OverwriteKeepsTheCheckpointRestartedFromAmongTheFilesItDeletes) {
+  // saved.h5 put in place of the checkpoint of another run, whose folder it then lies in.
+  folder.write("slippery.toml", with_other_friction(scene(300)));
+  ASSERT_EQ(run_mcdem(folder, "run slippery.toml --out other --threads 1").status, 0);
+  const auto other = folder.path() / "other";
+  std::filesystem::copy_file(folder.path() / "saved.h5", other / checkpoint_file_name,
+                             std::filesystem::copy_options::overwrite_existing);
+  // Without checkpoints of its own, the restart leaves the one it came from as it was.
+  std::string text = scene(300);
+  const std::string checkpoints = "[output.checkpoint]\nevery = 100\n";
+  text.erase(text.find(checkpoints), checkpoints.size());
+  folder.write("no_checkpoints.toml", text);
+  const std::string restart =
+      "run no_checkpoints.toml --out other --threads 1 --restart other/checkpoint.h5";
+  EXPECT_EQ(run_mcdem(folder, restart).status, 2);
+  const Outcome replaced = run_mcdem(folder, restart + " --overwrite");
+  ASSERT_EQ(replaced.status, 0) << replaced.err;
+  EXPECT_EQ(contents(other / checkpoint_file_name), contents(folder.path() / "saved.h5"));
+  EXPECT_EQ(frame_steps(other / "frames.h5"),
+            (std::vector<std::uint64_t>{100, 150, 200, 250, 300}));
+  EXPECT_EQ(contents(other / "run.toml"), contents(out / "run.toml"));
+}
+
 TEST_F(HostileRestart, ARestartContinuesItsRunInAnEmptyFolderAndThenThere) {
   ASSERT_EQ(run_mcdem(folder, "run long.toml --out copy --threads 1 --restart saved.h5").status, 0);
   EXPECT_EQ(contents(folder.path() / "copy" / "run.toml"), contents(out / "run.toml"));
