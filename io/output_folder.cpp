@@ -5,12 +5,14 @@
 #include "hdf5_frames.hpp"
 #include "input_error.hpp"
 #include "output_error.hpp"
+#include "run_identity.hpp"
 #include "run_summary.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <fstream>
 #include <string>
 
 namespace mcdem::io {
@@ -22,7 +24,7 @@ constexpr const char* probes_name = "probes.csv";
 bool is_run_file(const std::string& name) {
   const auto starts = [&](std::string_view prefix) { return name.starts_with(prefix); };
   return name == probes_name || name == summary_file_name || name == frames_file_name ||
-         name == xdmf_file_name || name == checkpoint_file_name ||
+         name == xdmf_file_name || name == checkpoint_file_name || name == run_identity_file_name ||
          name == std::string(checkpoint_file_name) + ".tmp" || starts("probes-until-step-") ||
          starts("summary-until-step-") || starts("frames-until-step-") ||
          starts("checkpoint-until-step-");
@@ -48,6 +50,35 @@ std::string checkpoint_step(const std::filesystem::path& checkpoint) {
   } catch (const hdf5::Hdf5Error&) {
     return "unknown";
   }
+}
+
+// The step of the last whole row of a probes file, as text for a file name; "unknown" when it
+// has none. A row cut short by a signal has no line end. Only the file's end is read: a long
+// run's probes can be large, and a row is a few hundred bytes.
+std::string last_probe_step(const std::filesystem::path& probes) {
+  constexpr std::streamoff tail_bytes = 1 << 20;
+  std::ifstream in(probes, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (!in || size <= 0) return "unknown";
+  const std::streamoff tail = std::min(size, tail_bytes);
+  std::string text(static_cast<std::size_t>(tail), '\0');
+  in.seekg(size - tail);
+  in.read(text.data(), tail);
+  std::string step = "unknown";
+  std::size_t start = 0;
+  // A tail that starts inside a row starts after that row's end.
+  if (tail < size) {
+    start = text.find('\n');
+    if (start == std::string::npos) return step;
+    ++start;
+  }
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    const std::string_view line(text.data() + start, end - start);
+    const std::string_view first = line.substr(0, line.find(','));
+    if (!first.empty() && first.find_first_not_of("0123456789") == std::string_view::npos)
+      step = first;
+  }
+  return step;
 }
 
 // The last step a run summary names, as text for a file name; "unknown" when it cannot be read.
@@ -86,9 +117,44 @@ void refuse_a_used_folder(const std::filesystem::path& directory) {
                                (directory / checkpoint_file_name).string()));
 }
 
-void remove_run_files(const std::filesystem::path& directory) {
-  for (const auto& file : run_files_in(directory))
+std::optional<std::string> another_run_in(const std::filesystem::path& directory,
+                                          const std::filesystem::path& checkpoint) {
+  const auto found = run_files_in(directory);
+  if (found.empty()) return std::nullopt;
+  const std::optional<RunIdentity> folder = folder_run(directory);
+  const std::optional<RunIdentity> continued = checkpoint_run(checkpoint);
+  if (folder && continued) {
+    if (folder->id == continued->id) return std::nullopt;
+  } else {
+    std::error_code error;
+    const std::filesystem::path parent =
+        checkpoint.has_parent_path() ? checkpoint.parent_path() : std::filesystem::path(".");
+    if (std::filesystem::equivalent(parent, directory, error)) return std::nullopt;
+  }
+  return fmt::format("{} holds {}, and {} belongs to {}", directory.string(),
+                     folder ? folder->describe()
+                            : fmt::format("the files of a run that records no identity ({})",
+                                          found.front().filename().string()),
+                     checkpoint.string(),
+                     continued ? continued->describe()
+                               : std::string("a run that records no identity"));
+}
+
+void refuse_another_runs_folder(const std::filesystem::path& directory,
+                                const std::filesystem::path& checkpoint) {
+  if (const auto other = another_run_in(directory, checkpoint))
+    throw InputError(fmt::format("{}: a restart continues its checkpoint's run only in the folder "
+                                 "of that run or an empty one; give another --out, or add "
+                                 "--overwrite to replace the folder's files",
+                                 *other));
+}
+
+void remove_run_files(const std::filesystem::path& directory, const std::filesystem::path& keep) {
+  for (const auto& file : run_files_in(directory)) {
+    std::error_code error;
+    if (!keep.empty() && std::filesystem::equivalent(file, keep, error)) continue;
     std::filesystem::remove(file);
+  }
 }
 
 std::filesystem::path unused_name(const std::filesystem::path& directory, const std::string& stem,
@@ -117,11 +183,11 @@ std::filesystem::path copy_later_frames_aside(const std::filesystem::path& direc
   return copy;
 }
 
-std::filesystem::path rename_probes_aside(const std::filesystem::path& directory,
-                                          std::uint64_t step) {
+std::filesystem::path rename_probes_aside(const std::filesystem::path& directory) {
   const auto probes = directory / probes_name;
   if (!std::filesystem::exists(probes)) return {};
-  const auto kept = unused_name(directory, fmt::format("probes-until-step-{}", step), ".csv");
+  const auto kept =
+      unused_name(directory, fmt::format("probes-until-step-{}", last_probe_step(probes)), ".csv");
   std::filesystem::rename(probes, kept);
   return kept;
 }

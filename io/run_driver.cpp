@@ -14,6 +14,7 @@
 #include "output_folder.hpp"
 #include "probes.hpp"
 #include "progress.hpp"
+#include "run_identity.hpp"
 #include "run_summary.hpp"
 #include "scene.hpp"
 #include "scene_fingerprint.hpp"
@@ -27,7 +28,9 @@
 #include <cerrno>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <new>
+#include <numbers>
 #include <system_error>
 
 namespace mcdem::io {
@@ -49,6 +52,40 @@ std::string describe_bytes(std::size_t bytes) {
   return fmt::format("{:.2f} MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
 }
 
+// The density the grains of `material` have, and whether the scene or the particle file gave it;
+// empty for a material no grain has (a wall's).
+std::string describe_density(const Scene& scene, const Particles& p, std::uint32_t material) {
+  double lowest = std::numeric_limits<double>::infinity(), highest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.material[i] != material) continue;
+    const double density = p.mass(i) / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3));
+    lowest = std::min(lowest, density), highest = std::max(highest, density);
+  }
+  if (highest == 0.0) return "";
+  // Mass and volume round apart: equal densities differ in the last digits only.
+  const std::string value = highest - lowest > 1e-9 * highest
+                                ? fmt::format("{:.6g} to {:.6g}", lowest, highest)
+                                : fmt::format("{:.6g}", highest);
+  if (!scene.densities_from_file.contains(material))
+    return fmt::format(", density {} kg/m^3 from the scene", value);
+  return fmt::format(
+      ", density {} kg/m^3 from {}{}", value, scene.particle_source.string(),
+      scene.setup.materials.material(material).density > 0.0 ? " (the scene's is not used)" : "");
+}
+
+// How a wall moves: fixed, at a constant velocity, or through the knots of its program.
+std::string describe_motion(const Wall& wall, const std::vector<double>& program_times) {
+  if (!wall.motion.moves()) return "fixed";
+  const auto vector = [](Vec3 v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); };
+  if (program_times.empty())
+    return fmt::format("moving at {} m/s", vector(wall.motion.velocity(0.0)));
+  std::string knots;
+  for (double t : program_times)
+    knots += fmt::format("{}t = {:.6g} s at {}", knots.empty() ? "" : ", ", t,
+                         vector(wall.initial_point + wall.motion.displacement(t)));
+  return fmt::format("programmed: {}, then held", knots);
+}
+
 void describe(const Scene& scene, const Simulation& simulation, const RunOptions& options,
               std::ostream& out) {
   const SimulationSetup& s = scene.setup;
@@ -64,15 +101,18 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "radius         {:.6g} to {:.6g} m (mean {:.6g} m)\n", *smallest, *largest, mean);
   for (std::size_t m = 0; m < simulation.materials().size(); ++m) {
     const Material& material = simulation.materials().material(static_cast<std::uint32_t>(m));
-    fmt::print(out, "material       {}: E = {:.6g} Pa, nu = {:.6g}\n", material.name,
-               material.youngs_modulus, material.poisson_ratio);
+    fmt::print(out, "material       {}: E = {:.6g} Pa, nu = {:.6g}{}\n", material.name,
+               material.youngs_modulus, material.poisson_ratio,
+               describe_density(scene, p, static_cast<std::uint32_t>(m)));
   }
-  for (const Wall& w : simulation.walls())
+  for (std::size_t k = 0; k < simulation.walls().size(); ++k) {
+    const Wall& w = simulation.walls()[k];
     fmt::print(out,
                "wall           {}: point ({:.6g}, {:.6g}, {:.6g}), normal ({:.3g}, {:.3g}, "
                "{:.3g}), {}\n",
                w.name, w.point.x, w.point.y, w.point.z, w.normal.x, w.normal.y, w.normal.z,
-               w.motion.moves() ? "moving" : "fixed");
+               describe_motion(w, scene.wall_program_times[k]));
+  }
   fmt::print(out, "gravity        ({:.6g}, {:.6g}, {:.6g}) m/s^2\n", s.gravity.x, s.gravity.y,
              s.gravity.z);
   if (s.domain.any_periodic()) {
@@ -102,8 +142,9 @@ void describe(const Scene& scene, const Simulation& simulation, const RunOptions
   fmt::print(out, "compiled laws  {}\n", compiled);
   if (simulation.model().induced_overlap()) {
     const MultiContactSettings& mc = simulation.multi_contact();
-    fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, {} sums, gap {:.6g} m",
-               mc.geometric_factor, to_string(mc.coupling), to_string(mc.precision), mc.gap);
+    fmt::print(out, "multi-contact  gamma = {:.6g}, {} coupling, {} sums, gap {:.6g} m {}",
+               mc.geometric_factor, to_string(mc.coupling), to_string(mc.precision), mc.gap,
+               mc.grow_gap ? "(grows to 1.5 x the largest induced overlap)" : "(fixed)");
     if (mc.coupling == Coupling::iterated)
       fmt::print(out, ", tolerance {:.3g}, at most {} sweeps, relaxation {:.3g}", mc.tolerance,
                  mc.max_sweeps, mc.relaxation);
@@ -250,6 +291,11 @@ void describe_output(const Scene& scene, const std::filesystem::path& directory,
     fmt::print(out, "restart        from step {} (t = {:.6g} s) of {}, {} steps left\n",
                restart_state->step, restart_state->time, options.restart->string(),
                scene.steps - restart_state->step);
+    if (const auto other = another_run_in(directory, *options.restart))
+      fmt::print(out,
+                 "output folder  {}: `mcdem run` refuses the restart unless given another --out "
+                 "or --overwrite\n",
+                 *other);
   } else if (!run_files_in(directory).empty()) {
     fmt::print(out,
                "output folder  {} holds another run's files: `mcdem run` refuses it unless "
@@ -325,6 +371,8 @@ ExitStatus check_scene_file(const std::filesystem::path& scene_file, const RunOp
     const Simulation simulation(std::move(setup));
     describe(scene, simulation, options, out);
     describe_output(scene, directory, restart_state, options, out);
+    for (const std::string& warning : scene.warnings)
+      fmt::print(out, "warning        {}\n", warning);
     for (const std::string& warning : start_warnings(simulation))
       fmt::print(out, "warning        {}\n", warning);
     fmt::print(out, "ok\n");
@@ -344,15 +392,28 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   std::filesystem::path directory;
   std::optional<SimulationState> restart_state;
   SceneFingerprint fingerprint;
+  RunIdentity run;
+  // Whether the folder's files are another run's that the user asked to replace.
+  bool replace_files = false;
   // Everything that can refuse the run comes before the first change to the output folder.
   try {
     scene = read_scene(scene_file);
     directory = output_directory(scene, options);
     fingerprint = scene_fingerprint(scene.setup);
-    if (options.restart)
+    if (options.restart) {
       restart_state = restart_from(*options.restart, scene);
-    else if (!options.overwrite)
-      refuse_a_used_folder(directory);
+      replace_files = options.overwrite && another_run_in(directory, *options.restart);
+      if (!options.overwrite) refuse_another_runs_folder(directory, *options.restart);
+      // A checkpoint written before runs had identities continues the run of the folder it lies
+      // in, and gets one when that folder has none.
+      std::optional<RunIdentity> continued = checkpoint_run(*options.restart);
+      if (!continued && !replace_files) continued = folder_run(directory);
+      run = continued ? *continued : new_run_identity(scene_file);
+    } else {
+      if (!options.overwrite) refuse_a_used_folder(directory);
+      replace_files = options.overwrite;
+      run = new_run_identity(scene_file);
+    }
   } catch (const InputError& error) {
     fmt::print(stderr, "mcdem: {}\n", error.what());
     return ExitStatus::refused;
@@ -385,6 +446,8 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       started.emplace(std::move(scene.setup), std::move(*restart_state));
     else
       started.emplace(std::move(scene.setup));
+    for (const std::string& warning : scene.warnings)
+      fmt::print(stderr, "mcdem: warning: {}\n", warning);
     if (!restart_state)
       for (const std::string& warning : start_warnings(*started))
         fmt::print(stderr, "mcdem: warning: {}\n", warning);
@@ -393,7 +456,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
     if (error)
       throw InputError(fmt::format("{}: cannot create the output directory: {}", directory.string(),
                                    error.message()));
-    if (!restart_state && options.overwrite) remove_run_files(directory);
+    if (replace_files) remove_run_files(directory, options.restart.value_or(""));
     if (frame_settings.enabled) {
       // A restart replaces the frames after its step: a copy keeps them, and goes back in the
       // file's place when the restart cannot continue it (a file of other grains, a full disk).
@@ -424,11 +487,13 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
       }
     }
     if (restart_state) {
-      rename_probes_aside(directory, started->step_count());
+      rename_probes_aside(directory);
       rename_summary_aside(directory);
       rename_other_checkpoint_aside(directory, *options.restart);
     }
     probes.emplace(probes_file, scene.output.probes, started->walls());
+    if (const auto kept = folder_run(directory); !kept || kept->id != run.id)
+      write_folder_run(directory, run);
   } catch (const std::invalid_argument& error) {
     fmt::print(stderr, "mcdem: {}: {}\n", options.restart.value_or(scene_file).string(),
                error.what());
@@ -455,6 +520,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   }
   Simulation& simulation = *started;
   const std::uint64_t first = simulation.step_count();
+  const double first_time = simulation.time();
   if (!restart_state) probes->accumulate(simulation.last_report());
   // A restart counts the state it continues from as the start.
   EnergyBudget budget(simulation, gravity);
@@ -506,7 +572,7 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   };
   const auto write_the_checkpoint = [&] {
     write_output(checkpoint_file,
-                 [&] { write_checkpoint(checkpoint_file, simulation, fingerprint); });
+                 [&] { write_checkpoint(checkpoint_file, simulation, fingerprint, run); });
   };
   bool inside_step = false; // a step that fails midway may leave its contact state torn
   try {
@@ -590,13 +656,14 @@ ExitStatus run_scene_file(const std::filesystem::path& scene_file, const RunOpti
   if (summary_written) written.push_back(summary_file.string());
   if (frames) {
     written.push_back(frames_file.string());
-    written.push_back(xdmf_file.string());
+    // The XDMF's grids are the positions: without them there is none.
+    if (frame_settings.fields.has("position")) written.push_back(xdmf_file.string());
   }
   if (checkpoint_written) written.push_back(checkpoint_file.string());
   fmt::print("mcdem: {} steps ({:.6g} s simulated) in {:.3g} s, {:.0f} steps/s on {} threads; "
              "wrote {}\n",
-             ran, simulation.time(), seconds, static_cast<double>(ran) / seconds, thread_count(),
-             fmt::join(written, ", "));
+             ran, simulation.time() - first_time, seconds, static_cast<double>(ran) / seconds,
+             thread_count(), fmt::join(written, ", "));
   fmt::print("{}", timing_breakdown(done));
   return summary_written ? ExitStatus::done : ExitStatus::output_failed;
 }

@@ -251,6 +251,7 @@ std::vector<InteractionEntry> read_interactions(TomlTable& top, const MaterialNa
 struct ParticleInput {
   ParticleRecords grains;
   std::set<std::uint32_t> materials_used;
+  std::set<std::uint32_t> densities_from_file;
 };
 
 ParticleRecords read_lattice(TomlTable& lattice) {
@@ -281,7 +282,10 @@ ParticleRecords read_lattice(TomlTable& lattice) {
     lattice.fail("spacing", fmt::format("is {} m, less than the largest diameter {} m: the "
                                         "generated grains would overlap",
                                         spec.spacing, 2.0 * spec.largest_radius));
-  if (auto seed = lattice.optional_integer("seed")) spec.seed = static_cast<std::uint64_t>(*seed);
+  if (auto seed = lattice.optional_integer("seed")) {
+    if (*seed < 0) lattice.fail("seed", fmt::format("is {}; it must be an integer ≥ 0", *seed));
+    spec.seed = static_cast<std::uint64_t>(*seed);
+  }
   spec.velocity = lattice.optional_vector("velocity").value_or(Vec3{});
   lattice.reject_unknown_keys();
   check_lattice_size(spec, [&](std::string_view message) { lattice.fail("counts", message); });
@@ -353,6 +357,8 @@ ParticleInput read_particles(TomlTable& top, const std::filesystem::path& folder
             by_type ? "materials_by_type" : "material",
             fmt::format("material '{}' needs a density: the grains' source gives none", m.name));
       r.init.density = m.density;
+    } else {
+      input.densities_from_file.insert(found->second);
     }
   }
   particles->reject_unknown_keys();
@@ -363,6 +369,7 @@ struct WallInput {
   std::vector<Wall> walls;
   std::vector<FailAtKey> fail_at;
   std::vector<double> knot_times;
+  std::vector<std::vector<double>> program_times; // per wall, as in Scene
 };
 
 void read_motion(TomlTable& wall_table, Wall& wall, std::optional<Vec3> point,
@@ -423,7 +430,10 @@ WallInput read_walls(TomlTable& top, const MaterialNames& names) {
     if (!(norm(normal) > 0.0)) t.fail("normal", "must not be the zero vector");
     wall.normal = (1.0 / norm(normal)) * normal;
     wall.material = names.lookup(t, "material", t.string("material"));
+    const std::size_t knots_before = input.knot_times.size();
     read_motion(t, wall, t.optional_vector("point"), input.knot_times);
+    input.program_times.emplace_back(input.knot_times.begin() + knots_before,
+                                     input.knot_times.end());
     t.reject_unknown_keys();
     input.walls.push_back(wall);
     input.fail_at.push_back([t](std::string_view message) { t.fail("name", message); });
@@ -441,17 +451,25 @@ void check_interactions_cover(TomlTable& top, const std::vector<InteractionEntry
   std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   for (const auto& e : entries)
     listed.insert(std::minmax(e.pair.first, e.pair.second));
-  const auto require = [&](std::uint32_t a, std::uint32_t b, const std::string& why) {
+  // The refusal points at the key that brings the pair together: the grains' material, or the
+  // wall's.
+  const auto require = [&](std::uint32_t a, std::uint32_t b, TomlTable table, std::string_view key,
+                           const std::string& why) {
     if (!listed.contains(std::minmax(a, b)))
-      top.fail_here(fmt::format("no [[interactions]] entry for materials '{}' and '{}' ({})",
-                                names.materials[a].name, names.materials[b].name, why));
+      table.fail(key, fmt::format("no [[interactions]] entry for materials '{}' and '{}' ({})",
+                                  names.materials[a].name, names.materials[b].name, why));
   };
+  TomlTable particles = *top.optional_table("particles");
+  const char* grain_key =
+      particles.contains("materials_by_type") ? "materials_by_type" : "material";
   for (auto a : grain_materials)
     for (auto b : grain_materials)
-      require(a, b, "their grains can touch");
+      require(a, b, particles, grain_key, "their grains can touch");
+  const std::vector<TomlTable> wall_tables = top.tables("walls");
   for (auto a : grain_materials)
-    for (const Wall& w : walls)
-      require(a, w.material, fmt::format("grains meet wall '{}'", w.name));
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      require(a, walls[w].material, wall_tables[w], "material",
+              fmt::format("grains meet wall '{}'", walls[w].name));
 }
 
 struct TimeInput {
@@ -648,6 +666,16 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file) {
   scene.output =
       read_output(top, folder, setup.dt, scene.steps, model.model, setup.domain.any_periodic());
   scene.particle_source = particles.grains.source;
+  scene.densities_from_file = particles.densities_from_file;
+  scene.wall_program_times = std::move(walls.program_times);
+  const std::vector<TomlTable> material_tables = top.tables("materials");
+  for (std::uint32_t m : particles.densities_from_file)
+    if (names.materials[m].density > 0.0)
+      scene.warnings.push_back(fmt::format(
+          "{}: {} kg/m^3 is not used: the grains of material '{}' take their densities from {}, "
+          "which wins over the scene",
+          material_tables[m].where("density"), names.materials[m].density, names.materials[m].name,
+          particles.grains.source.string()));
   top.reject_unknown_keys();
   return scene;
 }

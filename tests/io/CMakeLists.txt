@@ -2,6 +2,7 @@
 mcdem_add_test_suite(io_tests
   bad_input_test.cpp
   case_files_test.cpp
+  check_output_test.cpp
   command_line_test.cpp
   contact_law_scene_test.cpp
   full_disk_test.cpp
@@ -12,6 +13,7 @@ mcdem_add_test_suite(io_tests
   periodic_scene_test.cpp
   probes_test.cpp
   progress_test.cpp
+  readme_scene_test.cpp
   run_summary_test.cpp
   wait_policy_test.cpp)
 target_link_libraries(io_tests PRIVATE mcdem::io)

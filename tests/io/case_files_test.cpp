@@ -1,6 +1,7 @@
 // The hydrogel compression case (docs/model.md §5) as the files in cases/ describe it.
 #include "io/lammps_data.hpp"
 #include "io/scene.hpp"
+#include "markdown_blocks.hpp"
 #include "support/model_choices.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 
 using namespace mcdem;
 using namespace mcdem::io;
+using mcdem::io::testing::first_toml_block;
 
 namespace {
 
@@ -109,22 +111,6 @@ TEST(HydrogelCase, MultiContactSceneDiffersOnlyByTheModel) {
   EXPECT_NEAR(multi.setup.multi_contact.gap, 0.05 * mean_radius, 1e-15);
 }
 
-// The first ```toml block of a Markdown file.
-std::string first_toml_block(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string text, line;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (line == "```toml")
-      inside = true;
-    else if (inside && line == "```")
-      break;
-    else if (inside)
-      text += line + "\n";
-  }
-  return text;
-}
-
 TEST(SceneFormat, TheUserGuidesCompleteSceneIsValid) {
   const std::string text = first_toml_block(source_dir / "docs/user-guide.md");
   ASSERT_FALSE(text.empty());
@@ -132,6 +118,8 @@ TEST(SceneFormat, TheUserGuidesCompleteSceneIsValid) {
   const Scene scene = parse_scene(text, case_dir / "documented_example.toml");
   EXPECT_EQ(scene.setup.particles.size(), 514u);
   EXPECT_EQ(scene.setup.multi_contact.coupling, Coupling::iterated);
+  EXPECT_EQ(scene.setup.multi_contact.precision, SumPrecision::double_precision);
+  EXPECT_EQ(scene.setup.model.normal, "hertz");
   EXPECT_EQ(scene.steps, 60000u);
 }
 
