@@ -131,6 +131,7 @@ Simulation::Simulation(SimulationSetup setup, SimulationState state)
   largest_radius_ =
       parallel_max(particles_.size(), [&](std::size_t i) { return particles_.radius[i]; });
   set_cell_at(time_);
+  if (force_settings_.domain.any_periodic()) mark_rows_across(list_, particles_, domain());
   state_.index_springs(list_, selected_.history); // a checkpoint keeps the springs only
   force_settings_.multi_contact.gap = model_.induced_overlap() ? state.multi_contact_gap : 0.0;
   for (std::size_t w = 0; w < walls_.size(); ++w) {

@@ -24,19 +24,20 @@ template <class... Arrays> void prefetch(std::uint32_t grain, const Arrays*... a
 // within reach advances it. It loads each pair's centres and radii once, for the test and for
 // the kept pairs. The test is the item loop's first one, on the same bits (the separation's sign
 // does not change its square), so that loop still decides which of the kept items touch.
+// Items [first, last) are kept from position `kept` on; returns where the next would go.
 template <bool periodic>
 std::size_t
-compact_within_reach(const Domain& domain, std::size_t items, const std::uint32_t* __restrict grain,
-                     const std::uint32_t* __restrict partner, const double* __restrict x,
-                     const double* __restrict y, const double* __restrict z,
-                     const double* __restrict radius, std::uint32_t* __restrict near_grain,
-                     std::uint32_t* __restrict near_partner, std::uint32_t* __restrict near_slot,
-                     double* __restrict sx, double* __restrict sy, double* __restrict sz,
-                     double* __restrict ra, double* __restrict rb) {
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < items; ++k) {
+compact_within_reach(const Domain& domain, std::size_t first, std::size_t last, std::size_t kept,
+                     const std::uint32_t* __restrict grain, const std::uint32_t* __restrict partner,
+                     const double* __restrict x, const double* __restrict y,
+                     const double* __restrict z, const double* __restrict radius,
+                     std::uint32_t* __restrict near_grain, std::uint32_t* __restrict near_partner,
+                     std::uint32_t* __restrict near_slot, double* __restrict sx,
+                     double* __restrict sy, double* __restrict sz, double* __restrict ra,
+                     double* __restrict rb) {
+  for (std::size_t k = first; k < last; ++k) {
     const std::uint32_t i = grain[k], j = partner[k];
-    prefetch(partner_ahead(k, items, partner), x, y, z, radius);
+    prefetch(partner_ahead(k, last, partner), x, y, z, radius);
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     double dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
     if constexpr (periodic) {
@@ -167,15 +168,35 @@ void move_kept_springs(std::size_t items, std::size_t kept, const std::uint32_t*
 
 // The kept items' springs move to near_spring and every slot is cleared: an entry out of reach
 // has no spring, and evaluate_batch puts the evaluated ones back.
-void ContactBatch::keep_within_reach(const Particles& p, const Domain& domain, Vec3* springs,
-                                     bool with_velocity, bool with_spin) {
+void ContactBatch::keep_within_reach(const Particles& p, const Domain& domain,
+                                     const std::uint8_t* across, Vec3* springs, bool with_velocity,
+                                     bool with_spin) {
   KeptPairs& pairs = kept.pairs;
-  const auto compact =
-      domain.any_periodic() ? compact_within_reach<true> : compact_within_reach<false>;
-  kept.size =
-      compact(domain, taken.size, taken.grain, taken.partner, p.x.data(), p.y.data(), p.z.data(),
-              p.radius.data(), kept.grain.data(), kept.partner.data(), kept.slot.data(),
-              pairs.sx.data(), pairs.sy.data(), pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
+  const auto compact = [&](bool shifted, std::size_t first, std::size_t last, std::size_t at) {
+    return (shifted
+                ? compact_within_reach<true>
+                : compact_within_reach<false>)(domain, first, last, at, taken.grain, taken.partner,
+                                               p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
+                                               kept.grain.data(), kept.partner.data(),
+                                               kept.slot.data(), pairs.sx.data(), pairs.sy.data(),
+                                               pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
+  };
+  if (!across) {
+    kept.size = compact(false, 0, taken.size, 0);
+  } else {
+    // Runs of items whose grains have, or have not, a partner through a face: only the first
+    // take the nearest image, a grain's items being consecutive.
+    std::size_t at = 0;
+    for (std::size_t first = 0; first < taken.size;) {
+      const std::uint8_t shifted = across[taken.grain[first]];
+      std::size_t last = first + 1;
+      while (last < taken.size && across[taken.grain[last]] == shifted)
+        ++last;
+      at = compact(shifted != 0, first, last, at);
+      first = last;
+    }
+    kept.size = at;
+  }
   move_kept_springs(taken.size, kept.size, kept.slot.data(), springs, kept.spring.data());
   copy_kept_motion(kept.size, kept.grain.data(), kept.partner.data(), p, with_velocity, with_spin,
                    domain.deforming() ? &domain.gradient : nullptr, pairs);

@@ -134,8 +134,9 @@ struct ContactBatch {
   // go with the velocities, though only damping reads them: friction without damping copying
   // none measured no faster (mcdem_stages, contact_forces/hertz_mindlin at 10⁵ grains).
   // In a periodic cell the separations are the nearest images' (kernel/domain.hpp).
-  void keep_within_reach(const Particles& p, const Domain& domain, Vec3* springs,
-                         bool with_velocity, bool with_spin);
+  // `across` (NeighborList::across, or null) says which grains' items take the nearest image.
+  void keep_within_reach(const Particles& p, const Domain& domain, const std::uint8_t* across,
+                         Vec3* springs, bool with_velocity, bool with_spin);
   // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated
   // as the sweeps left it) and keeps only those that touch. An item that does not touch needs
@@ -324,8 +325,9 @@ template <class Model, bool one_material>
 // state.items.offsets[first_grain] on.
 template <class Model, bool one_material>
 void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Particles& p,
-                    const MaterialTable& materials, ContactState& state, const Domain& domain,
-                    double dt, const MultiContactPass& mc, ContactBatch& batch) {
+                    const MaterialTable& materials, ContactState& state, const NeighborList& list,
+                    const Domain& domain, double dt, const MultiContactPass& mc,
+                    ContactBatch& batch) {
   const std::size_t first_item = state.items.offsets[first_grain];
   batch.take(state.items, first_item, state.items.offsets[last_grain]);
   Vec3* first_spring = nullptr;
@@ -334,7 +336,8 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
     batch.keep_touching(p, *mc.rows, Model::Overlap::lagged, mc.gap, first_spring,
                         Model::needs.velocity, Model::needs.spin);
   else
-    batch.keep_within_reach(p, domain, first_spring, Model::needs.velocity, Model::needs.spin);
+    batch.keep_within_reach(p, domain, list.across.empty() ? nullptr : list.across.data(),
+                            first_spring, Model::needs.velocity, Model::needs.spin);
   evaluate_items<Model, one_material>(p, materials, dt, batch.kept.spring.data(), mc, batch);
   batch.restore_kept(first_spring, Model::Overlap::lagged);
 }

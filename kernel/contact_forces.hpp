@@ -61,8 +61,8 @@ public:
           batch.recording = block_record != nullptr;
           for (std::size_t run = first; run < last; run += batch_grains) {
             const std::size_t run_end = std::min(run + batch_grains, last);
-            evaluate_batch<Model, one_material>(run, run_end, p, materials, state, settings.domain,
-                                                settings.dt, mc, batch);
+            evaluate_batch<Model, one_material>(run, run_end, p, materials, state, list,
+                                                settings.domain, settings.dt, mc, batch);
             if (block_record) record_batch(batch, p, mc, *block_record);
             if (settings.virial)
               add_pair_virial(batch, p, mc, block_virials[first / contact_block_grains]);

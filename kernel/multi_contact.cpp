@@ -270,11 +270,11 @@ void induced_sums(const MultiContactInputs& in, const MultiContactSettings& sett
         settings.geometric_factor, material.youngs_modulus, material.poisson_ratio);
     if constexpr (with_geometry)
       t.counts[coincident] +=
-          (in.domain.any_periodic() ? row_geometry<true>
-                                    : row_geometry<false>)(in.domain, i, row_begin, row_end,
-                                                           list.partners.data(), p.x.data(),
-                                                           p.y.data(), p.z.data(), p.radius.data(),
-                                                           rows.normal.data(), rows.overlap.data());
+          (!list.across.empty() && list.across[i]
+               ? row_geometry<true>
+               : row_geometry<false>)(in.domain, i, row_begin, row_end, list.partners.data(),
+                                      p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
+                                      rows.normal.data(), rows.overlap.data());
     set_row_contacts(grain_entries, ri, unit, gap, compliance, list.partners.data() + row_begin,
                      p.radius.data(), rows.normal.data() + row_begin,
                      rows.overlap.data() + row_begin, rows.elastic_force.data() + row_begin,

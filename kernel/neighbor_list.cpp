@@ -10,7 +10,7 @@ namespace mcdem {
 
 std::size_t NeighborList::bytes() const {
   return capacity_bytes(offsets) + capacity_bytes(partners) + capacity_bytes(wall_offsets) +
-         capacity_bytes(walls);
+         capacity_bytes(walls) + capacity_bytes(across);
 }
 
 namespace {
@@ -68,6 +68,7 @@ NeighborList build_rows(const Particles& particles, const std::vector<Wall>& wal
     std::uint32_t w = 0;
     visit_walls(particles, walls, i, margin, [&](std::uint32_t wall) { wall_row[w++] = wall; });
   });
+  if constexpr (periodic) mark_rows_across(list, particles, domain);
   return list;
 }
 
@@ -77,6 +78,18 @@ NeighborList build_neighbor_list(const Particles& particles, const std::vector<W
                                  double margin, CellGrid& grid, const Domain& domain) {
   return (domain.any_periodic() ? build_rows<true> : build_rows<false>)(particles, walls, margin,
                                                                         grid, domain);
+}
+
+void mark_rows_across(NeighborList& list, const Particles& p, const Domain& domain) {
+  resize_for_parallel_fill(list.across, list.size());
+  parallel_for(list.size(), [&](std::size_t i) {
+    std::uint8_t across = 0;
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
+      const Vec3 d = p.position(list.partners[s]) - p.position(i);
+      across |= !(domain.minimum_image(d) == d);
+    }
+    list.across[i] = across;
+  });
 }
 
 AlignedVector<std::uint32_t> mirror_entries(const NeighborList& list) {

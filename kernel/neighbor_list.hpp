@@ -19,6 +19,10 @@ struct NeighborList {
   AlignedVector<std::uint32_t> partners;
   AlignedVector<std::uint32_t> wall_offsets;
   AlignedVector<std::uint32_t> walls;
+  // Periodic cells only: 1 for a grain with a partner through a face (whose separation the
+  // nearest image shifts). The loops take the others without the shift, which changes nothing
+  // for them: until the next rebuild their separations stay far below half the cell.
+  AlignedVector<std::uint8_t> across;
 
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::size_t bytes() const;
@@ -29,6 +33,9 @@ struct NeighborList {
 // across leaves each pair one image within reach, so a row holds each partner once.
 NeighborList build_neighbor_list(const Particles& particles, const std::vector<Wall>& walls,
                                  double margin, CellGrid& grid, const Domain& domain = {});
+
+// Sets list.across from the positions (after a restore, which keeps the rows only).
+void mark_rows_across(NeighborList& list, const Particles& particles, const Domain& domain);
 
 // For a grain row entry, the index of the twin entry in the partner's row.
 AlignedVector<std::uint32_t> mirror_entries(const NeighborList& list);
