@@ -78,15 +78,17 @@ def read_probes(path):
     return {key: np.array([float(r[key]) for r in rows]) for key in rows[0]}
 
 
-def fit_power(phi, y, y_offset_grid):
+def fit_power(phi, y, phi_j_grid, y_offset_grid):
     """The φ_J, offset y_J and exponent of y − y_J = A (φ − φ_J)^e that fit best in log space,
-    over points with y above the offset: a scan of φ_J (and of y_J when a grid is given)."""
+    over the points above the offset, scanning both grids."""
     best = None
     for y_j in y_offset_grid:
         keep = y > y_j
         if keep.sum() < 5:
             continue
-        for phi_j in np.linspace(phi[keep].min() - 0.02, phi[keep].min() - 1e-6, 400):
+        for phi_j in phi_j_grid:
+            if not phi_j < phi[keep].min():
+                continue
             x = np.log(phi[keep] - phi_j)
             z = np.log(y[keep] - y_j)
             exponent, log_a = np.polyfit(x, z, 1)
@@ -108,10 +110,10 @@ def main():
     threads = ["--threads", str(a.threads)] if a.threads else []
     data = os.path.join(a.out, "packing.data")
     if not os.path.exists(data):
-        run([a.mcdem, "pack", "--count", str(a.count), "--periodic", "--overlap", "1e-5",
+        run([a.mcdem, "pack", "--count", str(a.count), "--periodic", "--overlap", "1e-3",
              "--youngs-modulus", "1e7", "--poisson-ratio", "0.3", "-o", data] + threads)
     # The time step of the scene is the safe bound; the program is laid out in steps of it.
-    check = subprocess.run([a.mcdem, "check", write_scene(a, data, "probe", 1.0, 1.0, 1)],
+    check = subprocess.run([a.mcdem, "check", write_scene(a, data, "probe", 1.0, 2.0, 1)],
                            capture_output=True, text=True, check=True).stdout
     dt = float(next(l for l in check.splitlines() if l.startswith("time step")).split()[2])
     t_close = a.steps * dt
@@ -140,14 +142,19 @@ def write_fits(out, results, t_open):
     figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
     rows = []
     for name, p in results.items():
-        loading = p["time"] > t_open
-        phi = p["cell.solid_fraction"][loading]
-        pressure = p["cell.pressure"][loading]
-        z = p["cell.rattler_free_coordination"][loading]
-        pressure_fit = fit_power(phi, pressure, [0.0])
-        z_fit = fit_power(phi, z, np.linspace(5.5, 6.2, 15))
+        # The loading branch once a load-bearing network exists (some grains keep 4 contacts
+        # after the rattlers are taken out): before it the pressure is the grains' motion.
+        jammed = (p["time"] > t_open) & (p["cell.rattler_free_coordination"] > 0)
+        phi = p["cell.solid_fraction"][jammed]
+        pressure = p["cell.pressure"][jammed]
+        z = p["cell.rattler_free_coordination"][jammed]
+        # φ_J from the pressure, scanned just below the first jammed point; the coordination's
+        # offset Z_J then at that φ_J, as O'Hern et al. (2003) fit them.
+        pressure_fit = fit_power(phi, pressure, np.linspace(phi.min() - 5e-3, phi.min(), 500),
+                                 [0.0])
+        z_fit = fit_power(phi, z, [pressure_fit[1]], np.linspace(z.min() - 1.5, z.min(), 300))
         rows.append({"model": name, "phi_J": pressure_fit[1], "alpha": pressure_fit[3],
-                     "phi_J_from_Z": z_fit[1], "Z_J": z_fit[2], "beta": z_fit[3]})
+                     "Z_J": z_fit[2], "beta": z_fit[3], "jammed_points": int(len(phi))})
         left.loglog(np.maximum(phi - pressure_fit[1], 1e-9), pressure, ".", label=name)
         right.plot(phi, z, ".", label=name)
     with open(os.path.join(out, "fits.csv"), "w", newline="") as f:

@@ -1,6 +1,10 @@
 // The [domain] table (io/scene_domain.cpp): a periodic cell read from the keys or a particle
 // file's box with its image flags, and every inconsistency refused naming the key or the line.
+#include "io/cell_measures.hpp"
+#include "io/lammps_data.hpp"
 #include "io/scene.hpp"
+#include "mcdem_process.hpp"
+#include "packing/packing_measures.hpp"
 #include "scene_refusal.hpp"
 #include "scratch_folder.hpp"
 
@@ -134,4 +138,37 @@ TEST(PeriodicScene, ImageFlagsWithoutAPeriodicCellAreRefusedAtTheirLine) {
   const std::string message = scene_refusal(folder, text);
   EXPECT_NE(message.find("grains.data:12: grain 1 has image flags 0 1 0"), std::string::npos)
       << message;
+}
+
+TEST(PeriodicScene, APackedPeriodicCellIsJammedAndItsSceneRunsItPeriodic) {
+  // mcdem pack --periodic: a frictionless packing brought to a mean overlap of 3e-3 r is jammed,
+  // and a jammed frictionless network is at least isostatic: once the rattlers are taken out
+  // each grain has at least 2d = 6 contacts on average (Maxwell's count, which a network with
+  // fewer would violate by having floppy modes). Contacts through the faces count: without
+  // them the coordination is lower, which the nearest-image bug class would give.
+  ScratchFolder folder;
+  const Outcome made =
+      run_mcdem(folder, "pack --count 1500 --seed 2 --periodic -o grains.data --threads 1");
+  ASSERT_EQ(made.status, 0) << made.err;
+  EXPECT_NE(made.out.find("of the periodic cell"), std::string::npos) << made.out;
+  const std::string scene_text = contents(folder.path() / "grains.toml");
+  EXPECT_NE(scene_text.find("[domain]"), std::string::npos);
+  EXPECT_EQ(scene_text.find("[[walls]]"), std::string::npos);
+
+  Scene scene = read_scene(folder.path() / "grains.toml");
+  ASSERT_TRUE(scene.setup.domain.any_periodic());
+  const ParticleRecords records = read_lammps_data(folder.path() / "grains.data");
+  const Domain& d = scene.setup.domain;
+  for (const ParticleRecord& r : records.records) {
+    const Vec3 s = d.fractional(r.init.position);
+    EXPECT_TRUE(s.x >= 0 && s.x <= 1 && s.y >= 0 && s.y <= 1 && s.z >= 0 && s.z <= 1)
+        << "grain " << r.init.tag << " lies in the cell";
+  }
+  const Simulation simulation(std::move(scene.setup));
+  const CellMeasures cell = measure_cell(simulation);
+  EXPECT_GE(cell.rattler_free_coordination, 6.0);
+  EXPECT_LT(cell.rattler_free_coordination, 6.5) << "barely above jamming";
+  EXPECT_GT(cell.pressure, 0.0);
+  const ContactMeasures without_faces = measure_contacts(simulation.particles(), {});
+  EXPECT_LT(without_faces.coordination + 0.1, cell.coordination);
 }
