@@ -45,6 +45,11 @@ const std::vector<GrainField>& grain_fields() {
          const Particles& p = s.particles();
          return triples(p.wx, p.wy, p.wz);
        }},
+      {"torque", 3, "Vector", "N m", "total torque of the contacts about the centre", false,
+       [](const Simulation& s) {
+         const Particles& p = s.particles();
+         return triples(p.tx, p.ty, p.tz);
+       }},
       {"image", 3, "Vector", "1",
        "periodic cells: times the grain was wrapped across each pair of faces (along a, b, c); "
        "position + n_a a + n_b b + n_c c is its unwrapped position; zero otherwise",

@@ -24,8 +24,9 @@ struct Boussinesq {
   // Where the half-space picture breaks, the formula is regularised and the event counted:
   // the point-force field is meaningless inside the source's contact patch, so d is floored at
   // its contact radius; the term (m_k + u)/(1 + u·m_k) is singular only for points straight
-  // outside the surface at k, which a convex grain's contacts approach but never reach, so its
-  // denominator is floored at denominator_floor.
+  // outside the surface at k, which on a sphere only two contact points closer than about half
+  // the difference of their overlaps come near (inside the source's patch, docs/model.md §4), so
+  // its denominator is floored at denominator_floor.
   static constexpr double denominator_floor = 1e-3;
 
   struct Regularised {
