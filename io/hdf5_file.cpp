@@ -150,6 +150,72 @@ std::vector<hsize_t> dims(hid_t dataset) {
   return extent;
 }
 
+std::vector<std::string> links_in(hid_t group) {
+  H5G_info_t info;
+  check(H5Gget_info(group, &info), "listing a group");
+  std::vector<std::string> names;
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t length = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr,
+                                              0, H5P_DEFAULT);
+    if (length < 0) throw Hdf5Error("HDF5: reading a name in a group failed");
+    std::string name(static_cast<std::size_t>(length) + 1, '\0');
+    check(static_cast<herr_t>(H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k,
+                                                 name.data(), name.size(), H5P_DEFAULT)),
+          "reading a name in a group");
+    name.resize(static_cast<std::size_t>(length));
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
+std::vector<DatasetShape> datasets_in(hid_t group) {
+  std::vector<DatasetShape> shapes;
+  for (const std::string& name : links_in(group)) {
+    const Handle dataset(H5Oopen(group, name.c_str(), H5P_DEFAULT), "opening " + name);
+    if (H5Iget_type(dataset.get()) != H5I_DATASET) continue;
+    const Handle space(H5Dget_space(dataset.get()), "the dataspace of " + name);
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 0) throw Hdf5Error("HDF5: reading the rank of " + name + " failed");
+    DatasetShape shape{name, std::vector<hsize_t>(static_cast<std::size_t>(rank))};
+    std::vector<hsize_t> most(static_cast<std::size_t>(rank));
+    check(H5Sget_simple_extent_dims(space.get(), shape.dims.data(), most.data()),
+          "reading the dimensions of " + name);
+    shape.growing = rank > 0 && most[0] == H5S_UNLIMITED;
+    const Handle type(H5Dget_type(dataset.get()), "the type of " + name);
+    shape.number_class = H5Tget_class(type.get());
+    shape.bytes = H5Tget_size(type.get());
+    shape.is_signed = shape.number_class == H5T_INTEGER && H5Tget_sign(type.get()) == H5T_SGN_2;
+    shapes.push_back(std::move(shape));
+  }
+  return shapes;
+}
+
+void create_view(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                 const std::string& source, const std::vector<hsize_t>& start,
+                 const std::vector<hsize_t>& count) {
+  const Handle dataset = open_dataset(parent, source);
+  const Handle source_space(H5Dget_space(dataset.get()), "the dataspace of " + source);
+  check(H5Sselect_hyperslab(source_space.get(), H5S_SELECT_SET, start.data(), nullptr,
+                            count.data(), nullptr),
+        "selecting the block of " + source + " that " + name + " shows");
+  const Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
+                     "a dataspace for " + name);
+  const Handle properties(H5Pcreate(H5P_DATASET_CREATE), "properties for " + name);
+  // "." is the file that holds the view.
+  check(H5Pset_virtual(properties.get(), space.get(), ".", source.c_str(), source_space.get()),
+        "mapping " + name + " onto " + source);
+  const Handle links(H5Pcreate(H5P_LINK_CREATE), "link properties for " + name);
+  check(H5Pset_create_intermediate_group(links.get(), 1), "creating the groups of " + name);
+  const Handle type(H5Dget_type(dataset.get()), "the type of " + source);
+  const Handle view(H5Dcreate2(parent, name.c_str(), type.get(), space.get(), links.get(),
+                               properties.get(), H5P_DEFAULT),
+                    "creating view " + name);
+}
+
+void remove_link(hid_t parent, const std::string& name) {
+  if (exists(parent, name)) check(H5Ldelete(parent, name.c_str(), H5P_DEFAULT), "removing " + name);
+}
+
 void append(hid_t dataset, hid_t memory_type, const void* data, hsize_t rows) {
   std::vector<hsize_t> extent = dims(dataset);
   const hsize_t first = extent[0];

@@ -86,6 +86,31 @@ void truncate(hid_t dataset, hsize_t rows);
 void write_fixed(hid_t parent, const std::string& name, hid_t memory_type,
                  const std::vector<hsize_t>& dims, const void* data);
 std::vector<hsize_t> dims(hid_t dataset);
+
+// A dataset of a group as a reader of the file finds it: its shape, whether it grows along its
+// first dimension, and its stored number type (the class and size in bytes; strings and other
+// non-numbers have class other than H5T_INTEGER and H5T_FLOAT).
+struct DatasetShape {
+  std::string name;
+  std::vector<hsize_t> dims;
+  bool growing = false;
+  H5T_class_t number_class = H5T_NO_CLASS;
+  bool is_signed = false;
+  std::size_t bytes = 0;
+};
+// The names of the links directly in `group`, in name order.
+std::vector<std::string> links_in(hid_t group);
+// The datasets directly in `group`, by name.
+std::vector<DatasetShape> datasets_in(hid_t group);
+
+// A virtual dataset `name` of `shape` whose values are the block of `count` values at `start`
+// of the dataset `source` of the same file: a reader that cannot select part of a dataset reads
+// the block through it as a whole dataset. Missing groups on the way to `name` are created.
+void create_view(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                 const std::string& source, const std::vector<hsize_t>& start,
+                 const std::vector<hsize_t>& count);
+// Removes the link `name` (a group or dataset) when there is one.
+void remove_link(hid_t parent, const std::string& name);
 // Reads a whole dataset as T, converting from its stored type.
 template <class T> std::vector<T> read_all(hid_t parent, const std::string& name) {
   const Handle dataset = open_dataset(parent, name);

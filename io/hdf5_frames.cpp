@@ -43,6 +43,35 @@ void append_one(const Handle& dataset, std::uint64_t value) {
 // Contact rows are few per grain; chunks of this many rows keep small frames cheap.
 constexpr hsize_t contact_chunk_rows = 4096;
 
+std::vector<hsize_t> hsizes(const std::vector<std::uint64_t>& values) {
+  return {values.begin(), values.end()};
+}
+
+// Every numeric dataset of `group` that is one value block per element (`elements` of them,
+// fixed or one block per frame) or, with `rows`, one block per contact row.
+std::vector<XdmfDataset> numeric_datasets(hid_t root, const char* group, std::uint64_t elements,
+                                          bool rows) {
+  std::vector<XdmfDataset> out;
+  if (!hdf5::exists(root, group)) return out;
+  for (const hdf5::DatasetShape& s : hdf5::datasets_in(hdf5::open_group(root, group).get())) {
+    if (s.number_class != H5T_INTEGER && s.number_class != H5T_FLOAT) continue;
+    // The per-frame offsets of the contact rows are not values of a row.
+    if (rows && (!s.growing || s.name == "frame_start" || s.name == "frame_count")) continue;
+    const std::size_t axis = !rows && s.growing ? 1 : 0;
+    if (s.dims.size() <= axis || (!rows && s.dims[axis] != elements)) continue;
+    std::uint64_t width = 1;
+    for (std::size_t d = axis + 1; d < s.dims.size(); ++d)
+      width *= s.dims[d];
+    const bool real = s.number_class == H5T_FLOAT;
+    const std::string type = real            ? "Float"
+                             : s.bytes == 1  ? (s.is_signed ? "Char" : "UChar")
+                             : s.is_signed   ? "Int"
+                                             : "UInt";
+    out.push_back({s.name, width, rows || s.growing, type, s.bytes});
+  }
+  return out;
+}
+
 } // namespace
 
 std::vector<std::uint32_t> tag_order(const Particles& p) {
@@ -82,10 +111,12 @@ FrameWriter FrameWriter::resume(const std::filesystem::path& directory, const Fr
 FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
                          const Simulation& simulation, bool create)
     : directory_(directory), fields_(fields), multi_contact_(simulation.model().induced_overlap()),
-      xdmf_(frames_file_name, simulation.particles().size(), fields, multi_contact_) {
+      xdmf_(frames_file_name, {}) {
   if (create) {
     file_ = hdf5::create_file(directory / frames_file_name);
     create_layout(simulation);
+    describe_for_xdmf();
+    create_views(xdmf_.fixed_views(), 0);
     hdf5::check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flushing the new frames file");
     return;
   }
@@ -106,6 +137,48 @@ FrameWriter::FrameWriter(const std::filesystem::path& directory, const FrameFiel
     tags.push_back(simulation.particles().tag[i]);
   if (hdf5::read_all<std::uint32_t>(root, "particles/tag") != tags) refuse("it holds other grains");
   open_layout();
+  describe_for_xdmf();
+}
+
+// The views are /xdmf/<group>/<dataset>/<frame>; /xdmf also holds the vertex indices.
+void FrameWriter::remove_views_from(std::uint64_t first) {
+  const Handle xdmf = hdf5::open_group(file_.get(), xdmf_group);
+  std::vector<std::string> indices;
+  for (const hdf5::DatasetShape& d : hdf5::datasets_in(xdmf.get()))
+    indices.push_back(d.name);
+  for (const std::string& group : hdf5::links_in(xdmf.get())) {
+    if (std::find(indices.begin(), indices.end(), group) != indices.end()) continue;
+    const Handle g = hdf5::open_group(xdmf.get(), group);
+    for (const std::string& dataset : hdf5::links_in(g.get())) {
+      const Handle views = hdf5::open_group(g.get(), dataset);
+      for (const std::string& frame : hdf5::links_in(views.get()))
+        if (std::stoull(frame) >= first) hdf5::remove_link(views.get(), frame);
+    }
+  }
+}
+
+void FrameWriter::describe_for_xdmf() {
+  const hid_t root = file_.get();
+  XdmfLayout layout;
+  layout.grains = hdf5::read_attribute<std::uint64_t>(root, "particle_count");
+  layout.walls = hdf5::read_attribute<std::uint64_t>(root, "wall_count");
+  layout.particles = numeric_datasets(root, "particles", layout.grains, false);
+  layout.wall_data = numeric_datasets(root, "walls", layout.walls, false);
+  layout.contacts = numeric_datasets(root, "contacts", 0, true);
+  layout.wall_contacts = numeric_datasets(root, "wall_contacts", 0, true);
+  xdmf_ = XdmfWriter(frames_file_name, std::move(layout));
+}
+
+void FrameWriter::create_views(const std::vector<XdmfView>& views, std::uint64_t rows_needed) {
+  const hsize_t have = hdf5::dims(d_.vertices.get())[0];
+  if (rows_needed > have) {
+    std::vector<std::uint32_t> more(rows_needed - have);
+    std::iota(more.begin(), more.end(), static_cast<std::uint32_t>(have));
+    hdf5::append(d_.vertices.get(), H5T_NATIVE_UINT32, more.data(), more.size());
+  }
+  for (const XdmfView& v : views)
+    hdf5::create_view(file_.get(), v.path, hsizes(v.shape), v.source, hsizes(v.start),
+                      hsizes(v.count));
 }
 
 void FrameWriter::create_layout(const Simulation& simulation) {
@@ -121,6 +194,14 @@ void FrameWriter::create_layout(const Simulation& simulation) {
   hdf5::write_attribute<double>(root, "dt", simulation.dt());
   hdf5::write_attribute<std::uint64_t>(root, "particle_count", n);
   hdf5::write_attribute<std::uint64_t>(root, "wall_count", w);
+
+  {
+    const Handle xdmf = hdf5::create_group(root, xdmf_group);
+    d_.vertices = hdf5::create_growing(xdmf.get(), "vertices", H5T_NATIVE_UINT32, {}, 4096);
+    std::vector<std::uint32_t> first(std::max<hsize_t>(n, w));
+    std::iota(first.begin(), first.end(), 0u);
+    hdf5::append(d_.vertices.get(), H5T_NATIVE_UINT32, first.data(), first.size());
+  }
 
   d_.step = hdf5::create_growing(root, "step", H5T_NATIVE_UINT64, {}, 1024);
   d_.time = hdf5::create_growing(root, "time", H5T_NATIVE_DOUBLE, {}, 1024);
@@ -182,6 +263,8 @@ void FrameWriter::create_layout(const Simulation& simulation) {
       if (pairs) {
         d_.contact_start = std::move(start), d_.contact_count = std::move(count);
         d_.pair = hdf5::create_growing(g, "pair", H5T_NATIVE_UINT32, {2}, contact_chunk_rows);
+        d_.pair_row =
+            hdf5::create_growing(g, "pair_row", H5T_NATIVE_UINT32, {2}, contact_chunk_rows);
         d_.point = std::move(point), d_.normal_force = std::move(normal);
         d_.tangential_force = std::move(tangential), d_.overlap = std::move(overlap);
         d_.effective_overlap = std::move(effective);
@@ -203,6 +286,7 @@ void FrameWriter::open_layout() {
     return on ? hdf5::open_dataset(root, name) : Handle{};
   };
   d_.step = open(true, "step");
+  d_.vertices = open(true, xdmf_vertices);
   d_.time = open(true, "time");
   d_.grain.clear();
   for (const GrainField& field : grain_fields())
@@ -215,6 +299,7 @@ void FrameWriter::open_layout() {
   d_.contact_start = open(c, "contacts/frame_start");
   d_.contact_count = open(c, "contacts/frame_count");
   d_.pair = open(c, "contacts/pair");
+  d_.pair_row = open(c, "contacts/pair_row");
   d_.point = open(c, "contacts/point");
   d_.normal_force = open(c, "contacts/normal_force");
   d_.tangential_force = open(c, "contacts/tangential_force");
@@ -241,6 +326,7 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
   while (kept < steps.size() && steps[kept] <= step)
     ++kept;
   steps_.assign(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(kept));
+  remove_views_from(kept);
   for (const Handle* frame_rows :
        {&d_.step, &d_.time, &d_.wall_point, &d_.wall_force, &d_.wall_torque, &d_.contact_start,
         &d_.contact_count, &d_.wall_contact_start, &d_.wall_contact_count})
@@ -256,8 +342,8 @@ void FrameWriter::keep_frames_up_to(std::uint64_t step) {
       xdmf_.add_frame({times[k], starts[k], counts[k], wall_starts[k], wall_counts[k]});
     const std::uint64_t rows = kept == 0 ? 0 : starts[kept - 1] + counts[kept - 1];
     const std::uint64_t wall_rows = kept == 0 ? 0 : wall_starts[kept - 1] + wall_counts[kept - 1];
-    for (const Handle* h : {&d_.pair, &d_.point, &d_.normal_force, &d_.tangential_force,
-                            &d_.overlap, &d_.effective_overlap})
+    for (const Handle* h : {&d_.pair, &d_.pair_row, &d_.point, &d_.normal_force,
+                            &d_.tangential_force, &d_.overlap, &d_.effective_overlap})
       if (h->valid()) hdf5::truncate(h->get(), rows);
     for (const Handle* h :
          {&d_.wall_grain, &d_.wall_index, &d_.wall_point_c, &d_.wall_normal_force,
@@ -341,12 +427,18 @@ void FrameWriter::write(const Simulation& simulation) {
       std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) {
         return std::pair(x.first, x.second) < std::pair(y.first, y.second);
       });
-      std::vector<std::uint32_t> pairs;
+      std::vector<std::uint32_t> row_of(p.size());
+      for (std::size_t j = 0; j < order.size(); ++j)
+        row_of[order[j]] = static_cast<std::uint32_t>(j);
+      std::vector<std::uint32_t> pairs, pair_rows;
       std::vector<Vec3> points, normal, tangential;
       std::vector<double> overlap, effective;
       for (const Row& r : rows) {
         const double sign = r.flipped ? -1.0 : 1.0;
         pairs.insert(pairs.end(), {r.first, r.second});
+        // Rows are in tag order, so the lower tag's row is the lower row.
+        pair_rows.insert(pair_rows.end(), {std::min(row_of[r.record->a], row_of[r.record->b]),
+                                           std::max(row_of[r.record->a], row_of[r.record->b])});
         points.push_back(r.record->point);
         normal.push_back(sign * r.record->normal_force);
         tangential.push_back(sign * r.record->tangential_force);
@@ -357,6 +449,7 @@ void FrameWriter::write(const Simulation& simulation) {
       frame.contact_count = rows.size();
       const hsize_t count = rows.size();
       hdf5::append(d_.pair.get(), H5T_NATIVE_UINT32, pairs.data(), count);
+      hdf5::append(d_.pair_row.get(), H5T_NATIVE_UINT32, pair_rows.data(), count);
       hdf5::append(d_.point.get(), H5T_NATIVE_DOUBLE, flatten(points).data(), count);
       hdf5::append(d_.normal_force.get(), H5T_NATIVE_DOUBLE, flatten(normal).data(), count);
       hdf5::append(d_.tangential_force.get(), H5T_NATIVE_DOUBLE, flatten(tangential).data(), count);
@@ -410,10 +503,11 @@ void FrameWriter::write(const Simulation& simulation) {
 
   const double time = simulation.time();
   hdf5::append(d_.time.get(), H5T_NATIVE_DOUBLE, &time, one);
+  // Before /step, whose length counts the complete frames.
+  create_views(xdmf_.add_frame(frame), xdmf_.rows_needed(frame));
   append_one(d_.step, simulation.step_count());
   hdf5::check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flushing a frame");
   steps_.push_back(simulation.step_count());
-  xdmf_.add_frame(frame);
   xdmf_stale_ = true;
   refresh_xdmf(false);
 }

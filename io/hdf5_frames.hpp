@@ -17,7 +17,7 @@ namespace mcdem::io {
 
 inline constexpr const char* frames_file_name = "frames.h5";
 inline constexpr const char* xdmf_file_name = "frames.xdmf";
-inline constexpr std::uint32_t frames_format_version = 1;
+inline constexpr std::uint32_t frames_format_version = 2;
 
 class FrameWriter {
 public:
@@ -52,10 +52,11 @@ private:
     hdf5::Handle step, time;
     std::vector<hdf5::Handle> grain; // particles/<name>, aligned with grain_fields()
     hdf5::Handle wall_point, wall_force, wall_torque;
-    hdf5::Handle contact_start, contact_count, pair, point, normal_force, tangential_force, overlap,
-        effective_overlap;
+    hdf5::Handle contact_start, contact_count, pair, pair_row, point, normal_force,
+        tangential_force, overlap, effective_overlap;
     hdf5::Handle wall_contact_start, wall_contact_count, wall_grain, wall_index, wall_point_c,
         wall_normal_force, wall_tangential_force, wall_overlap, wall_effective_overlap;
+    hdf5::Handle vertices; // xdmf_vertices
   };
 
   FrameWriter(const std::filesystem::path& directory, const FrameFields& fields,
@@ -63,6 +64,12 @@ private:
   void create_layout(const Simulation& simulation);
   void open_layout();
   void keep_frames_up_to(std::uint64_t step);
+  // Removes the views of frames `first` and after.
+  void remove_views_from(std::uint64_t first);
+  // The XDMF's description of the file, read from the file's datasets.
+  void describe_for_xdmf();
+  // Creates the views the XDMF names for a frame.
+  void create_views(const std::vector<XdmfView>& views, std::uint64_t rows_needed);
   void refresh_xdmf(bool now);
 
   std::filesystem::path directory_;

@@ -3,146 +3,240 @@
 #include "whole_file.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 namespace mcdem::io {
 
 namespace {
 
-// Stand-ins for the lengths of the growing datasets, replaced when the file is written.
-constexpr char marker = '\x1f';
-const std::string frames_marker = std::string(1, marker) + "F";
-const std::string contact_rows_marker = std::string(1, marker) + "C";
-const std::string wall_contact_rows_marker = std::string(1, marker) + "W";
-
-const std::string float64 = "NumberType=\"Float\" Precision=\"8\"";
-const std::string uint32 = "NumberType=\"UInt\" Precision=\"4\"";
-
-// Rows [first, first + rows) of a dataset [total] (width 0) or [total, width].
-std::string slab(const std::string& dataset, std::uint64_t first, std::uint64_t rows,
-                 const std::string& total, int width) {
-  const bool vector = width > 0;
-  const std::string own = vector ? fmt::format("{} {}", rows, width) : fmt::format("{}", rows);
-  const std::string whole = vector ? fmt::format("{} {}", total, width) : total;
-  const std::string selection = vector ? fmt::format("{} 0 1 1 {} {}", first, rows, width)
-                                       : fmt::format("{} 1 {}", first, rows);
-  return fmt::format("<DataItem ItemType=\"HyperSlab\" Dimensions=\"{}\" Type=\"HyperSlab\">"
-                     "<DataItem Dimensions=\"3 {}\" Format=\"XML\">{}</DataItem><DataItem "
-                     "Dimensions=\"{}\" {} Format=\"HDF\">{}</DataItem></DataItem>",
-                     own, vector ? 2 : 1, selection, whole, float64, dataset);
+// XDMF's names for the widths it draws; a dataset of another width is left out of the XDMF.
+std::string attribute_type(std::uint64_t width) {
+  switch (width) {
+  case 1:
+    return "Scalar";
+  case 3:
+    return "Vector";
+  case 6:
+    return "Tensor6";
+  case 9:
+    return "Tensor";
+  default:
+    return "";
+  }
 }
 
-// Frame k of a [frames, n, width] dataset: its first axis is the frame, the next the grain.
-std::string frame_slab(const std::string& dataset, std::uint64_t k, std::uint64_t n, int width) {
-  return fmt::format("<DataItem ItemType=\"HyperSlab\" Dimensions=\"{n} {w}\" Type=\"HyperSlab\">"
-                     "<DataItem Dimensions=\"3 3\" Format=\"XML\">{k} 0 0 1 1 1 1 {n} {w}"
-                     "</DataItem><DataItem Dimensions=\"{f} {n} {w}\" {type} Format=\"HDF\">"
-                     "{dataset}</DataItem></DataItem>",
-                     fmt::arg("n", n), fmt::arg("w", width), fmt::arg("k", k),
-                     fmt::arg("f", frames_marker), fmt::arg("type", float64),
-                     fmt::arg("dataset", dataset));
+std::vector<std::uint64_t> block_shape(std::uint64_t elements, std::uint64_t width) {
+  if (width == 1) return {elements};
+  return {elements, width};
 }
 
-std::string attribute(const std::string& name, const std::string& kind, const std::string& item) {
-  return fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}</Attribute>",
-                     name, kind, item);
+std::string dimensions(const std::vector<std::uint64_t>& shape) {
+  return fmt::format("{}", fmt::join(shape, " "));
 }
 
-std::string points_grid(const std::string& name, double time, std::uint64_t count,
-                        const std::string& geometry, const std::string& attributes) {
-  return fmt::format("   <Grid Name=\"{}\" GridType=\"Uniform\"><Time Value=\"{:.17g}\"/>"
-                     "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
-                     "NodesPerElement=\"1\"/><Geometry GeometryType=\"XYZ\">{}</Geometry>{}"
-                     "</Grid>\n",
-                     name, time, count, geometry, attributes);
+// Where the view of `dataset` in group `group` for frame k lies: a group per dataset, not per
+// frame, as each group costs the file a kilobyte or two.
+std::string view_path(std::uint64_t k, const std::string& group, const std::string& dataset) {
+  return fmt::format("{}/{}/{}/{}", xdmf_group, group, dataset, k);
+}
+
+const XdmfDataset* find(const std::vector<XdmfDataset>& datasets, const std::string& name) {
+  for (const XdmfDataset& d : datasets)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+// The datasets a grid carries as attributes: every one of a width XDMF draws, less the
+// geometry and the topology the grid is made of.
+std::vector<const XdmfDataset*> attributes_of(const std::vector<XdmfDataset>& datasets) {
+  std::vector<const XdmfDataset*> out;
+  for (const XdmfDataset& d : datasets)
+    if (!attribute_type(d.width).empty() && d.name != "position" && d.name != "point" &&
+        d.name != "pair_row")
+      out.push_back(&d);
+  return out;
+}
+
+class FrameText {
+public:
+  FrameText(std::string hdf5_file, std::uint64_t k, double time,
+            std::vector<XdmfView>& views)
+      : h5_(std::move(hdf5_file)), k_(k), time_(time), views_(views) {}
+
+  std::string item(const std::string& path, const std::vector<std::uint64_t>& shape,
+                   const XdmfDataset& d) const {
+    return fmt::format(
+        "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}"
+        "</DataItem>",
+        dimensions(shape), d.number_type, d.precision, h5_, path);
+  }
+
+  // Frame k's block of a dataset that grows by one block of `elements` per frame.
+  std::string frame_block(const std::string& group, const XdmfDataset& d, std::uint64_t elements) {
+    const std::vector<std::uint64_t> shape = block_shape(elements, d.width);
+    std::vector<std::uint64_t> start{k_}, count{1};
+    for (std::uint64_t n : shape)
+      start.push_back(0), count.push_back(n);
+    views_.push_back({view_path(k_, group, d.name), "/" + group + "/" + d.name, shape, start,
+                      count});
+    return item(views_.back().path, shape, d);
+  }
+
+  // Rows [first, first + rows) of a dataset that grows by contact rows.
+  std::string row_block(const std::string& group, const XdmfDataset& d, std::uint64_t first,
+                        std::uint64_t rows) {
+    const std::vector<std::uint64_t> shape = block_shape(rows, d.width);
+    std::vector<std::uint64_t> start{first}, count = shape;
+    if (d.width > 1) start.push_back(0);
+    views_.push_back({view_path(k_, group, d.name), "/" + group + "/" + d.name, shape, start,
+                      count});
+    return item(views_.back().path, shape, d);
+  }
+
+  std::string vertices(const std::string& path, std::uint64_t elements) const {
+    return fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{0}\" "
+                       "NodesPerElement=\"1\"><DataItem Dimensions=\"{0}\" NumberType=\"UInt\" "
+                       "Precision=\"4\" Format=\"HDF\">{1}:{2}</DataItem></Topology>",
+                       elements, h5_, path);
+  }
+  std::string row_vertices(const std::string& group, std::uint64_t rows) {
+    views_.push_back({view_path(k_, group, "vertices"), xdmf_vertices, {rows}, {0}, {rows}});
+    return vertices(views_.back().path, rows);
+  }
+
+  std::string grid(const std::string& name, const std::string& topology,
+                   const std::string& geometry, const std::string& attributes) const {
+    return fmt::format("   <Grid Name=\"{} {}\" GridType=\"Uniform\"><Time Value=\"{:.17g}\"/>{}"
+                       "<Geometry GeometryType=\"XYZ\">{}</Geometry>{}</Grid>\n",
+                       name, k_, time_, topology, geometry, attributes);
+  }
+
+private:
+  std::string h5_;
+  std::uint64_t k_;
+  double time_;
+  std::vector<XdmfView>& views_;
+};
+
+std::string attribute(const std::string& name, std::uint64_t width, const std::string& center,
+                      const std::string& item) {
+  return fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">{}</Attribute>",
+                     name, attribute_type(width), center, item);
 }
 
 std::string collection(const std::string& name, const std::vector<std::string>& grids) {
   std::string out = fmt::format(
       "  <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", name);
+  bool any = false;
   for (const std::string& grid : grids)
-    out += grid;
-  return out + "  </Grid>\n";
+    out += grid, any = any || !grid.empty();
+  // XDMF readers refuse empty grids.
+  return any ? out + "  </Grid>\n" : "";
 }
 
 } // namespace
 
-XdmfWriter::XdmfWriter(std::string hdf5_file, std::uint64_t particle_count,
-                       const FrameFields& fields, bool effective_overlap)
-    : hdf5_file_(std::move(hdf5_file)), particle_count_(particle_count), fields_(fields),
-      effective_overlap_(effective_overlap) {}
+XdmfWriter::XdmfWriter(std::string hdf5_file, XdmfLayout layout)
+    : hdf5_file_(std::move(hdf5_file)), layout_(std::move(layout)) {}
 
-void XdmfWriter::add_frame(const XdmfFrame& frame) {
-  const std::uint64_t k = frames_.size(), n = particle_count_;
-  const std::string h5 = hdf5_file_ + ":";
-  const auto fixed = [&](const std::string& dataset, const std::string& type) {
-    return fmt::format("<DataItem Dimensions=\"{}\" {} Format=\"HDF\">{}{}</DataItem>", n, type, h5,
-                       dataset);
+std::vector<XdmfView> XdmfWriter::fixed_views() const {
+  std::vector<XdmfView> views{{std::string(xdmf_group) + "/grain_vertices",
+                               xdmf_vertices,
+                               {layout_.grains},
+                               {0},
+                               {layout_.grains}}};
+  if (layout_.walls > 0)
+    views.push_back({std::string(xdmf_group) + "/wall_vertices",
+                     xdmf_vertices,
+                     {layout_.walls},
+                     {0},
+                     {layout_.walls}});
+  return views;
+}
+
+std::uint64_t XdmfWriter::rows_needed(const XdmfFrame& frame) const {
+  return std::max({layout_.grains, layout_.walls, frame.contact_count, frame.wall_contact_count});
+}
+
+std::vector<XdmfView> XdmfWriter::add_frame(const XdmfFrame& frame) {
+  const std::uint64_t k = frames_;
+  std::vector<XdmfView> views;
+  FrameText t(hdf5_file_, k, frame.time, views);
+  const auto fixed = [&](const std::string& group, const XdmfDataset& d, std::uint64_t elements) {
+    return t.item("/" + group + "/" + d.name, block_shape(elements, d.width), d);
   };
-  std::string attributes = attribute("radius", "Scalar", fixed("/particles/radius", float64)) +
-                           attribute("tag", "Scalar", fixed("/particles/tag", uint32));
-  for (const GrainField& field : grain_fields())
-    if (field.name != "position" && fields_.has(field.name)) {
-      const std::string name(field.name);
-      attributes +=
-          attribute(name, std::string(field.xdmf_type),
-                    frame_slab(h5 + "/particles/" + name, k, n, static_cast<int>(field.width)));
-    }
-  grains_.push_back(points_grid(fmt::format("frame {}", k), frame.time, n,
-                                frame_slab(h5 + "/particles/position", k, n, 3), attributes));
 
-  if (fields_.has(contacts_field)) {
-    const auto contact_grid = [&](const std::string& name, const std::string& group,
-                                  std::uint64_t first, std::uint64_t rows,
-                                  const std::string& total) -> std::string {
-      // XDMF readers refuse empty grids; a frame without contacts is left out of this series.
-      if (rows == 0) return {};
-      const auto rows_of = [&](const std::string& dataset, int width) {
-        return slab(h5 + group + dataset, first, rows, total, width);
-      };
-      std::string attributes_c =
-          attribute("normal_force", "Vector", rows_of("/normal_force", 3)) +
-          attribute("tangential_force", "Vector", rows_of("/tangential_force", 3)) +
-          attribute("overlap", "Scalar", rows_of("/overlap", 0));
-      if (effective_overlap_)
-        attributes_c += attribute("effective_overlap", "Scalar", rows_of("/effective_overlap", 0));
-      return points_grid(fmt::format("{} {}", name, k), frame.time, rows, rows_of("/point", 3),
-                         attributes_c);
-    };
-    contacts_.push_back(contact_grid("contacts", "/contacts", frame.contact_start,
-                                     frame.contact_count, contact_rows_marker));
-    wall_contacts_.push_back(contact_grid("wall_contacts", "/wall_contacts",
-                                          frame.wall_contact_start, frame.wall_contact_count,
-                                          wall_contact_rows_marker));
+  std::string positions;
+  if (const XdmfDataset* position = find(layout_.particles, "position")) {
+    const std::uint64_t n = layout_.grains;
+    positions = t.frame_block("particles", *position, n);
+    std::string attributes;
+    for (const XdmfDataset* d : attributes_of(layout_.particles))
+      attributes += attribute(d->name, d->width, "Node",
+                              d->grows ? t.frame_block("particles", *d, n)
+                                       : fixed("particles", *d, n));
+    grains_.push_back(t.grid("frame", t.vertices(fixed_views()[0].path, n), positions,
+                             attributes));
   }
-  frames_.push_back(frame);
+
+  if (const XdmfDataset* point = find(layout_.wall_data, "point"); point && layout_.walls > 0) {
+    const std::uint64_t w = layout_.walls;
+    const std::string geometry = t.frame_block("walls", *point, w);
+    std::string attributes;
+    for (const XdmfDataset* d : attributes_of(layout_.wall_data))
+      attributes += attribute(d->name, d->width, "Node",
+                              d->grows ? t.frame_block("walls", *d, w) : fixed("walls", *d, w));
+    walls_.push_back(t.grid("walls", t.vertices(fixed_views()[1].path, w), geometry, attributes));
+  }
+
+  // Frames without rows are left out of the series of contacts.
+  const auto contact_points = [&](const std::string& group, const std::vector<XdmfDataset>& data,
+                                  std::uint64_t first, std::uint64_t rows,
+                                  std::vector<std::string>& points) {
+    const XdmfDataset* point = find(data, "point");
+    if (!point || rows == 0) return std::vector<std::pair<const XdmfDataset*, std::string>>{};
+    std::vector<std::pair<const XdmfDataset*, std::string>> blocks;
+    std::string attributes;
+    for (const XdmfDataset* d : attributes_of(data)) {
+      blocks.emplace_back(d, t.row_block(group, *d, first, rows));
+      attributes += attribute(d->name, d->width, "Node", blocks.back().second);
+    }
+    points.push_back(t.grid(group, t.row_vertices(group, rows),
+                            t.row_block(group, *point, first, rows), attributes));
+    return blocks;
+  };
+  const auto blocks = contact_points("contacts", layout_.contacts, frame.contact_start,
+                                     frame.contact_count, contacts_);
+  const XdmfDataset* pair_row = find(layout_.contacts, "pair_row");
+  if (!blocks.empty() && pair_row && !positions.empty()) {
+    // The same blocks as the contact points', as cell data of the lines.
+    std::string attributes;
+    for (const auto& [d, block] : blocks)
+      attributes += attribute(d->name, d->width, "Cell", block);
+    const std::string topology = fmt::format(
+        "<Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">{}"
+        "</Topology>",
+        frame.contact_count,
+        t.row_block("contacts", *pair_row, frame.contact_start, frame.contact_count));
+    network_.push_back(t.grid("contact_network", topology, positions, attributes));
+  }
+  contact_points("wall_contacts", layout_.wall_contacts, frame.wall_contact_start,
+                 frame.wall_contact_count, wall_contacts_);
+  ++frames_;
+  return views;
 }
 
 std::string XdmfWriter::text() const {
-  std::string marked = "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-                       "<Xdmf Version=\"2.0\">\n <Domain>\n";
-  marked += collection("grains", grains_);
-  if (fields_.has(contacts_field) && !frames_.empty()) {
-    marked += collection("contacts", contacts_);
-    marked += collection("wall_contacts", wall_contacts_);
-  }
-  marked += " </Domain>\n</Xdmf>\n";
-
-  const XdmfFrame last = frames_.empty() ? XdmfFrame{} : frames_.back();
-  const std::string lengths[] = {std::to_string(frames_.size()),
-                                 std::to_string(last.contact_start + last.contact_count),
-                                 std::to_string(last.wall_contact_start + last.wall_contact_count)};
-  std::string out;
-  out.reserve(marked.size());
-  std::size_t from = 0;
-  for (std::size_t at = marked.find(marker); at != std::string::npos;
-       at = marked.find(marker, from)) {
-    out.append(marked, from, at - from);
-    const char which = marked[at + 1];
-    out += lengths[which == 'F' ? 0 : which == 'C' ? 1 : 2];
-    from = at + 2;
-  }
-  out.append(marked, from, std::string::npos);
-  return out;
+  std::string out = "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+                    "<Xdmf Version=\"2.0\">\n <Domain>\n";
+  out += collection("grains", grains_);
+  out += collection("walls", walls_);
+  out += collection("contacts", contacts_);
+  out += collection("contact_network", network_);
+  out += collection("wall_contacts", wall_contacts_);
+  return out + " </Domain>\n</Xdmf>\n";
 }
 
 void XdmfWriter::write(const std::filesystem::path& file) const {

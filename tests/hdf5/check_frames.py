@@ -3,8 +3,10 @@
 usage: check_frames.py DIR [--same-as OTHER_DIR]
 
 The frames file must open, its per-frame datasets must hold every frame that /step counts, the
-contact offsets must tile the contact rows, and every HDF DataItem and hyperslab the XDMF names
-must exist in the file with the dimensions the XDMF declares, so ParaView can read each frame.
+contact offsets must tile the contact rows, and every DataItem the XDMF names must be a whole
+dataset of the file with the dimensions the XDMF declares, holding the frame's values: its grains'
+positions, its contact rows, lines that join the grains of each pair, so that ParaView's readers,
+which can read nothing else alike, read each frame.
 Strings must be variable-length UTF-8 (attributes read as str), and /materials/name must name
 every material /particles/material indexes. With --same-as, every dataset of both files must be
 equal bit for bit. Exits 1 and prints what is wrong otherwise.
@@ -73,35 +75,20 @@ def check_layout(frames):
 
 
 def hdf_item(item, directory):
-    """The dataset an HDF DataItem names, checked against its declared dimensions."""
+    """The dataset an HDF DataItem names, which must be whole: the legacy XDMF reader and the
+    Xdmf3 readers agree on no way of selecting part of one."""
+    if not expect(item.get("ItemType") in (None, "Uniform") and item.get("Format") == "HDF",
+                  f"XDMF item {item.attrib} is not a whole HDF5 dataset"):
+        return None
     file_name, path = item.text.strip().split(":", 1)
     declared = tuple(int(d) for d in item.get("Dimensions").split())
     with h5py.File(os.path.join(directory, file_name), "r") as f:
         if not expect(path in f, f"XDMF names {path}, which the file lacks"):
             return None
         data = f[path][()]
-    expect(data.shape[1:] == declared[1:] and data.shape[0] >= declared[0],
-           f"XDMF declares {path} as {declared}, the file holds {data.shape}")
-    return data[: declared[0]]
-
-
-def evaluate(item, directory):
-    """The array a DataItem stands for: a whole dataset, or a hyperslab of one."""
-    if item.get("ItemType") != "HyperSlab":
-        return hdf_item(item, directory)
-    selection, source = item.findall("DataItem")
-    numbers = np.array(selection.text.split(), dtype=np.int64).reshape(3, -1)
-    start, stride, count = numbers
-    data = hdf_item(source, directory)
-    if data is None:
-        return None
-    last = start + (count - 1) * stride
-    if not expect(np.all(last < np.array(data.shape)), f"hyperslab {numbers.tolist()} runs past "
-                  f"{data.shape} of {source.text.strip()}"):
-        return None
-    index = tuple(slice(s, s + c * t, t) for s, t, c in zip(start, stride, count))
-    selected = data[index].reshape(tuple(int(d) for d in item.get("Dimensions").split()))
-    return selected
+    expect(data.shape == declared, f"XDMF declares {path} as {declared}, the file holds "
+           f"{data.shape}")
+    return data
 
 
 def check_xdmf(directory, frames, count):
@@ -111,26 +98,59 @@ def check_xdmf(directory, frames, count):
     # The XDMF is refreshed at most once a second, so a killed run's may lag behind the file.
     expect(1 <= len(grains) <= count, f"XDMF lists {len(grains)} frames, file {count}")
     times = frames["time"][:]
-    components = {"Scalar": 1, "Vector": 3, "Tensor": 9}
+    components = {"Scalar": 1, "Vector": 3, "Tensor6": 6, "Tensor": 9}
+    tags = frames["particles/tag"][:]
     for name, collection in collections.items():
         for grid in collection.findall("Grid"):
+            k = int(grid.get("Name").rsplit(" ", 1)[1])
             time = float(grid.find("Time").get("Value"))
-            expect(time in times, f"XDMF time {time!r} is not in /time")
-            elements = int(grid.find("Topology").get("NumberOfElements"))
-            geometry = evaluate(grid.find("Geometry/DataItem"), directory)
+            expect(time == times[k], f"{name}: XDMF time {time!r} is not /time[{k}]")
+            topology = grid.find("Topology")
+            elements = int(topology.get("NumberOfElements"))
+            cells = hdf_item(topology.find("DataItem"), directory)
+            geometry = hdf_item(grid.find("Geometry/DataItem"), directory)
+            points = geometry.shape[0] if geometry is not None else 0
             if geometry is not None:
-                expect(geometry.shape == (elements, 3), f"{name} geometry is {geometry.shape}")
+                expect(geometry.ndim == 2 and geometry.shape[1] == 3,
+                       f"{name} geometry is {geometry.shape}")
+            # The contacts of frame k are rows start[k] .. start[k] + count[k] of their group.
+            group = {"contacts": "contacts", "contact_network": "contacts",
+                     "wall_contacts": "wall_contacts"}.get(name)
+            rows = slice(0)
+            if group:
+                first = int(frames[group + "/frame_start"][k])
+                rows = slice(first, first + int(frames[group + "/frame_count"][k]))
+            if topology.get("TopologyType") == "Polyline":
+                expect(points == len(tags), f"{name} {k}: the lines' points are not the grains")
+                if cells is not None:
+                    # Each line joins the rows of the pair's two tags.
+                    expect(np.array_equal(tags[cells], frames["contacts/pair"][rows]),
+                           f"{name} {k}: a line does not join its pair's grains")
+            else:
+                expect(topology.get("TopologyType") == "Polyvertex" and points == elements,
+                       f"{name} {k}: {elements} vertices of {points} points")
+                if cells is not None:
+                    expect(np.array_equal(cells, np.arange(elements)),
+                           f"{name} {k}: a vertex cell is not its own point")
+            if name == "grains" and geometry is not None:
+                expect(np.array_equal(geometry, frames["particles/position"][k]),
+                       f"XDMF frame {k} is not frame {k}")
+            if group and geometry is not None and name != "contact_network":
+                expect(np.array_equal(geometry, frames[group + "/point"][rows]),
+                       f"{name} {k}: points are not frame {k}'s contact points")
             for attribute in grid.findall("Attribute"):
-                values = evaluate(attribute.find("DataItem"), directory)
+                values = hdf_item(attribute.find("DataItem"), directory)
+                if values is None:
+                    continue
                 width = components[attribute.get("AttributeType")]
-                if values is not None:
-                    expect(values.reshape(elements, -1).shape[1] == width,
-                           f"{name} attribute {attribute.get('Name')} is {values.shape}")
+                centred = elements if attribute.get("Center") == "Cell" else points
+                expect(values.reshape(centred, -1).shape[1] == width,
+                       f"{name} attribute {attribute.get('Name')} is {values.shape}")
+                if group:
+                    expect(np.array_equal(values, frames[f"{group}/{attribute.get('Name')}"][rows]),
+                           f"{name} {k}: {attribute.get('Name')} is not frame {k}'s")
         if name == "grains":
-            for k, grid in enumerate(grains):
-                geometry = evaluate(grid.find("Geometry/DataItem"), directory)
-                expect(geometry is not None and np.array_equal(
-                    geometry, frames["particles/position"][k]), f"XDMF frame {k} is not frame {k}")
+            for grid in grains:
                 radius = [a for a in grid.findall("Attribute") if a.get("Name") == "radius"]
                 expect(len(radius) == 1, "XDMF frame without the radius for glyph scaling")
 

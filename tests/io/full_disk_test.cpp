@@ -164,10 +164,20 @@ TEST(HostileDisk, FramesThatCannotGrowStopTheRunNamingTheirFile) {
 
 TEST(HostileDisk, AnXdmfThatCannotBeWrittenAtTheEndNamesItself) {
   ScratchFolder folder;
-  // After 2000 steps with a frame every 10, frames.h5 takes about 300 KB and frames.xdmf, which
-  // describes every frame, about 370 KB: only the XDMF outgrows 320 KiB, when the run ends.
-  folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10"));
-  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 320);
+  // One grain and its positions alone: the XDMF, about 1 KB of text a frame, outgrows
+  // frames.h5, whose frame is the grain's position and the view the XDMF reads it through. The
+  // limit lies halfway between the two files' sizes in a run without one, so frames.h5 fits and
+  // only the XDMF's rewrite at the end does not (after the tenth frame it is rewritten at most
+  // once a second, and the 2000 steps of one grain take a few tens of milliseconds).
+  folder.write("scene.toml", replaced(scene_with_output("every = 100\n\n[output.frames]\nevery = "
+                                                        "10\nfields = [\"position\"]"),
+                                      "counts = [2, 2, 2]", "counts = [1, 1, 1]"));
+  ASSERT_EQ(run_mcdem(folder, "run scene.toml --out free").status, 0);
+  const auto h5 = std::filesystem::file_size(folder.path() / "free" / "frames.h5");
+  const auto xdmf = std::filesystem::file_size(folder.path() / "free" / "frames.xdmf");
+  ASSERT_GT(xdmf, h5 + 4096) << "the scene no longer makes the XDMF the larger file";
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml",
+                                              static_cast<long>((h5 + xdmf) / 2 / 1024));
   expect_cannot_write(outcome, "frames.xdmf");
   EXPECT_NE(outcome.err.find("the run made all its 2000 steps; out/frames.h5 holds every frame"),
             std::string::npos)
