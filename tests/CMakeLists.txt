@@ -22,8 +22,9 @@ add_subdirectory(hdf5)
 add_subdirectory(stress)
 add_subdirectory(packing)
 
-# The corpus of hostile inputs in hostile/, replayed against the executable: any exit status
-# other than 0 or 2, any signal, any run over 30 s or 3 GiB fails (tools/replay_hostile.py).
+# The corpus of hostile inputs in hostile/, replayed against the executable: a case that ends
+# with another exit status or message than hostile/expected.txt gives it, a refused case that
+# changed its folder, any signal, any run over 30 s or 3 GiB fails (tools/replay_hostile.py).
 # Sanitizer builds reserve more address space than any limit: their peak memory is checked only.
 set(replay_limits)
 if(MCDEM_SANITIZE)

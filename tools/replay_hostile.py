@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Replays the corpus of hostile inputs in tests/hostile against `mcdem` and fails on any exit
-status other than 0 (ran) or 2 (refused), on any signal, and on any run over the time or memory
-limit (30 s and 3 GiB by default). The memory is checked as the peak resident size of each run
+"""Replays the corpus of hostile inputs in tests/hostile against `mcdem` and fails on any case
+that does not end as expected.txt says, with its exit status and a fragment of its message: a
+refusal that regressed into a silent run, or into another refusal, fails. A case refused (any
+status but 0) must leave its folder as it found it. Any signal, and any run over the time or
+memory limit (30 s and 3 GiB by default), fail too. The memory is checked as the peak resident size of each run
 and, unless --no-address-limit, enforced as an address-space limit (RLIMIT_AS), so a run that
 tries to take more fails to allocate instead of swapping; sanitizer builds reserve terabytes of
 address space for their shadow memory and need --no-address-limit.
@@ -11,7 +13,12 @@ The corpus:
   commands.txt         one command line per line, `name: arguments`
   checkpoints.txt      edits of a checkpoint of scenes/valid.toml, each restarted from:
                        `name: dataset operation index [value]` with the operations set, add,
-                       negate, truncate and extend (needs h5py; skipped, and said so, without)
+                       negate, truncate and extend (needs h5py; skipped, and said so, without
+                       it, except under CI=true, where a missing h5py fails the replay)
+  expected.txt         `case name: status: fragment` for every case, the case named as the
+                       replay prints it; the fragment must be in what the run printed on stderr
+                       (`-` for nothing to look for); `--record` rewrites the file from the runs
+                       of the moment, to be read through before it is committed
 The other files are particle files the scenes and commands name. Every case runs in a fresh
 copy of the corpus folder, so no case sees another's output.
 """
@@ -27,7 +34,7 @@ import tempfile
 import time
 from pathlib import Path
 
-ACCEPTED = (0, 2)
+EXPECTED_FILE = "expected.txt"
 
 
 def limits(memory_bytes):
@@ -39,9 +46,11 @@ def limits(memory_bytes):
 
 
 def run(mcdem, arguments, folder, seconds, memory_bytes):
-    """(exit status or -signal, wall seconds, peak resident MiB, stderr's last line)"""
+    """(exit status or -signal, wall seconds, peak resident MiB, stderr), stderr kept outside
+    the folder, whose files the run alone may change"""
     start = time.monotonic()
-    with open(folder / "stderr.txt", "wb") as err, open(os.devnull, "wb") as out:
+    stderr = folder.with_name(folder.name + ".stderr")
+    with open(stderr, "wb") as err, open(os.devnull, "wb") as out:
         process = subprocess.Popen([str(mcdem)] + arguments, cwd=folder, stdout=out, stderr=err,
                                    preexec_fn=limits(memory_bytes))
         deadline = start + seconds
@@ -55,8 +64,31 @@ def run(mcdem, arguments, folder, seconds, memory_bytes):
                 return "timeout", time.monotonic() - start, usage.ru_maxrss / 1024, ""
             time.sleep(0.005)
     status = os.waitstatus_to_exitcode(raw)
-    lines = (folder / "stderr.txt").read_text(errors="replace").strip().splitlines()
-    return status, time.monotonic() - start, usage.ru_maxrss / 1024, lines[-1] if lines else ""
+    return status, time.monotonic() - start, usage.ru_maxrss / 1024, \
+        stderr.read_text(errors="replace")
+
+
+def snapshot(folder):
+    """{relative path: contents} of every file under folder, and each folder as None"""
+    files = {}
+    for path in sorted(folder.rglob("*")):
+        files[path.relative_to(folder)] = path.read_bytes() if path.is_file() else None
+    return files
+
+
+def read_expected(corpus):
+    expected = {}
+    for line in (corpus / EXPECTED_FILE).read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            name, status, fragment = line.split(": ", 2)
+            expected[name] = (int(status), fragment)
+    return expected
+
+
+def first_message(stderr):
+    """The fragment --record keeps: the first line of stderr, less the program's name."""
+    lines = stderr.strip().splitlines()
+    return lines[0].removeprefix("mcdem: ")[:100].rstrip() if lines else "-"
 
 
 def edit_checkpoint(source, target, spec):
@@ -95,10 +127,13 @@ def main():
     parser.add_argument("--memory-gib", type=float, default=3.0)
     parser.add_argument("--no-address-limit", action="store_true",
                         help="check the peak resident size only (for sanitizer builds)")
+    parser.add_argument("--record", action="store_true",
+                        help=f"rewrite {EXPECTED_FILE} from how the cases end now")
     args = parser.parse_args()
     mcdem = args.mcdem.resolve()
     most_mib = args.memory_gib * 1024
     memory = None if args.no_address_limit else int(args.memory_gib * 1024 ** 3)
+    expected = {} if args.record else read_expected(args.corpus)
 
     cases = []
     for scene in sorted((args.corpus / "scenes").glob("*.toml")):
@@ -111,6 +146,7 @@ def main():
             cases.append((name.strip(), shlex.split(command)))
 
     failures = []
+    ended = {}
     with tempfile.TemporaryDirectory(prefix="mcdem_hostile_") as scratch:
         scratch = Path(scratch)
         checkpoint = None
@@ -124,7 +160,10 @@ def main():
                 failures.append(f"making the checkpoint: scenes/valid.toml exited {status}")
             checkpoint = folder / "made" / "checkpoint.h5"
         except ImportError:
-            print("replay_hostile: no h5py, the checkpoint edits are skipped")
+            if os.environ.get("CI") == "true":
+                failures.append("no h5py under CI=true: the checkpoint edits cannot run")
+            else:
+                print("replay_hostile: no h5py, the checkpoint edits are skipped")
         if checkpoint is not None:
             for line in (args.corpus / "checkpoints.txt").read_text().splitlines():
                 if line.strip() and not line.startswith("#"):
@@ -138,16 +177,39 @@ def main():
                 edit_checkpoint(checkpoint, folder / "edited.h5", command)
                 command = ["run", "scenes/valid.toml", "--out", "continued", "--restart",
                            "edited.h5"]
-            status, seconds, resident, last = run(mcdem, command, folder, args.seconds, memory)
-            if status in ACCEPTED and resident > most_mib:
-                status = f"{resident:.0f} MiB"
-            verdict = "ok" if status in ACCEPTED else "FAIL"
+            before = snapshot(folder)
+            status, seconds, resident, stderr = run(mcdem, command, folder, args.seconds, memory)
+            ended[name] = (status, first_message(stderr))
+            wrong = []
+            if name not in expected and not args.record:
+                wrong.append(f"no expectation in {EXPECTED_FILE}")
+            elif not args.record:
+                want_status, fragment = expected[name]
+                if status != want_status:
+                    wrong.append(f"exit {status}, expected {want_status}")
+                if fragment != "-" and fragment not in stderr:
+                    wrong.append(f"stderr lacks {fragment!r}")
+            if status == "timeout" or (isinstance(status, int) and status < 0):
+                wrong.append(f"ended by {status}")
+            if resident > most_mib:
+                wrong.append(f"{resident:.0f} MiB")
+            if status != 0 and snapshot(folder) != before:
+                wrong.append("a refused run changed its folder")
+            last = stderr.strip().splitlines()[-1] if stderr.strip() else ""
+            verdict = "FAIL" if wrong else "ok"
             print(f"{verdict:4} {name:40} exit {status!s:8} {seconds:6.2f} s {resident:7.1f} MiB"
                   f"  {last[:110]}")
-            if status not in ACCEPTED:
-                failures.append(f"{name}: exit {status} ({shlex.join(command)}): {last}")
+            if wrong:
+                failures.append(f"{name}: {'; '.join(wrong)} ({shlex.join(command)}): {last}")
             shutil.rmtree(folder)
+    for name in sorted(set(expected) - set(ended)):
+        if checkpoint is not None or not name.startswith("restart "):
+            failures.append(f"{name}: in {EXPECTED_FILE}, but no such case")
 
+    if args.record:
+        lines = [f"# case: exit status: fragment of stderr ({Path(__file__).name} --record)"]
+        lines += [f"{name}: {status}: {fragment}" for name, (status, fragment) in ended.items()]
+        (args.corpus / EXPECTED_FILE).write_text("\n".join(lines) + "\n")
     print(f"replay_hostile: {len(cases)} cases, {len(failures)} failures")
     for failure in failures:
         print("  " + failure)
