@@ -70,6 +70,25 @@ INSTANTIATE_TEST_SUITE_P(Effects, Restart,
                          ::testing::Values(hdf5_testing::classical(), hdf5_testing::with_rolling(),
                                            hdf5_testing::multi_contact()));
 
+// What read_checkpoint refused the file for, or "accepted".
+std::string refusal(const std::filesystem::path& file, const SimulationSetup& setup) {
+  try {
+    read_checkpoint(file, setup);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "accepted";
+}
+
+// A refusal for another reason (a checkpoint of another dt refused for its walls) would tell the
+// user to change what is not wrong: each must name what differs.
+void expect_refused_for(const std::filesystem::path& file, const SimulationSetup& setup,
+                        std::initializer_list<std::string_view> parts) {
+  const std::string why = refusal(file, setup);
+  for (std::string_view part : parts)
+    EXPECT_NE(why.find(part), std::string::npos) << why << "\nwanted: " << part;
+}
+
 TEST(Checkpoint, OfAnotherSceneIsRefused) {
   io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
@@ -78,25 +97,30 @@ TEST(Checkpoint, OfAnotherSceneIsRefused) {
 
   SimulationSetup other_dt = setup;
   other_dt.dt *= 0.5;
-  EXPECT_THROW(read_checkpoint(file, other_dt), InputError);
+  expect_refused_for(file, other_dt,
+                     {file.string() + ": time.dt: written with a time step of", "the scene's is"});
   SimulationSetup other_effects = setup;
   other_effects.model.tangential = "none";
-  EXPECT_THROW(read_checkpoint(file, other_effects), InputError);
+  expect_refused_for(file, other_effects,
+                     {"model: written with effects", "mindlin tangential", "none tangential"});
   SimulationSetup other_walls = setup;
   other_walls.walls.pop_back();
-  EXPECT_THROW(read_checkpoint(file, other_walls), InputError);
+  expect_refused_for(file, other_walls, {"walls: written for other walls than the scene's"});
 
   SimulationSetup more_grains = hdf5_testing::dense_setup(hdf5_testing::classical(), 216);
   more_grains.dt = setup.dt;
-  EXPECT_THROW(read_checkpoint(file, more_grains), InputError)
-      << "same dt, effects and walls, other grains: the state does not fit";
+  // Same dt, effects and walls, other grains: the state does not fit.
+  expect_refused_for(file, more_grains,
+                     {"particles/x: has 125 entries where 216 (one per grain of the scene)"});
 }
 
 TEST(Checkpoint, AFileThatIsNoneIsRefused) {
   io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
-  EXPECT_THROW(read_checkpoint(folder.write("garbage.h5", "not hdf5"), setup), InputError);
-  EXPECT_THROW(read_checkpoint(folder.path() / "missing.h5", setup), InputError);
+  const auto garbage = folder.write("garbage.h5", "not hdf5");
+  expect_refused_for(garbage, setup, {garbage.string() + ": cannot be read as a checkpoint"});
+  const auto missing = folder.path() / "missing.h5";
+  expect_refused_for(missing, setup, {missing.string() + ": cannot be read as a checkpoint"});
 }
 
 TEST(Checkpoint, ReplacesTheOldOneThroughATemporaryName) {
