@@ -3,7 +3,9 @@
 // last whole row and the last good checkpoint, writes its summary, and says how to continue; a
 // packing that cannot be written leaves no file behind. A file-size limit (ulimit -f, with
 // SIGXFSZ ignored, so that writes fail with EFBIG as they fail with ENOSPC on a full disk) makes
-// the failure happen at the same byte on every machine; it limits each file on its own.
+// the failure happen at a chosen byte; it limits each file on its own. Each limit is taken from
+// the sizes the files reach in the same run without one, since those depend on the digits
+// printed and on the HDF5 version.
 #include "base_scene.hpp"
 #include "mcdem_process.hpp"
 
@@ -43,6 +45,19 @@ Outcome run_with_file_limit(const ScratchFolder& folder, const std::string& argu
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, contents(out), contents(err)};
 }
 
+// Runs the scene of the folder without a limit into `free` and returns the size of free/FILE.
+std::uintmax_t size_without_limit(const ScratchFolder& folder, const std::string& file) {
+  const Outcome free = run_mcdem(folder, "run scene.toml --out free");
+  EXPECT_EQ(free.status, 0) << free.err;
+  return std::filesystem::file_size(folder.path() / "free" / file);
+}
+
+// The longest run of whole lines at the start of `text` that fits in `bytes`.
+std::string whole_lines_within(const std::string& text, std::uintmax_t bytes) {
+  const auto end = text.rfind('\n', static_cast<std::size_t>(bytes) - 1);
+  return end == std::string::npos ? std::string() : text.substr(0, end + 1);
+}
+
 // The eight-grain scene run for 2000 steps with `output` as its [output] table's body.
 std::string scene_with_output(std::string_view output) {
   std::string text = replaced(std::string(base_scene), "steps = 100", "steps = 2000");
@@ -78,14 +93,17 @@ void expect_whole_rows(const std::string& csv) {
 
 TEST(HostileDisk, AProbesFileThatCannotGrowEndsTheRunAtItsLastWholeRow) {
   ScratchFolder folder;
-  // About 90 bytes a row: 64 KiB hold some 700 of the 2001 rows, and the row that does not fit
-  // is cut inside a number.
+  // A third of the probes of the whole run fit; the row that does not is cut inside a number.
   folder.write("scene.toml", scene_with_output("every = 1"));
-  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 64);
+  ASSERT_GT(size_without_limit(folder, "probes.csv"), 3u * 4096u);
+  const std::string whole = contents(folder.path() / "free" / "probes.csv");
+  const long kibibytes = static_cast<long>(whole.size() / 3 / 1024);
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", kibibytes);
   expect_stopped_for(outcome, "probes.csv");
   const std::string probes = contents(folder.path() / "out" / "probes.csv");
   expect_whole_rows(probes);
-  EXPECT_GT(std::count(probes.begin(), probes.end(), '\n'), 500) << "rows before the limit";
+  // Every row that fits, and the same rows as the run without a limit.
+  EXPECT_EQ(probes, whole_lines_within(whole, static_cast<std::uintmax_t>(kibibytes) * 1024));
   EXPECT_NE(contents(folder.path() / "out" / "summary.toml").find("ending = 'output_failed'"),
             std::string::npos);
 }
@@ -108,9 +126,14 @@ TEST(HostileDisk, AFirstProbeRowThatDoesNotFitEndsTheRunAtStepZero) {
 
 TEST(HostileDisk, ASummaryThatCannotBeWrittenEndsAFinishedRunWithSixAndLeavesNone) {
   ScratchFolder folder;
-  // Three probe rows fit in 1 KiB, the summary's 2 KB do not.
+  // Three probe rows fit under a limit halfway between their size and the summary's.
   folder.write("scene.toml", scene_with_output("every = 1000"));
-  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 1);
+  const auto summary = size_without_limit(folder, "summary.toml");
+  const auto probes = std::filesystem::file_size(folder.path() / "free" / "probes.csv");
+  const auto kibibytes = static_cast<long>((summary + probes) / 2 / 1024);
+  ASSERT_GT(summary, static_cast<std::uintmax_t>(kibibytes) * 1024);
+  ASSERT_LT(probes, static_cast<std::uintmax_t>(kibibytes) * 1024);
+  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", kibibytes);
   expect_cannot_write(outcome, "summary.toml");
   EXPECT_NE(outcome.out.find("wrote out/probes.csv\n"), std::string::npos) << outcome.out;
   const auto out = folder.path() / "out";
@@ -121,13 +144,29 @@ TEST(HostileDisk, ASummaryThatCannotBeWrittenEndsAFinishedRunWithSixAndLeavesNon
 
 TEST(HostileDisk, AFailedWriteKeepsTheLastCheckpointAndTheRunContinuesFromIt) {
   ScratchFolder folder;
-  // A checkpoint of this scene takes about 32 KB, so every one fits under 48 KiB; the probes
-  // outgrow that limit in step 500 or so, after the checkpoint of step 400.
+  // Every checkpoint fits under a limit 16 KiB above a checkpoint's size; the probes, a row every
+  // step, outgrow it after some checkpoints.
   folder.write("scene.toml", scene_with_output("every = 1\n\n[output.checkpoint]\nevery = 200"));
-  const Outcome stopped = run_with_file_limit(folder, "run scene.toml", 48);
+  const auto checkpoint = size_without_limit(folder, "checkpoint.h5");
+  const long kibibytes = static_cast<long>(checkpoint / 1024 + 16);
+  const std::string whole = contents(folder.path() / "free" / "probes.csv");
+  const std::string fits =
+      whole_lines_within(whole, static_cast<std::uintmax_t>(kibibytes) * 1024);
+  // Rows after the header: steps 0, 1, ...; the first that does not fit is in this step.
+  const auto first_cut = std::count(fits.begin(), fits.end(), '\n') - 1;
+  ASSERT_GT(first_cut, 200) << "a checkpoint before the probes meet the limit";
+  ASSERT_LT(first_cut, 2000) << "the probes meet the limit";
+  const Outcome stopped = run_with_file_limit(folder, "run scene.toml", kibibytes);
   expect_stopped_for(stopped, "probes.csv");
-  EXPECT_NE(stopped.err.find("continue from the checkpoint of step 400:\nmcdem run scene.toml "
-                             "--out out --restart out/checkpoint.h5"),
+  const std::string offer = "continue from the checkpoint of step ";
+  const auto at = stopped.err.find(offer);
+  ASSERT_NE(at, std::string::npos) << stopped.err;
+  const long step = std::stol(stopped.err.substr(at + offer.size()));
+  // The last checkpoint before the step whose row did not fit.
+  EXPECT_EQ(step, first_cut / 200 * 200) << stopped.err;
+  EXPECT_NE(stopped.err.find(fmt::format("{}{}:\nmcdem run scene.toml --out out --restart "
+                                         "out/checkpoint.h5",
+                                         offer, step)),
             std::string::npos)
       << stopped.err;
   const Outcome continued =
@@ -135,14 +174,19 @@ TEST(HostileDisk, AFailedWriteKeepsTheLastCheckpointAndTheRunContinuesFromIt) {
   ASSERT_EQ(continued.status, 0) << continued.err;
   const std::string probes = contents(folder.path() / "out" / "probes.csv");
   expect_whole_rows(probes);
-  EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1 + 1601) << "steps 400 to 2000";
-  EXPECT_TRUE(std::filesystem::exists(folder.path() / "out" / "probes-until-step-400.csv"));
+  EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1 + (2000 - step + 1))
+      << "the header and the steps from the checkpoint's to 2000";
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "out" /
+                                      fmt::format("probes-until-step-{}.csv", step)));
 }
 
 TEST(HostileDisk, ACheckpointThatDoesNotFitLeavesNeitherACheckpointNorATornFile) {
   ScratchFolder folder;
   folder.write("scene.toml", scene_with_output("every = 100\n\n[output.checkpoint]\nevery = 50"));
-  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 24);
+  // Half a checkpoint fits.
+  const auto checkpoint = size_without_limit(folder, "checkpoint.h5");
+  const Outcome outcome =
+      run_with_file_limit(folder, "run scene.toml", static_cast<long>(checkpoint / 2 / 1024));
   expect_stopped_for(outcome, "checkpoint.h5");
   EXPECT_NE(outcome.err.find("the run stopped in step 50;"), std::string::npos) << outcome.err;
   const auto out = folder.path() / "out";
@@ -153,9 +197,12 @@ TEST(HostileDisk, ACheckpointThatDoesNotFitLeavesNeitherACheckpointNorATornFile)
 
 TEST(HostileDisk, FramesThatCannotGrowStopTheRunNamingTheirFile) {
   ScratchFolder folder;
-  // The first frames fit in 120 KiB, the first few hundred steps' do not.
+  // Half the frames fit; the XDMF, which grows by less a frame, is then smaller still.
   folder.write("scene.toml", scene_with_output("every = 100\n\n[output.frames]\nevery = 10"));
-  const Outcome outcome = run_with_file_limit(folder, "run scene.toml", 120);
+  const auto frames = size_without_limit(folder, "frames.h5");
+  ASSERT_LT(std::filesystem::file_size(folder.path() / "free" / "frames.xdmf"), frames);
+  const Outcome outcome =
+      run_with_file_limit(folder, "run scene.toml", static_cast<long>(frames / 2 / 1024));
   expect_stopped_for(outcome, "frames.h5");
   const auto out = folder.path() / "out";
   EXPECT_FALSE(std::filesystem::exists(out / "frames.xdmf.tmp"));
@@ -205,8 +252,11 @@ TEST(HostileDisk, ARestartThatCannotStartItsFramesLeavesNoFramesFile) {
 
 TEST(HostileDisk, APackingThatCannotBeWrittenLeavesNoFile) {
   ScratchFolder folder;
-  // 2000 grains make a data file of some 150 KB.
-  const Outcome outcome = run_with_file_limit(folder, "pack --count 2000 --seed 1 -o p.data", 32);
+  // A quarter of the data file of 2000 grains fits.
+  ASSERT_EQ(run_mcdem(folder, "pack --count 2000 --seed 1 -o whole.data").status, 0);
+  const auto data = std::filesystem::file_size(folder.path() / "whole.data");
+  const Outcome outcome = run_with_file_limit(folder, "pack --count 2000 --seed 1 -o p.data",
+                                              static_cast<long>(data / 4 / 1024));
   EXPECT_EQ(outcome.status, 6) << outcome.err;
   EXPECT_NE(outcome.err.find("mcdem pack: p.data: cannot write: File too large; nothing was kept"),
             std::string::npos)

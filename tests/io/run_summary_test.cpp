@@ -9,9 +9,12 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <map>
 #include <regex>
 #include <sstream>
+
+#include <omp.h>
 
 using namespace mcdem;
 using namespace mcdem::io;
@@ -110,7 +113,8 @@ TEST(RunSummary, SharesAddUpAndTheFileSaysWhatTheTableSays) {
 
   EXPECT_EQ(summary["run"]["ending"].value_or(std::string()), "done");
   EXPECT_EQ(summary["run"]["steps"].value_or(0), 100);
-  EXPECT_EQ(summary["run"]["threads"].value_or(0), 2);
+  // --threads is cut to the cores the process may use (one under taskset -c 0).
+  EXPECT_EQ(summary["run"]["threads"].value_or(0), std::min(2, omp_get_num_procs()));
   const std::int64_t grains = summary["run"]["grains"].value_or(0);
   EXPECT_EQ(grains, 8);
   const std::int64_t contacts = summary["run"]["contacts"].value_or(-1);

@@ -15,7 +15,7 @@ using namespace mcdem;
 namespace {
 
 constexpr std::size_t count = 1000;
-constexpr std::size_t failing = 617; // on a thread other than the first at 2 and 4 threads
+constexpr std::size_t failing = 617; // on a thread other than the first at 2, 3 and 4 threads
 
 } // namespace
 

@@ -1,6 +1,6 @@
 // The parallel pieces of a rebuild and of the wall totals against their serial results: the
 // stable key order against std::stable_sort, prefix sums against std::partial_sum, and the cell
-// grid, Morton order, neighbour list and wall totals built at 1, 2 and 4 threads against one
+// grid, Morton order, neighbour list and wall totals built at 1, 2, 3 and 4 threads against one
 // another (same bits) and, for the wall totals, against one running sum in grain order.
 #include "kernel/cell_grid.hpp"
 #include "kernel/key_order.hpp"
@@ -93,7 +93,7 @@ TEST(ParallelRebuild, OrderGridAndListAreTheSameAtEveryThreadCount) {
   const Built reference = build(1);
   ASSERT_GT(reference.list.partners.size(), 4500u);
   ASSERT_GT(reference.list.walls.size(), 0u);
-  for (int threads : {2, 4}) {
+  for (int threads : {2, 3, 4}) {
     const Built other = build(threads);
     EXPECT_EQ(other.order, reference.order) << threads << " threads";
     EXPECT_EQ(other.candidates, reference.candidates) << threads << " threads";
@@ -164,7 +164,7 @@ WallTotals wall_totals_at(int threads, WallTotals* running_sum) {
 TEST(WallLoads, SameBitsAtEveryThreadCountAndTheRunningSumToRounding) {
   WallTotals serial;
   const WallTotals reference = wall_totals_at(1, &serial);
-  for (int threads : {2, 4}) {
+  for (int threads : {2, 3, 4}) {
     const WallTotals other = wall_totals_at(threads, nullptr);
     for (std::size_t w = 0; w < reference.force.size(); ++w)
       for (int a = 0; a < 3; ++a) {

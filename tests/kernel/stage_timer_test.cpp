@@ -6,10 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <iterator>
 #include <thread>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 using namespace mcdem;
 using namespace std::chrono_literals;
@@ -61,11 +67,21 @@ TEST(StageClock, AParallelLoopNotesItsTimeAndTheThreadThatFinishedLast) {
   const test_threads::ScopedThreadCount two(2);
   StageClock& clock = StageClock::of_this_thread();
   clock.restart();
+  // When each thread's share ended, seen from inside the loop: a thread the scheduler starts
+  // late on a busy machine finishes late, and the imbalance the clock reports must be that of
+  // the shares as they ran, not that of a machine where both start at once.
+  std::vector<StageClock::Clock::time_point> ended(static_cast<std::size_t>(two.team()));
+  const auto before = StageClock::Clock::now();
   {
     const StageScope stage(Stage::integration);
     // Static schedule: index 0 is the first thread's, which alone sleeps.
-    parallel_for(64, [](std::size_t index) {
+    parallel_for(64, [&](std::size_t index) {
       if (index == 0) std::this_thread::sleep_for(100ms);
+#ifdef _OPENMP
+      ended[static_cast<std::size_t>(omp_get_thread_num())] = StageClock::Clock::now();
+#else
+      ended[0] = StageClock::Clock::now();
+#endif
     });
   }
   const StageTime t = of(clock.times(), Stage::integration);
@@ -73,11 +89,18 @@ TEST(StageClock, AParallelLoopNotesItsTimeAndTheThreadThatFinishedLast) {
   EXPECT_LE(t.in_loops, t.seconds);
   EXPECT_GE(t.slowest_thread, 0.100);
   EXPECT_LE(t.slowest_thread, t.in_loops);
-#ifdef _OPENMP
-  // The other thread is done at once: the mean is near half the slowest, the imbalance near
-  // 100 %. It is over 50 % unless that thread took over a third of the 100 ms for nothing.
-  EXPECT_GT(t.imbalance(), 0.5);
-#endif
+  double slowest = 0.0, sum = 0.0;
+  for (const auto& end : ended) {
+    const double share = std::chrono::duration<double>(end - before).count();
+    slowest = std::max(slowest, share), sum += share;
+  }
+  const double mean = sum / static_cast<double>(ended.size());
+  // The clock's start and each thread's stamp lie within microseconds of ours, unless a thread
+  // is preempted in that window; 2 ms on each of the slowest (over 100 ms) and the mean (over
+  // 50 ms) moves slowest/mean by at most (2 + 2·2)/50 = 0.12.
+  EXPECT_NEAR(t.imbalance(), slowest / mean - 1.0, 0.12)
+      << "slowest " << slowest << " s, mean " << mean << " s";
+  EXPECT_NEAR(t.slowest_thread, slowest, 0.002);
 }
 
 TEST(StageClock, ALoopInsideAParallelLoopIsNotTimedAgain) {

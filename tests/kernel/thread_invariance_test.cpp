@@ -1,7 +1,8 @@
 // Results must not depend on the thread count: every parallel loop gives each index to one
 // thread that writes only what it owns (kernel/parallel.hpp). A dense polydisperse packing in a
 // box of walls, with gravity, damping and friction, run through neighbour rebuilds and
-// reorders, must give the same bits at 1, 2 and 4 threads, on either normal law.
+// reorders, must give the same bits at 1, 2, 3 and 4 threads, on either normal law; 3 threads split
+// the blocks of pairs unevenly, where 2 and 4 split them into halves and quarters.
 #include "integrator/time_step.hpp"
 #include "kernel/model/registry.hpp"
 #include "support/model_choices.hpp"
@@ -80,25 +81,25 @@ void check_invariance(ModelChoice effects, double rolling_friction,
   // The run must exercise what the test claims: many contacts, several rebuilds with reorders.
   EXPECT_GT(one.contacts, 2 * one.particles.size());
   EXPECT_GE(one.rebuilds, 3u);
-  for (int threads : {2, 4}) {
+  for (int threads : {2, 3, 4}) {
     SCOPED_TRACE(threads);
     expect_same_bits(one, run_dense_packing(threads, effects, rolling_friction, multi_contact));
   }
 }
 } // namespace
 
-TEST(ThreadInvariance, DensePackingWithFrictionIsBitIdenticalAt124Threads) {
+TEST(ThreadInvariance, DensePackingWithFrictionIsBitIdenticalAt1234Threads) {
   check_invariance(support::model_with(true, true, false, false), 0.0);
 }
 
-TEST(ThreadInvariance, DensePackingWithRollingResistanceIsBitIdenticalAt124Threads) {
+TEST(ThreadInvariance, DensePackingWithRollingResistanceIsBitIdenticalAt1234Threads) {
   check_invariance(support::model_with(true, true, true, false), 0.05);
 }
 
 // The linear normal law goes through the same loop with a stiffness of its own: 2.5e3 N/m is about
 // the Hertz tangent stiffness 2 E* √(R* δ) at this packing's mean overlap of 0.1 r̄, so the run
 // expands and rebuilds like the Hertz ones.
-TEST(ThreadInvariance, DensePackingOnTheHookeLawIsBitIdenticalAt124Threads) {
+TEST(ThreadInvariance, DensePackingOnTheHookeLawIsBitIdenticalAt1234Threads) {
   ModelChoice hooke = support::model_with(true, true, false, false);
   hooke.normal = model::HookeNormal::name;
   hooke.normal_stiffness = 2.5e3;
@@ -107,7 +108,7 @@ TEST(ThreadInvariance, DensePackingOnTheHookeLawIsBitIdenticalAt124Threads) {
 
 // The multiple-contact model's items write δ_eff and the force to both entries of a pair inside a
 // block, and its sums read both grains' rows: the same bits at any thread count, both couplings.
-TEST(ThreadInvariance, DensePackingWithTheMultipleContactModelIsBitIdenticalAt124Threads) {
+TEST(ThreadInvariance, DensePackingWithTheMultipleContactModelIsBitIdenticalAt1234Threads) {
   for (const Coupling coupling : {Coupling::lagged, Coupling::iterated}) {
     SCOPED_TRACE(to_string(coupling));
     MultiContactSettings mc;
