@@ -9,8 +9,10 @@
 #include "lid_scene.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fcntl.h>
@@ -78,6 +80,34 @@ TEST_F(HostileRestart, ANewRunIntoAFolderOfAnotherRunIsRefusedUnlessToldToOverwr
   ASSERT_EQ(overwritten.status, 0) << overwritten.err;
   const h5::Handle frames = h5::open_file(out / "frames.h5", false);
   EXPECT_EQ(h5::read_all<std::uint64_t>(frames.get(), "step").back(), 300u);
+}
+
+// The files a restart set aside are the earlier run's too: a run told to overwrite the folder
+// that kept them would otherwise leave them beside its own, as if they were its past.
+TEST_F(HostileRestart, OverwriteRemovesTheFilesRestartsSetAside) {
+  ASSERT_EQ(restart("long.toml").status, 0);
+  ASSERT_EQ(restart("long.toml").status, 0);
+  const auto set_aside = [&] {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(out))
+      if (entry.path().filename().string().find("-until-step-") != std::string::npos)
+        names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  // Two restarts from step 100: each sets aside what the run before it wrote after that step.
+  ASSERT_EQ(set_aside(),
+            (std::vector<std::string>{"checkpoint-until-step-100.h5",
+                                      "checkpoint-until-step-300.h5", "frames-until-step-300.h5",
+                                      "probes-until-step-100-2.csv", "probes-until-step-100.csv",
+                                      "summary-until-step-100.toml",
+                                      "summary-until-step-300.toml"}));
+  const Outcome overwritten = run_mcdem(folder, "run long.toml --out out --threads 1 --overwrite");
+  ASSERT_EQ(overwritten.status, 0) << overwritten.err;
+  EXPECT_TRUE(set_aside().empty()) << fmt::format("{}", fmt::join(set_aside(), ", "));
+  // What is left is the new run's alone: its probes start at step 0.
+  const std::string probes = contents(out / "probes.csv");
+  EXPECT_EQ(probes.substr(probes.find('\n') + 1, 2), "0,") << probes.substr(0, 200);
 }
 
 TEST_F(HostileRestart, CheckDescribesTheOutputAndTheRestartItWouldMake) {
