@@ -1,8 +1,8 @@
-// `mcdem run` end to end with frames: the files open in h5py and the XDMF names only datasets
-// and hyperslabs that exist (check_frames.py); a run extended with --restart, and one stopped
-// by SIGINT and restarted, give frames bit-identical to the uninterrupted run; a run killed
-// with SIGKILL leaves a frames file that opens, with every frame it counts complete, and a
-// checkpoint it can restart from.
+// `mcdem run` end to end with frames: the files open in h5py and the XDMF names only whole
+// datasets that exist (check_frames.py); a run extended with --restart, and one stopped by
+// SIGINT or SIGTERM and restarted, give frames bit-identical to the uninterrupted run; a run
+// killed with SIGKILL leaves a frames file that opens, with every frame it counts complete, and
+// a checkpoint it can restart from.
 #include "io/exit_status.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scratch_folder.hpp"
@@ -159,11 +159,15 @@ TEST(Run, ExtendedWithRestartEqualsTheUninterruptedRun) {
   EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
 }
 
-TEST(Run, SigintWritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
+// SIGINT is Ctrl-C; SIGTERM is what a batch scheduler or `kill` sends at the end of a job's time.
+class Interrupted : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupted, WritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
   mcdem::io::testing::ScratchFolder folder;
   const auto scene_file = folder.write("scene.toml", scene(10000, 100, 0));
   const auto whole = folder.path() / "whole", parts = folder.path() / "parts";
-  ASSERT_EQ(run_and_signal(scene_file, parts, SIGINT, 3), static_cast<int>(ExitStatus::interrupted))
+  ASSERT_EQ(run_and_signal(scene_file, parts, GetParam(), 3),
+            static_cast<int>(ExitStatus::interrupted))
       << contents(parts.string() + ".log");
   ASSERT_TRUE(std::filesystem::exists(parts / "checkpoint.h5"));
   EXPECT_FALSE(std::filesystem::exists(parts / "checkpoint.h5.tmp"));
@@ -179,6 +183,11 @@ TEST(Run, SigintWritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
   ASSERT_EQ(run_mcdem(scene_file, whole), done);
   EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
 }
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupted, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGINT ? "sigint" : "sigterm");
+                         });
 
 TEST(Run, SigkillLeavesReadableFramesAndACheckpointToRestartFrom) {
   mcdem::io::testing::ScratchFolder folder;
