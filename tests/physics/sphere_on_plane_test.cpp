@@ -47,8 +47,10 @@ TEST(SphereOnPlane, SettlesAtTheStaticHertzOverlap) {
 
 TEST(SphereOnPlane, SlidingSphereIsDeceleratedByMuG) {
   // While it slips, the friction is μ|F_n| = μ m g: v(t) = v₀ − μ g t and ω(t) = (5/2) μ g t / r
-  // about +y, until v = ω r at t* = 2 v₀ / (7 μ g). Checked at t*/2; the tolerance covers the
-  // normal force's damped ripple (below 1e-4 of m g).
+  // about +y, until v = ω r at t* = 2 v₀ / (7 μ g). Checked at t*/2. Set down at its static
+  // overlap, the sphere keeps its normal force at m g to rounding, and the tangential spring's
+  // first increment already exceeds the Coulomb limit, so the speed falls by the same μ g dt
+  // each step: only rounding is left, some 1e-13 over the 3500 steps, held to 1e-9.
   const double friction = 0.3, v0 = 1.0;
   Simulation sim = on_floor(friction, {v0, 0, 0}, {});
   const double slip_time = 2.0 * v0 / (7.0 * friction * gravity);
@@ -56,7 +58,7 @@ TEST(SphereOnPlane, SlidingSphereIsDeceleratedByMuG) {
   sim.run(steps);
   const double t = static_cast<double>(steps) * dt;
   const double slowed = v0 - sim.particles().vx[0];
-  EXPECT_NEAR(slowed, friction * gravity * t, 1e-3 * friction * gravity * t);
+  EXPECT_NEAR(slowed, friction * gravity * t, 1e-9 * friction * gravity * t);
   // The torque's lever is r − δ/2 (the middle of the overlap, docs/model.md §4), 0.09% short of r.
   const double lever = radius - 0.5 * static_overlap(grain_mass() * gravity);
   const double spin = 2.5 * friction * gravity * t * lever / (radius * radius);
@@ -65,15 +67,17 @@ TEST(SphereOnPlane, SlidingSphereIsDeceleratedByMuG) {
 }
 
 TEST(SphereOnPlane, SlidingSphereEndsRollingAtFiveSeventhsOfItsSpeed) {
-  // Angular momentum about the contact point is conserved: m r v₀ = (I + m r²) v, so v = 5/7 v₀.
-  // Run to 2 t*. The stick-slip transition leaves a tangential-spring oscillation damped by
-  // γ_t; 0.5% covers what is left of it.
+  // Angular momentum about the contact point, at L = r − δ/2 below the centre, is conserved:
+  // m L v₀ = m L v + I v / L, so v = v₀ / (1 + (2/5) r² / L²), 5/7 v₀ for L = r; the lever's
+  // 0.085 % makes that 3.5e-4 v₀ less. Run to 2 t*. The stick-slip transition leaves a
+  // tangential-spring oscillation damped by γ_t, about 1e-7 of v₀ by then: 1e-5 v₀ leaves room.
   const double friction = 0.3, v0 = 1.0;
   Simulation sim = on_floor(friction, {v0, 0, 0}, {});
   sim.run(static_cast<std::uint64_t>(2.0 * 2.0 * v0 / (7.0 * friction * gravity) / dt));
   const Particles& p = sim.particles();
-  EXPECT_NEAR(p.vx[0], 5.0 / 7.0 * v0, 0.005 * v0);
-  EXPECT_NEAR(p.wy[0] * radius, p.vx[0], 0.005 * v0) << "rolling without slipping";
+  const double lever = radius - 0.5 * static_overlap(grain_mass() * gravity);
+  EXPECT_NEAR(p.vx[0], v0 / (1.0 + 0.4 * radius * radius / (lever * lever)), 1e-5 * v0);
+  EXPECT_NEAR(p.wy[0] * lever, p.vx[0], 1e-5 * v0) << "rolling without slipping";
 }
 
 TEST(SphereOnPlane, SpinningSphereStartsTranslatingTheRightWay) {
