@@ -7,7 +7,10 @@ mcdem_add_test_suite(io_tests
   full_disk_test.cpp
   hostile_process_test.cpp
   hostile_scene_test.cpp
+  materials_by_type_test.cpp
   output_directory_test.cpp
+  output_interval_test.cpp
+  pack_scene_test.cpp
   pack_test.cpp
   particle_files_test.cpp
   probes_test.cpp

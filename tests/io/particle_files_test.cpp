@@ -102,6 +102,38 @@ TEST(LammpsData, RefusesMalformedEntriesNamingTheLine) {
       << message;
 }
 
+// Two atoms of one id would leave a restart or a frame unable to tell them apart, and a second
+// velocity would silently win over the first: both are refused at the line that repeats.
+TEST(LammpsData, RefusesAnIdOrAVelocityGivenTwice) {
+  ScratchFolder folder;
+  const auto bad = [&](std::string_view from, std::string_view to) {
+    return refusal(read_lammps_data,
+                   folder.write("bad.data", replaced(std::string(small_data), from, to)));
+  };
+  std::string message = bad("2 1 0.02 1000 0.5 0.5 0.6", "1 1 0.02 1000 0.5 0.5 0.6");
+  EXPECT_NE(message.find("bad.data:11: grain id 1 appears twice"), std::string::npos) << message;
+  message = bad("2 0 0 -0.1 0 0 1", "1 0 0 -0.1 0 0 1");
+  EXPECT_NE(message.find("bad.data:16: a second velocity for grain 1"), std::string::npos)
+      << message;
+}
+
+// Image flags count box crossings of a periodic LAMMPS run; the box is not read (walls confine
+// the grains), so the flags are read past and the positions are those written.
+TEST(LammpsData, ReadsPastImageFlagsAndKeepsThePositionsWritten) {
+  ScratchFolder folder;
+  std::string flagged = replaced(std::string(small_data), "1 1 0.02 1000 0.5 0.5 0.5",
+                                 "1 1 0.02 1000 0.5 0.5 0.5 0 0 1");
+  flagged = replaced(flagged, "2 1 0.02 1000 0.5 0.5 0.6", "2 1 0.02 1000 0.5 0.5 0.6 -1 2 0");
+  const auto with_flags = read_lammps_data(folder.write("flags.data", flagged));
+  const auto without = read_lammps_data(folder.write("plain.data", small_data));
+  ASSERT_EQ(with_flags.records.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(with_flags.records[k].init.position, without.records[k].init.position) << k;
+    EXPECT_EQ(with_flags.records[k].init.velocity, without.records[k].init.velocity) << k;
+    EXPECT_EQ(with_flags.records[k].init.tag, without.records[k].init.tag) << k;
+  }
+}
+
 TEST(LammpsData, RefusesValuesThatAreNotFinite) {
   ScratchFolder folder;
   const auto bad = [&](std::string_view from, std::string_view to) {
