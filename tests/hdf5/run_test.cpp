@@ -159,6 +159,28 @@ TEST(Run, ExtendedWithRestartEqualsTheUninterruptedRun) {
   EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
 }
 
+// precision = "mixed" read from a scene reaches the multiple-contact sums (the run differs from
+// the double one in its bits) and continues from its checkpoint to the same bits as without
+// stopping: the single-precision sums depend on nothing the checkpoint leaves out.
+TEST(Run, MixedPrecisionFromTheSceneRestartsToTheSameBits) {
+  mcdem::io::testing::ScratchFolder folder;
+  const auto with = [](std::string text, std::string_view precision) {
+    return text + fmt::format("[model.multi_contact]\nprecision = \"{}\"\n", precision);
+  };
+  const auto whole = folder.path() / "whole", parts = folder.path() / "parts",
+             in_double = folder.path() / "double";
+  ASSERT_EQ(run_mcdem(folder.write("long.toml", with(scene(400, 40, 0), "mixed")), whole), done)
+      << contents(whole.string() + ".log");
+  ASSERT_EQ(run_mcdem(folder.write("short.toml", with(scene(200, 40, 200), "mixed")), parts),
+            done);
+  ASSERT_EQ(run_mcdem(folder.path() / "long.toml", parts, (parts / "checkpoint.h5").string()), done)
+      << contents(parts.string() + ".log");
+  EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
+  ASSERT_EQ(run_mcdem(folder.write("double.toml", with(scene(400, 40, 0), "double")), in_double),
+            done);
+  EXPECT_NE(compare_frames(in_double, whole), 0) << "the scene's precision was not applied";
+}
+
 // SIGINT is Ctrl-C; SIGTERM is what a batch scheduler or `kill` sends at the end of a job's time.
 class Interrupted : public ::testing::TestWithParam<int> {};
 

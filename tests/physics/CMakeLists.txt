@@ -4,5 +4,6 @@ mcdem_add_test_suite(physics_tests
   hooke_impact_test.cpp
   moving_floor_test.cpp
   oblique_impact_test.cpp
+  rolling_resistance_test.cpp
   serial_environment.cpp
   sphere_on_plane_test.cpp)
