@@ -107,9 +107,11 @@ TEST(HostileMemory, ALatticeLargerThanTheAddressSpaceLimitIsRefusedNamingBoth) {
                       "more than the 2 GiB of the address-space limit of the process (ulimit -v)"});
   }
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "out"));
-  // The base scene runs under the same limit.
+  // The base scene runs under the same limit, on one thread: each further thread reserves
+  // address space of its own (a heap arena of 64 MiB, a stack), so on all the cores of a large
+  // machine the limit would be spent on threads the scene does not need.
   folder.write("scene.toml", base_scene);
-  EXPECT_EQ(run_limited(folder, "run scene.toml").status, 0);
+  EXPECT_EQ(run_limited(folder, "run scene.toml --threads 1").status, 0);
 }
 
 // The bound refuses only what cannot fit: the leanest run there is, a lattice of grains that never
