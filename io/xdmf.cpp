@@ -59,6 +59,7 @@ std::vector<const XdmfDataset*> attributes_of(const std::vector<XdmfDataset>& da
   return out;
 }
 
+// The pieces of frame k's grids, each view they name noted for the frame writer to create.
 class FrameText {
 public:
   FrameText(std::string hdf5_file, std::uint64_t k, double time,
