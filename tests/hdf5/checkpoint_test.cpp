@@ -1,11 +1,14 @@
 // Checkpoints: a run checkpointed, read back and continued is bit-identical to the run that never
 // stopped, across neighbour-list rebuilds and for every contact model; a checkpoint of another
-// scene, or a file that is none, is refused; replacing a checkpoint leaves no temporary behind.
+// scene, of another format version, or a file that is none, is refused for that reason;
+// replacing a checkpoint leaves no temporary behind.
 #include "io/checkpoint.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 #include "io/scratch_folder.hpp"
 #include "packing.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -121,6 +124,34 @@ TEST(Checkpoint, AFileThatIsNoneIsRefused) {
   expect_refused_for(garbage, setup, {garbage.string() + ": cannot be read as a checkpoint"});
   const auto missing = folder.path() / "missing.h5";
   expect_refused_for(missing, setup, {missing.string() + ": cannot be read as a checkpoint"});
+}
+
+// A checkpoint another mcdem wrote in another layout, or an HDF5 file of another kind (frames),
+// must be refused for what it is, not for the first dataset that does not fit.
+TEST(Checkpoint, OfAnotherVersionOrKindIsRefusedSayingSo) {
+  io::testing::ScratchFolder folder;
+  const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
+  const auto file = folder.path() / checkpoint_file_name;
+  write_checkpoint(file, Simulation(SimulationSetup(setup)), scene_fingerprint(setup));
+  const auto mark = [&](const auto& change) {
+    const auto edited = folder.path() / "edited.h5";
+    std::filesystem::copy_file(file, edited, std::filesystem::copy_options::overwrite_existing);
+    const hdf5::Handle out = hdf5::open_file(edited, true);
+    change(out.get());
+    return edited;
+  };
+  const auto newer = mark([](hid_t root) {
+    hdf5::check(H5Adelete(root, "version"), "removing the version");
+    hdf5::write_attribute<std::uint32_t>(root, "version", checkpoint_format_version + 1);
+  });
+  expect_refused_for(newer, setup,
+                     {fmt::format("a checkpoint of format version {}; this mcdem reads version {}",
+                                  checkpoint_format_version + 1, checkpoint_format_version)});
+  const auto frames = mark([](hid_t root) {
+    hdf5::check(H5Adelete(root, "format"), "removing the format mark");
+    hdf5::write_string_attribute(root, "format", "mcdem frames");
+  });
+  expect_refused_for(frames, setup, {frames.string() + ": not an mcdem checkpoint"});
 }
 
 TEST(Checkpoint, ReplacesTheOldOneThroughATemporaryName) {
