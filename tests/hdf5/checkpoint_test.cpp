@@ -1,11 +1,14 @@
 // Checkpoints: a run checkpointed, read back and continued is bit-identical to the run that never
 // stopped, across neighbour-list rebuilds and for every contact model; a checkpoint of another
-// scene, or a file that is none, is refused; replacing a checkpoint leaves no temporary behind.
+// scene, of another format version, or a file that is none, is refused for that reason;
+// replacing a checkpoint leaves no temporary behind.
 #include "io/checkpoint.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 #include "io/scratch_folder.hpp"
 #include "packing.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -70,6 +73,25 @@ INSTANTIATE_TEST_SUITE_P(Effects, Restart,
                          ::testing::Values(hdf5_testing::classical(), hdf5_testing::with_rolling(),
                                            hdf5_testing::multi_contact()));
 
+// What read_checkpoint refused the file for, or "accepted".
+std::string refusal(const std::filesystem::path& file, const SimulationSetup& setup) {
+  try {
+    read_checkpoint(file, setup);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "accepted";
+}
+
+// A refusal for another reason (a checkpoint of another dt refused for its walls) would tell the
+// user to change what is not wrong: each must name what differs.
+void expect_refused_for(const std::filesystem::path& file, const SimulationSetup& setup,
+                        std::initializer_list<std::string_view> parts) {
+  const std::string why = refusal(file, setup);
+  for (std::string_view part : parts)
+    EXPECT_NE(why.find(part), std::string::npos) << why << "\nwanted: " << part;
+}
+
 TEST(Checkpoint, OfAnotherSceneIsRefused) {
   io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
@@ -79,25 +101,58 @@ TEST(Checkpoint, OfAnotherSceneIsRefused) {
 
   SimulationSetup other_dt = setup;
   other_dt.dt *= 0.5;
-  EXPECT_THROW(read_checkpoint(file, other_dt), InputError);
+  expect_refused_for(file, other_dt,
+                     {file.string() + ": time.dt: written with a time step of", "the scene's is"});
   SimulationSetup other_effects = setup;
   other_effects.model.tangential = "none";
-  EXPECT_THROW(read_checkpoint(file, other_effects), InputError);
+  expect_refused_for(file, other_effects,
+                     {"model: written with effects", "mindlin tangential", "none tangential"});
   SimulationSetup other_walls = setup;
   other_walls.walls.pop_back();
-  EXPECT_THROW(read_checkpoint(file, other_walls), InputError);
+  expect_refused_for(file, other_walls, {"walls: written for other walls than the scene's"});
 
   SimulationSetup more_grains = hdf5_testing::dense_setup(hdf5_testing::classical(), 216);
   more_grains.dt = setup.dt;
-  EXPECT_THROW(read_checkpoint(file, more_grains), InputError)
-      << "same dt, effects and walls, other grains: the state does not fit";
+  // Same dt, effects and walls, other grains: the state does not fit.
+  expect_refused_for(file, more_grains,
+                     {"particles/x: has 125 entries where 216 (one per grain of the scene)"});
 }
 
 TEST(Checkpoint, AFileThatIsNoneIsRefused) {
   io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
-  EXPECT_THROW(read_checkpoint(folder.write("garbage.h5", "not hdf5"), setup), InputError);
-  EXPECT_THROW(read_checkpoint(folder.path() / "missing.h5", setup), InputError);
+  const auto garbage = folder.write("garbage.h5", "not hdf5");
+  expect_refused_for(garbage, setup, {garbage.string() + ": cannot be read as a checkpoint"});
+  const auto missing = folder.path() / "missing.h5";
+  expect_refused_for(missing, setup, {missing.string() + ": cannot be read as a checkpoint"});
+}
+
+// A checkpoint another mcdem wrote in another layout, or an HDF5 file of another kind (frames),
+// must be refused for what it is, not for the first dataset that does not fit.
+TEST(Checkpoint, OfAnotherVersionOrKindIsRefusedSayingSo) {
+  io::testing::ScratchFolder folder;
+  const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
+  const auto file = folder.path() / checkpoint_file_name;
+  write_checkpoint(file, Simulation(SimulationSetup(setup)), scene_fingerprint(setup));
+  const auto mark = [&](const auto& change) {
+    const auto edited = folder.path() / "edited.h5";
+    std::filesystem::copy_file(file, edited, std::filesystem::copy_options::overwrite_existing);
+    const hdf5::Handle out = hdf5::open_file(edited, true);
+    change(out.get());
+    return edited;
+  };
+  const auto newer = mark([](hid_t root) {
+    hdf5::check(H5Adelete(root, "version"), "removing the version");
+    hdf5::write_attribute<std::uint32_t>(root, "version", checkpoint_format_version + 1);
+  });
+  expect_refused_for(newer, setup,
+                     {fmt::format("a checkpoint of format version {}; this mcdem reads version {}",
+                                  checkpoint_format_version + 1, checkpoint_format_version)});
+  const auto frames = mark([](hid_t root) {
+    hdf5::check(H5Adelete(root, "format"), "removing the format mark");
+    hdf5::write_string_attribute(root, "format", "mcdem frames");
+  });
+  expect_refused_for(frames, setup, {frames.string() + ": not an mcdem checkpoint"});
 }
 
 TEST(Checkpoint, ReplacesTheOldOneThroughATemporaryName) {

@@ -1,8 +1,8 @@
-// `mcdem run` end to end with frames: the files open in h5py and the XDMF names only datasets
-// and hyperslabs that exist (check_frames.py); a run extended with --restart, and one stopped
-// by SIGINT and restarted, give frames bit-identical to the uninterrupted run; a run killed
-// with SIGKILL leaves a frames file that opens, with every frame it counts complete, and a
-// checkpoint it can restart from.
+// `mcdem run` end to end with frames: the files open in h5py and the XDMF names only whole
+// datasets that exist (check_frames.py); a run extended with --restart, and one stopped by
+// SIGINT or SIGTERM and restarted, give frames bit-identical to the uninterrupted run; a run
+// killed with SIGKILL leaves a frames file that opens, with every frame it counts complete, and
+// a checkpoint it can restart from.
 #include "io/exit_status.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scratch_folder.hpp"
@@ -173,11 +173,37 @@ TEST(Run, ExtendedWithRestartEqualsTheUninterruptedRun) {
   EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
 }
 
-TEST(Run, SigintWritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
+// precision = "mixed" read from a scene reaches the multiple-contact sums (the run differs from
+// the double one in its bits) and continues from its checkpoint to the same bits as without
+// stopping: the single-precision sums depend on nothing the checkpoint leaves out.
+TEST(Run, MixedPrecisionFromTheSceneRestartsToTheSameBits) {
+  mcdem::io::testing::ScratchFolder folder;
+  const auto with = [](std::string text, std::string_view precision) {
+    return text + fmt::format("[model.multi_contact]\nprecision = \"{}\"\n", precision);
+  };
+  const auto whole = folder.path() / "whole", parts = folder.path() / "parts",
+             in_double = folder.path() / "double";
+  ASSERT_EQ(run_mcdem(folder.write("long.toml", with(scene(400, 40, 0), "mixed")), whole), done)
+      << contents(whole.string() + ".log");
+  ASSERT_EQ(run_mcdem(folder.write("short.toml", with(scene(200, 40, 200), "mixed")), parts),
+            done);
+  ASSERT_EQ(run_mcdem(folder.path() / "long.toml", parts, (parts / "checkpoint.h5").string()), done)
+      << contents(parts.string() + ".log");
+  EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
+  ASSERT_EQ(run_mcdem(folder.write("double.toml", with(scene(400, 40, 0), "double")), in_double),
+            done);
+  EXPECT_NE(compare_frames(in_double, whole), 0) << "the scene's precision was not applied";
+}
+
+// SIGINT is Ctrl-C; SIGTERM is what a batch scheduler or `kill` sends at the end of a job's time.
+class Interrupted : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupted, WritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
   mcdem::io::testing::ScratchFolder folder;
   const auto scene_file = folder.write("scene.toml", scene(10000, 100, 0));
   const auto whole = folder.path() / "whole", parts = folder.path() / "parts";
-  ASSERT_EQ(run_and_signal(scene_file, parts, SIGINT, 3), static_cast<int>(ExitStatus::interrupted))
+  ASSERT_EQ(run_and_signal(scene_file, parts, GetParam(), 3),
+            static_cast<int>(ExitStatus::interrupted))
       << contents(parts.string() + ".log");
   ASSERT_TRUE(std::filesystem::exists(parts / "checkpoint.h5"));
   EXPECT_FALSE(std::filesystem::exists(parts / "checkpoint.h5.tmp"));
@@ -193,6 +219,11 @@ TEST(Run, SigintWritesACheckpointAndTheRestartEqualsTheUninterruptedRun) {
   ASSERT_EQ(run_mcdem(scene_file, whole), done);
   EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");
 }
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupted, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGINT ? "sigint" : "sigterm");
+                         });
 
 TEST(Run, SigkillLeavesReadableFramesAndACheckpointToRestartFrom) {
   mcdem::io::testing::ScratchFolder folder;
