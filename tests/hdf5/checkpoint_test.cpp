@@ -133,7 +133,8 @@ TEST(Checkpoint, OfAnotherVersionOrKindIsRefusedSayingSo) {
   io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::classical());
   const auto file = folder.path() / checkpoint_file_name;
-  write_checkpoint(file, Simulation(SimulationSetup(setup)), scene_fingerprint(setup));
+  write_checkpoint(file, Simulation(SimulationSetup(setup)), scene_fingerprint(setup),
+                   new_run_identity("scene.toml"));
   const auto mark = [&](const auto& change) {
     const auto edited = folder.path() / "edited.h5";
     std::filesystem::copy_file(file, edited, std::filesystem::copy_options::overwrite_existing);
