@@ -102,7 +102,7 @@ TEST_F(HostileRestart, OverwriteRemovesTheFilesRestartsSetAside) {
   ASSERT_EQ(set_aside(),
             (std::vector<std::string>{"checkpoint-until-step-100.h5",
                                       "checkpoint-until-step-300.h5", "frames-until-step-300.h5",
-                                      "probes-until-step-100-2.csv", "probes-until-step-100.csv",
+                                      "probes-until-step-100.csv", "probes-until-step-300.csv",
                                       "summary-until-step-100.toml",
                                       "summary-until-step-300.toml"}));
   const Outcome overwritten = run_mcdem(folder, "run long.toml --out out --threads 1 --overwrite");
