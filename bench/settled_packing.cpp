@@ -36,12 +36,7 @@ const SettledPacking& settled_packing(std::size_t grain_count, bool periodic) {
   recipe.material = grain_material;
   recipe.periodic = periodic;
   GeneratedPacking made = generate_packing(recipe);
-  Domain cell;
-  if (periodic) {
-    cell.periodic = {true, true, true};
-    cell.lo = made.box_low, cell.length = made.box_high - made.box_low;
-    cell.update_shifts();
-  }
+  const Domain cell = periodic ? Domain::periodic_box(made.box_low, made.box_high) : Domain{};
   return cache
       .emplace(std::pair{grain_count, periodic},
                SettledPacking{std::move(made.particles), std::move(made.walls), cell})

@@ -196,12 +196,7 @@ steps = 1000
 void print_summary(std::ostream& out, const PackingRecipe& recipe, const GeneratedPacking& g,
                    const std::filesystem::path& file, double seconds) {
   const Particles& p = g.particles;
-  Domain cell;
-  if (recipe.periodic) {
-    cell.periodic = {true, true, true};
-    cell.lo = g.box_low, cell.length = g.box_high - g.box_low;
-    cell.update_shifts();
-  }
+  const Domain cell = recipe.periodic ? Domain::periodic_box(g.box_low, g.box_high) : Domain{};
   const ContactMeasures m = measure_contacts(p, g.walls, cell);
   double largest = 0.0;
   for (double r : p.radius)

@@ -32,6 +32,15 @@ struct Domain {
   double xy = 0.0, xz = 0.0, yz = 0.0; // tilts [m], each within half the edge it leans along
   VelocityGradient gradient;           // of the affine flow [1/s]; zero for a fixed cell
 
+  // The box [lo, hi] periodic along all three axes, untilted and fixed.
+  static Domain periodic_box(const Vec3& lo, const Vec3& hi) {
+    Domain d;
+    d.periodic = {true, true, true};
+    d.lo = lo, d.length = hi - lo;
+    d.update_shifts();
+    return d;
+  }
+
   bool any_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
   bool deforming() const { return !gradient.zero(); }
   double volume() const { return length.x * length.y * length.z; }

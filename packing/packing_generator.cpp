@@ -104,13 +104,7 @@ std::vector<Wall> box_walls(const Box& box) {
 
 // The box as a periodic cell, for a recipe that asks for one; otherwise no periodic axis.
 Domain cell_of(const Box& box, bool periodic) {
-  Domain d;
-  if (!periodic) return d;
-  d.periodic = {true, true, true};
-  d.lo = box.low;
-  d.length = box.high - box.low;
-  d.update_shifts();
-  return d;
+  return periodic ? Domain::periodic_box(box.low, box.high) : Domain{};
 }
 
 std::vector<Wall> walls_of(const Box& box, bool periodic) {

@@ -23,9 +23,7 @@ namespace {
 const Material glass{"glass", 1e8, 0.3, 2500.0};
 
 Domain cube(double side, double tilt_xy = 0.0) {
-  Domain d;
-  d.periodic = {true, true, true};
-  d.length = {side, side, side};
+  Domain d = Domain::periodic_box({}, {side, side, side});
   d.xy = tilt_xy;
   d.update_shifts();
   return d;
