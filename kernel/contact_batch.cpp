@@ -55,6 +55,7 @@ compact_within_reach(const Domain& domain, std::size_t first, std::size_t last, 
 }
 
 // The kept pairs' motion, in canonical order. Kept scalar (GCC would gather): see KeptPairs.
+template <bool affine>
 [[gnu::optimize("no-tree-vectorize")]] void
 copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
                  const std::uint32_t* __restrict partner, const Particles& p, bool with_velocity,
@@ -86,11 +87,11 @@ copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     if (with_velocity) {
       dvx[k] = vx[a] - vx[b], dvy[k] = vy[a] - vy[b], dvz[k] = vz[a] - vz[b];
-      if (flow) {
+      if constexpr (affine) {
         // In a deforming cell the velocities are relative to the affine flow, whose share of
         // v_a − v_b is −G (x_b − x_a).
-        const Vec3 affine = *flow * Vec3{pairs.sx[k], pairs.sy[k], pairs.sz[k]};
-        dvx[k] -= affine.x, dvy[k] -= affine.y, dvz[k] -= affine.z;
+        const Vec3 flow_share = *flow * Vec3{pairs.sx[k], pairs.sy[k], pairs.sz[k]};
+        dvx[k] -= flow_share.x, dvy[k] -= flow_share.y, dvz[k] -= flow_share.z;
       }
       inverse_mass_a[k] = inverse_mass[a], inverse_mass_b[k] = inverse_mass[b];
     }
@@ -172,17 +173,14 @@ void ContactBatch::keep_within_reach(const Particles& p, const Domain& domain,
                                      const std::uint8_t* across, Vec3* springs, bool with_velocity,
                                      bool with_spin) {
   KeptPairs& pairs = kept.pairs;
-  const auto compact = [&](bool shifted, std::size_t first, std::size_t last, std::size_t at) {
-    return (shifted
-                ? compact_within_reach<true>
-                : compact_within_reach<false>)(domain, first, last, at, taken.grain, taken.partner,
-                                               p.x.data(), p.y.data(), p.z.data(), p.radius.data(),
-                                               kept.grain.data(), kept.partner.data(),
-                                               kept.slot.data(), pairs.sx.data(), pairs.sy.data(),
-                                               pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
+  const auto compact = [&]<bool shifted>(std::size_t first, std::size_t last, std::size_t at) {
+    return compact_within_reach<shifted>(
+        domain, first, last, at, taken.grain, taken.partner, p.x.data(), p.y.data(), p.z.data(),
+        p.radius.data(), kept.grain.data(), kept.partner.data(), kept.slot.data(), pairs.sx.data(),
+        pairs.sy.data(), pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
   };
   if (!across) {
-    kept.size = compact(false, 0, taken.size, 0);
+    kept.size = compact.template operator()<false>(0, taken.size, 0);
   } else {
     // Runs of items whose grains have, or have not, a partner through a face: only the first
     // take the nearest image, a grain's items being consecutive.
@@ -192,14 +190,17 @@ void ContactBatch::keep_within_reach(const Particles& p, const Domain& domain,
       std::size_t last = first + 1;
       while (last < taken.size && across[taken.grain[last]] == shifted)
         ++last;
-      at = compact(shifted != 0, first, last, at);
+      at = shifted ? compact.template operator()<true>(first, last, at)
+                   : compact.template operator()<false>(first, last, at);
       first = last;
     }
     kept.size = at;
   }
   move_kept_springs(taken.size, kept.size, kept.slot.data(), springs, kept.spring.data());
-  copy_kept_motion(kept.size, kept.grain.data(), kept.partner.data(), p, with_velocity, with_spin,
-                   domain.deforming() ? &domain.gradient : nullptr, pairs);
+  (domain.deforming() ? copy_kept_motion<true>
+                      : copy_kept_motion<false>)(kept.size, kept.grain.data(), kept.partner.data(),
+                                                 p, with_velocity, with_spin, &domain.gradient,
+                                                 pairs);
 }
 
 void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,
