@@ -155,8 +155,8 @@ std::vector<std::string> links_in(hid_t group) {
   check(H5Gget_info(group, &info), "listing a group");
   std::vector<std::string> names;
   for (hsize_t k = 0; k < info.nlinks; ++k) {
-    const ssize_t length = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr,
-                                              0, H5P_DEFAULT);
+    const ssize_t length =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
     if (length < 0) throw Hdf5Error("HDF5: reading a name in a group failed");
     std::string name(static_cast<std::size_t>(length) + 1, '\0');
     check(static_cast<herr_t>(H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k,
@@ -195,8 +195,8 @@ void create_view(hid_t parent, const std::string& name, const std::vector<hsize_
                  const std::vector<hsize_t>& count) {
   const Handle dataset = open_dataset(parent, source);
   const Handle source_space(H5Dget_space(dataset.get()), "the dataspace of " + source);
-  check(H5Sselect_hyperslab(source_space.get(), H5S_SELECT_SET, start.data(), nullptr,
-                            count.data(), nullptr),
+  check(H5Sselect_hyperslab(source_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
         "selecting the block of " + source + " that " + name + " shows");
   const Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
                      "a dataspace for " + name);

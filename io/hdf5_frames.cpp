@@ -63,10 +63,10 @@ std::vector<XdmfDataset> numeric_datasets(hid_t root, const char* group, std::ui
     for (std::size_t d = axis + 1; d < s.dims.size(); ++d)
       width *= s.dims[d];
     const bool real = s.number_class == H5T_FLOAT;
-    const std::string type = real            ? "Float"
-                             : s.bytes == 1  ? (s.is_signed ? "Char" : "UChar")
-                             : s.is_signed   ? "Int"
-                                             : "UInt";
+    const std::string type = real           ? "Float"
+                             : s.bytes == 1 ? (s.is_signed ? "Char" : "UChar")
+                             : s.is_signed  ? "Int"
+                                            : "UInt";
     out.push_back({s.name, width, rows || s.growing, type, s.bytes});
   }
   return out;

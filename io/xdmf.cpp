@@ -62,8 +62,7 @@ std::vector<const XdmfDataset*> attributes_of(const std::vector<XdmfDataset>& da
 // The pieces of frame k's grids, each view they name noted for the frame writer to create.
 class FrameText {
 public:
-  FrameText(std::string hdf5_file, std::uint64_t k, double time,
-            std::vector<XdmfView>& views)
+  FrameText(std::string hdf5_file, std::uint64_t k, double time, std::vector<XdmfView>& views)
       : h5_(std::move(hdf5_file)), k_(k), time_(time), views_(views) {}
 
   std::string item(const std::string& path, const std::vector<std::uint64_t>& shape,
@@ -80,8 +79,8 @@ public:
     std::vector<std::uint64_t> start{k_}, count{1};
     for (std::uint64_t n : shape)
       start.push_back(0), count.push_back(n);
-    views_.push_back({view_path(k_, group, d.name), "/" + group + "/" + d.name, shape, start,
-                      count});
+    views_.push_back(
+        {view_path(k_, group, d.name), "/" + group + "/" + d.name, shape, start, count});
     return item(views_.back().path, shape, d);
   }
 
@@ -91,8 +90,8 @@ public:
     const std::vector<std::uint64_t> shape = block_shape(rows, d.width);
     std::vector<std::uint64_t> start{first}, count = shape;
     if (d.width > 1) start.push_back(0);
-    views_.push_back({view_path(k_, group, d.name), "/" + group + "/" + d.name, shape, start,
-                      count});
+    views_.push_back(
+        {view_path(k_, group, d.name), "/" + group + "/" + d.name, shape, start, count});
     return item(views_.back().path, shape, d);
   }
 
@@ -175,11 +174,10 @@ std::vector<XdmfView> XdmfWriter::add_frame(const XdmfFrame& frame) {
     positions = t.frame_block("particles", *position, n);
     std::string attributes;
     for (const XdmfDataset* d : attributes_of(layout_.particles))
-      attributes += attribute(d->name, d->width, "Node",
-                              d->grows ? t.frame_block("particles", *d, n)
-                                       : fixed("particles", *d, n));
-    grains_.push_back(t.grid("frame", t.vertices(fixed_views()[0].path, n), positions,
-                             attributes));
+      attributes +=
+          attribute(d->name, d->width, "Node",
+                    d->grows ? t.frame_block("particles", *d, n) : fixed("particles", *d, n));
+    grains_.push_back(t.grid("frame", t.vertices(fixed_views()[0].path, n), positions, attributes));
   }
 
   if (const XdmfDataset* point = find(layout_.wall_data, "point"); point && layout_.walls > 0) {

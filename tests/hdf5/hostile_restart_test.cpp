@@ -99,12 +99,11 @@ TEST_F(HostileRestart, OverwriteRemovesTheFilesRestartsSetAside) {
     return names;
   };
   // Two restarts from step 100: each sets aside what the run before it wrote after that step.
-  ASSERT_EQ(set_aside(),
-            (std::vector<std::string>{"checkpoint-until-step-100.h5",
-                                      "checkpoint-until-step-300.h5", "frames-until-step-300.h5",
-                                      "probes-until-step-100.csv", "probes-until-step-300.csv",
-                                      "summary-until-step-100.toml",
-                                      "summary-until-step-300.toml"}));
+  ASSERT_EQ(set_aside(), (std::vector<std::string>{
+                             "checkpoint-until-step-100.h5", "checkpoint-until-step-300.h5",
+                             "frames-until-step-300.h5", "probes-until-step-100.csv",
+                             "probes-until-step-300.csv", "summary-until-step-100.toml",
+                             "summary-until-step-300.toml"}));
   const Outcome overwritten = run_mcdem(folder, "run long.toml --out out --threads 1 --overwrite");
   ASSERT_EQ(overwritten.status, 0) << overwritten.err;
   EXPECT_TRUE(set_aside().empty()) << fmt::format("{}", fmt::join(set_aside(), ", "));

@@ -71,8 +71,7 @@ TEST(ParaView, EveryXdmfReaderReadsEachFrameAsFramesH5HoldsIt) {
   folder.write("short.toml", scene(280));
   folder.write("long.toml", scene(600));
   ASSERT_EQ(run("short.toml", ""), done) << contents(out.string() + ".log");
-  ASSERT_EQ(run("long.toml", fmt::format("--restart '{}'", (out / "checkpoint.h5").string())),
-            done)
+  ASSERT_EQ(run("long.toml", fmt::format("--restart '{}'", (out / "checkpoint.h5").string())), done)
       << contents(out.string() + ".log");
   const auto log = folder.path() / "paraview.log";
   EXPECT_EQ(shell(fmt::format("pvbatch '{}' '{}' > '{}' 2>&1", PARAVIEW_READERS_SCRIPT,

@@ -185,8 +185,7 @@ TEST(Run, MixedPrecisionFromTheSceneRestartsToTheSameBits) {
              in_double = folder.path() / "double";
   ASSERT_EQ(run_mcdem(folder.write("long.toml", with(scene(400, 40, 0), "mixed")), whole), done)
       << contents(whole.string() + ".log");
-  ASSERT_EQ(run_mcdem(folder.write("short.toml", with(scene(200, 40, 200), "mixed")), parts),
-            done);
+  ASSERT_EQ(run_mcdem(folder.write("short.toml", with(scene(200, 40, 200), "mixed")), parts), done);
   ASSERT_EQ(run_mcdem(folder.path() / "long.toml", parts, (parts / "checkpoint.h5").string()), done)
       << contents(parts.string() + ".log");
   EXPECT_EQ(compare_frames(parts, whole), 0) << contents(parts.string() + ".check");

@@ -150,8 +150,7 @@ TEST(HostileDisk, AFailedWriteKeepsTheLastCheckpointAndTheRunContinuesFromIt) {
   const auto checkpoint = size_without_limit(folder, "checkpoint.h5");
   const long kibibytes = static_cast<long>(checkpoint / 1024 + 16);
   const std::string whole = contents(folder.path() / "free" / "probes.csv");
-  const std::string fits =
-      whole_lines_within(whole, static_cast<std::uintmax_t>(kibibytes) * 1024);
+  const std::string fits = whole_lines_within(whole, static_cast<std::uintmax_t>(kibibytes) * 1024);
   // Rows after the header: steps 0, 1, ...; the first that does not fit is in this step.
   const auto first_cut = std::count(fits.begin(), fits.end(), '\n') - 1;
   ASSERT_GT(first_cut, 200) << "a checkpoint before the probes meet the limit";
@@ -231,8 +230,8 @@ TEST(HostileDisk, AnXdmfThatCannotBeWrittenAtTheEndNamesItself) {
   const auto h5 = std::filesystem::file_size(folder.path() / "free" / "frames.h5");
   const auto xdmf = std::filesystem::file_size(folder.path() / "free" / "frames.xdmf");
   ASSERT_GT(xdmf, h5 + 4096) << "the scene no longer makes the XDMF the larger file";
-  const Outcome outcome = run_with_file_limit(folder, "run scene.toml",
-                                              static_cast<long>((h5 + xdmf) / 2 / 1024));
+  const Outcome outcome =
+      run_with_file_limit(folder, "run scene.toml", static_cast<long>((h5 + xdmf) / 2 / 1024));
   expect_cannot_write(outcome, "frames.xdmf");
   EXPECT_NE(outcome.err.find("the run made all its 2000 steps; out/frames.h5 holds every frame"),
             std::string::npos)

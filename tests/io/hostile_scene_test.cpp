@@ -188,8 +188,8 @@ TEST_F(HostileScene, ANameDefinedTwiceIsRefusedAtItsSecondDefinition) {
       replaced(base, "[[interactions]]",
                "[[materials]]\nname = \"glass\"\nyoungs_modulus = 2e7\npoisson_ratio = 0.3\n"
                "density = 2500.0\n\n[[interactions]]");
-  expect_refused(second_material, {"scene.toml:15:8:", "materials[1].name",
-                                   "material 'glass' is defined twice"});
+  expect_refused(second_material,
+                 {"scene.toml:15:8:", "materials[1].name", "material 'glass' is defined twice"});
   const std::string second_wall = replaced(base, "name = \"lid\"", "name = \"floor\"");
   expect_refused(second_wall, {at_line(second_wall, "name = \"floor\"\npoint = [0.0, 0.0, 0.1]"),
                                "walls[1].name", "wall 'floor' is defined twice"});
@@ -197,6 +197,6 @@ TEST_F(HostileScene, ANameDefinedTwiceIsRefusedAtItsSecondDefinition) {
       replaced(base, "[particles]",
                "[[interactions]]\nmaterials = [\"glass\", \"glass\"]\nrestitution = 0.6\n"
                "friction = 0.3\n\n[particles]");
-  expect_refused(second_pair, {"interactions[1].materials",
-                               "the pair 'glass'\u2013'glass' is listed twice"});
+  expect_refused(second_pair,
+                 {"interactions[1].materials", "the pair 'glass'\u2013'glass' is listed twice"});
 }

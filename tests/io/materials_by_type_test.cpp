@@ -75,8 +75,7 @@ TEST(MaterialsByType, RefusesATypeLeftUnmappedAnUnknownMaterialAndBothKeys) {
   EXPECT_NE(why.find("grains.data:11: grain 2 has type 2, which particles.materials_by_type in"),
             std::string::npos)
       << why;
-  why = scene_refusal(folder,
-                      scene_by_type("materials_by_type = { 1 = \"glass\", 2 = \"gold\" }"));
+  why = scene_refusal(folder, scene_by_type("materials_by_type = { 1 = \"glass\", 2 = \"gold\" }"));
   EXPECT_NE(why.find("particles.materials_by_type.2: unknown material 'gold' (the scene defines "
                      "'glass', 'steel')"),
             std::string::npos)

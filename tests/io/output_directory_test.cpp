@@ -13,8 +13,8 @@ using namespace mcdem::io::testing;
 TEST(OutputDirectory, IsTakenFromTheScenesFolderAndOutOverridesIt) {
   ScratchFolder folder;
   std::filesystem::create_directories(folder.path() / "cases" / "one");
-  folder.write("cases/one/scene.toml",
-               replaced(std::string(base_scene), "[output]\n", "[output]\ndirectory = \"results\"\n"));
+  folder.write("cases/one/scene.toml", replaced(std::string(base_scene), "[output]\n",
+                                                "[output]\ndirectory = \"results\"\n"));
   const Outcome run = run_mcdem(folder, "run cases/one/scene.toml --threads 1");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_TRUE(std::filesystem::exists(folder.path() / "cases/one/results/probes.csv"));

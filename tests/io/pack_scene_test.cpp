@@ -23,8 +23,8 @@ TEST(PackScene, HoldsTheMaterialAndTheSettlingThePackingWasMadeWith) {
       run_mcdem(folder, "pack --count 200 --seed 3 --material hydrogel -o hg.data --threads 1");
   ASSERT_EQ(made.status, 0) << made.err;
   std::smatch settled;
-  ASSERT_TRUE(std::regex_search(made.out, settled,
-                                std::regex(R"(\(friction ([0-9.e+-]+), restitution ([0-9.e+-]+)\))")))
+  ASSERT_TRUE(std::regex_search(
+      made.out, settled, std::regex(R"(\(friction ([0-9.e+-]+), restitution ([0-9.e+-]+)\))")))
       << made.out;
   const toml::table scene = toml::parse_file((folder.path() / "hg.toml").string());
   const auto interaction = scene["interactions"][0];

@@ -17,8 +17,7 @@ const ModelChoice rolling = support::model_with(true, true, true, false);
 
 SimulationSetup rolling_scene(double dt, double restitution, double friction) {
   SimulationSetup s = scene(restitution, friction, rolling, dt);
-  s.materials =
-      MaterialTable({grain_material}, {{0, 0, restitution, friction, rolling_friction}});
+  s.materials = MaterialTable({grain_material}, {{0, 0, restitution, friction, rolling_friction}});
   return s;
 }
 } // namespace
@@ -32,8 +31,8 @@ TEST(RollingResistance, SlowsASphereRollingOnAPlaneAtTheClosedFormsRate) {
   SimulationSetup s = rolling_scene(dt, 0.5, 0.5);
   const double overlap = static_overlap(grain_mass() * gravity);
   const double lever = radius - 0.5 * overlap;
-  s.particles.add({{0, 0, radius - overlap}, {v0, 0, 0}, {0, v0 / lever, 0}, radius, density, 0,
-                   1});
+  s.particles.add(
+      {{0, 0, radius - overlap}, {v0, 0, 0}, {0, v0 / lever, 0}, radius, density, 0, 1});
   s.walls = {plane({0, 0, 0}, {0, 0, 1})};
   s.gravity = {0, 0, -gravity};
   Simulation sim(std::move(s));

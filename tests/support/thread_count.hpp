@@ -32,12 +32,13 @@ public:
       }
     });
     team_ = team.load();
-    EXPECT_EQ(team_, threads) << "a parallel loop ran on " << team_ << " threads, not "
-                              << threads;
+    EXPECT_EQ(team_, threads) << "a parallel loop ran on " << team_ << " threads, not " << threads;
 #endif
   }
   // The threads a parallel loop of the scope runs on.
-  int team() const { return team_; }
+  int team() const {
+    return team_;
+  }
   ~ScopedThreadCount() {
     set_thread_count(previous_);
     set_minimum_parallel_count(previous_minimum_);
