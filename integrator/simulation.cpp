@@ -29,7 +29,7 @@ Simulation::Simulation(SimulationSetup setup)
   if (!model_.induced_overlap()) force_settings_.multi_contact.gap = 0.0;
   largest_radius_ =
       parallel_max(particles_.size(), [&](std::size_t i) { return particles_.radius[i]; });
-  set_cell_at(0.0);
+  adopt_cell(deformed_cell(initial_domain_, cell_motion_, 0.0));
   if (initial_domain_.any_periodic())
     for (auto* images : {&particles_.image_a, &particles_.image_b, &particles_.image_c})
       images->resize(particles_.size(), 0);
@@ -130,7 +130,7 @@ Simulation::Simulation(SimulationSetup setup, SimulationState state)
       cell_motion_(std::move(setup.cell_motion)), step_at_rebuild_(state.step_at_rebuild) {
   largest_radius_ =
       parallel_max(particles_.size(), [&](std::size_t i) { return particles_.radius[i]; });
-  set_cell_at(time_);
+  adopt_cell(deformed_cell(initial_domain_, cell_motion_, time_));
   if (force_settings_.domain.any_periodic()) mark_rows_across(list_, particles_, domain());
   state_.index_springs(list_, selected_.history); // a checkpoint keeps the springs only
   force_settings_.multi_contact.gap = model_.induced_overlap() ? state.multi_contact_gap : 0.0;
@@ -202,8 +202,7 @@ void Simulation::run(std::uint64_t steps) {
     step();
 }
 
-void Simulation::set_cell_at(double time) {
-  const DeformedCell cell = deformed_cell(initial_domain_, cell_motion_, time);
+void Simulation::adopt_cell(const DeformedCell& cell) {
   force_settings_.domain = cell.domain;
   unreduced_cell_ = cell.ideal;
   flips_ = cell.flips;
@@ -227,26 +226,7 @@ void Simulation::deform_cell() {
     });
     rebuild_pending_ = true;
   }
-  force_settings_.domain = next.domain;
-  unreduced_cell_ = next.ideal;
-  flips_ = next.flips;
-}
-
-// Each grain back inside the cell by whole edges, counted in its images; a grain inside keeps
-// its bits.
-void Simulation::wrap_into_cell() {
-  const Domain& cell = force_settings_.domain;
-  Particles& p = particles_;
-  parallel_for(p.size(), [&](std::size_t i) {
-    const Vec3 n = cell.images_outside(p.position(i));
-    const double na = n.x, nb = n.y, nc = n.z;
-    if (na == 0.0 && nb == 0.0 && nc == 0.0) return;
-    const Vec3 shift = cell.lattice(na, nb, nc);
-    p.x[i] -= shift.x, p.y[i] -= shift.y, p.z[i] -= shift.z;
-    p.image_a[i] += static_cast<std::int32_t>(na);
-    p.image_b[i] += static_cast<std::int32_t>(nb);
-    p.image_c[i] += static_cast<std::int32_t>(nc);
-  });
+  adopt_cell(next);
 }
 
 bool Simulation::needs_rebuild() const {
@@ -313,7 +293,7 @@ void Simulation::rebuild() {
     free_storage(*v);
   CarriedHistory history = state_.release(std::move(list_), selected_.history);
   list_ = NeighborList{};
-  if (force_settings_.domain.any_periodic()) wrap_into_cell();
+  if (force_settings_.domain.any_periodic()) wrap_into_cell(particles_, force_settings_.domain);
   const AlignedVector<std::uint32_t> order = space_filling_order(particles_);
   particles_.permute(order);
   list_ = build_neighbor_list(particles_, walls_, skin_ + force_settings_.multi_contact.gap, grid_,

@@ -96,8 +96,7 @@ private:
   bool needs_rebuild() const;
   void rebuild();
   void deform_cell();
-  void wrap_into_cell();
-  void set_cell_at(double time);
+  void adopt_cell(const DeformedCell& cell);
   void check_stability() const;
   void check_gap();
   void start_lagging_from_the_fixed_point();

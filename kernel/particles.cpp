@@ -32,6 +32,20 @@ void Particles::reserve(std::size_t count) {
   tag.reserve(count);
 }
 
+void wrap_into_cell(Particles& p, const Domain& cell) {
+  const bool counted = !p.image_a.empty();
+  parallel_for(p.size(), [&](std::size_t i) {
+    const Vec3 n = cell.images_outside(p.position(i));
+    if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) return;
+    const Vec3 shift = cell.lattice(n.x, n.y, n.z);
+    p.x[i] -= shift.x, p.y[i] -= shift.y, p.z[i] -= shift.z;
+    if (!counted) return;
+    p.image_a[i] += static_cast<std::int32_t>(n.x);
+    p.image_b[i] += static_cast<std::int32_t>(n.y);
+    p.image_c[i] += static_cast<std::int32_t>(n.z);
+  });
+}
+
 namespace {
 // Each thread writes the static range of the new order that it owns, into a fresh array: its
 // pages are first touched there (kernel/aligned_vector.hpp), where the input's serial writes

@@ -2,6 +2,7 @@
 // Structure-of-arrays particle storage. One aligned array per component, so the contact and
 // integration loops stream exactly the components they use.
 #include "aligned_vector.hpp"
+#include "domain.hpp"
 #include "vec3.hpp"
 
 #include <cstdint>
@@ -53,5 +54,9 @@ public:
 };
 
 double sphere_mass(double radius, double density);
+
+// Moves each grain back inside the cell by whole edges along its periodic axes, adding the
+// edges to its image counts where the grains keep them; a grain inside keeps its bits.
+void wrap_into_cell(Particles& particles, const Domain& cell);
 
 } // namespace mcdem

@@ -142,12 +142,7 @@ RelaxationReport relax_overlaps(Particles& p, const std::vector<Wall>& box_walls
   ContactState state;
   AlignedVector<double> x_at_rebuild, y_at_rebuild, z_at_rebuild;
   const auto rebuild = [&] {
-    if (domain.any_periodic())
-      parallel_for(n, [&](std::size_t i) {
-        const Vec3 n_outside = domain.images_outside(p.position(i));
-        const Vec3 x = p.position(i) - domain.lattice(n_outside.x, n_outside.y, n_outside.z);
-        p.x[i] = x.x, p.y[i] = x.y, p.z[i] = x.z;
-      });
+    if (domain.any_periodic()) wrap_into_cell(p, domain);
     x_at_rebuild = p.x, y_at_rebuild = p.y, z_at_rebuild = p.z;
     ++report.rebuilds;
     list = build_neighbor_list(p, walls, settings.skin, grid, domain);

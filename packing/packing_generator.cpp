@@ -323,13 +323,10 @@ GeneratedPacking generate_packing(const PackingRecipe& recipe,
        {&particles.vx, &particles.vy, &particles.vz, &particles.wx, &particles.wy, &particles.wz,
         &particles.fx, &particles.fy, &particles.fz, &particles.tx, &particles.ty, &particles.tz})
     std::fill(v->begin(), v->end(), 0.0);
-  for (std::size_t k = 0; k < particles.size(); ++k) {
+  for (std::size_t k = 0; k < particles.size(); ++k)
     particles.tag[k] = static_cast<std::uint32_t>(k + 1);
-    // Inside the cell, so that the written box holds every grain.
-    const Vec3 outside = cell.images_outside(particles.position(k));
-    const Vec3 x = particles.position(k) - cell.lattice(outside.x, outside.y, outside.z);
-    particles.x[k] = x.x, particles.y[k] = x.y, particles.z[k] = x.z;
-  }
+  // Inside the cell, so that the written box holds every grain.
+  if (recipe.periodic) wrap_into_cell(particles, cell);
   result.elastic_energy = hertz_energy(particles, result.walls,
                                        effective_modulus(recipe.material, recipe.material), cell);
   result.particles = std::move(particles);
