@@ -32,6 +32,7 @@ target_link_libraries(mcdem_io_particles PUBLIC mcdem_io_files)
 
 add_library(mcdem_io_output
   output/cell_measures.cpp
+  output/coordination.cpp
   output/frame_fields.cpp
   output/hdf5_frames.cpp
   output/probes.cpp
@@ -39,6 +40,14 @@ add_library(mcdem_io_output
   output/xdmf.cpp)
 target_link_libraries(mcdem_io_output PUBLIC mcdem_io_files mcdem::integrator
                                              tomlplusplus::tomlplusplus)
+
+# What `mcdem analyze` reads back from a run's frames and probes and measures there.
+add_library(mcdem_io_analysis
+  analysis/compression.cpp
+  analysis/contact_measures.cpp
+  analysis/frames_reader.cpp
+  analysis/least_squares.cpp)
+target_link_libraries(mcdem_io_analysis PUBLIC mcdem_io_output)
 
 add_library(mcdem_io_checkpoint
   checkpoint/checkpoint.cpp
@@ -59,13 +68,18 @@ target_link_libraries(mcdem_io_scene PUBLIC mcdem_io_output mcdem_io_particles m
                                             tomlplusplus::tomlplusplus)
 
 add_library(mcdem_io
+  app/analyze_command.cpp
   app/output_folder.cpp
   app/pack_command.cpp
   app/progress.cpp
   app/run_driver.cpp
   app/start_warnings.cpp)
 add_library(mcdem::io ALIAS mcdem_io)
-target_link_libraries(mcdem_io PUBLIC mcdem_io_scene mcdem_io_checkpoint mcdem::packing)
+target_link_libraries(mcdem_io PUBLIC mcdem_io_scene mcdem_io_checkpoint mcdem_io_analysis
+                                      mcdem::packing)
+# The figures of `mcdem analyze`, drawn by the script in the source tree.
+set_source_files_properties(app/analyze_command.cpp PROPERTIES COMPILE_DEFINITIONS
+  MCDEM_PLOT_ANALYSIS_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_analysis.py")
 
 add_executable(mcdem app/command_line.cpp)
 target_link_libraries(mcdem PRIVATE mcdem::io CLI11::CLI11)
@@ -79,7 +93,7 @@ if(MCDEM_PRECOMPILE_HEADERS)
                             <algorithm> <cmath> <cstdint> <filesystem> <optional> <string>
                             <string_view> <vector>)
   # Every library above files/ (system/ stands beside it and needs none of these headers).
-  foreach(library mcdem_io_particles mcdem_io_output mcdem_io_checkpoint mcdem_io_scene mcdem_io)
+  foreach(library mcdem_io_particles mcdem_io_output mcdem_io_analysis mcdem_io_checkpoint mcdem_io_scene mcdem_io)
     target_precompile_headers(${library} REUSE_FROM mcdem_io_files)
   endforeach()
 endif()

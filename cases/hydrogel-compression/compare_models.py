@@ -5,11 +5,13 @@ hysteresis of each cycle, wall times; optionally the sensitivity to γ and to th
 and the contact forces at the largest compression.
 
     cases/hydrogel-compression/compare_models.py [--out DIR] [--threads N] [--sensitivity]
-        [--contacts]
+        [--contacts] [--analyze]
 
 Writes into DIR (default out/hydrogel-compression): one folder per run with its probes.csv,
 curves.csv, force_displacement.png, summary.md, and with --contacts contacts_CASE.csv and
-force_distribution.png. Needs the mcdem executable (build/mcdem) and Debian's python3-matplotlib
+force_distribution.png; with --analyze, frames every 10 ms and `mcdem analyze` of both models
+(each folder's analysis.* files, and β, the overlap link and the contact exponents in
+summary.md). Needs the mcdem executable (build/mcdem) and Debian's python3-matplotlib
 (and python3-h5py for --contacts).
 """
 import argparse
@@ -19,6 +21,7 @@ import re
 import subprocess
 import sys
 import time
+import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -105,6 +108,26 @@ def run(mcdem, scene, out_dir, threads):
     return time.monotonic() - start
 
 
+def analysis_of(mcdem, folder, name):
+    """`mcdem analyze` of a run's folder, and what it found, as a line of summary.md."""
+    subprocess.run([mcdem, "analyze", folder, "--overwrite"], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(os.path.join(folder, "analysis.toml"), "rb") as f:
+        summary = tomllib.load(f)
+    with open(os.path.join(folder, "analysis.csv"), newline="") as f:
+        deepest = [r for r in csv.DictReader(f) if abs(float(r["time"]) - 0.3) < 1e-9][0]
+    c, link = summary["compression"], summary["overlap_link"]
+    return (f"{name} analysis: F ~ Delta^{c['beta']:.4g} over {c['rows']} probe rows of the first "
+            f"loading (Delta up to {1e3 * c['largest_advance']:.3g} mm); <delta_L> ~ "
+            f"Delta^{link['exponent']:.4g}, <delta> of the law ~ Delta^{link['exponent_law']:.4g} "
+            f"over {link['frames']} frames; at t = 0.3 s contact exponent "
+            f"{float(deepest['contact_exponent']):.4g} (geometric "
+            f"{float(deepest['contact_exponent_geometric']):.4g}), tail exponent "
+            f"{float(deepest['tail_exponent']):.4g}, Z = {float(deepest['coordination']):.4g} "
+            f"({float(deepest['rattler_free_coordination']):.4g} without rattlers), fabric "
+            f"anisotropy {float(deepest['fabric_anisotropy']):.4g}")
+
+
 def read_probes(path):
     rows = list(csv.DictReader(open(path)))
     return [(float(r["time"]), 1e3 * (TOP_START - float(r["wall.top.z"])), float(r["wall.top.fz"]))
@@ -157,6 +180,8 @@ def main():
                         help="also run γ in {0.8, 1.0, 1.125, 1.2, 1.4} and the iterated mode")
     parser.add_argument("--contacts", action="store_true",
                         help="write the contacts at the largest compression and P(f/<f>)")
+    parser.add_argument("--analyze", action="store_true",
+                        help="frames every 10 ms and `mcdem analyze` of both models")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
 
@@ -168,9 +193,12 @@ def main():
         runs["iterated"] = ("multicontact.toml",
                             [(r"^coupling = .*$", 'coupling = "iterated"\ntolerance = 1e-6')])
     curves, wall_times = {}, {}
-    # Frames at every quarter of the program, so the largest compressions (0.3 s, 0.9 s) are in.
-    frames = [(r"^(every = 200)$", '\\1\n\n[output.frames]\nevery = 30000\n'
-                                 'fields = ["contacts", "walls"]')] if args.contacts else []
+    # Frames at every quarter of the program, so the largest compressions (0.3 s, 0.9 s) are in;
+    # every 10 ms for the analysis.
+    frames_every = 1000 if args.analyze else 30000
+    frames = [(r"^(every = 200)$", f'\\1\n\n[output.frames]\nevery = {frames_every}\n'
+                                 'fields = ["contacts", "walls"]')
+              ] if args.contacts or args.analyze else []
     for name, (base, replacements) in runs.items():
         folder = os.path.join(args.out, name)
         scene = scene_variant(base, args.out, name,
@@ -211,6 +239,9 @@ def main():
             lines.append(f"\n{name} at t = {c['time']:.3g} s: {len(c['force'])} grain contacts, "
                          f"<f> = {c['force'].mean():.4g} N, max f/<f> = "
                          f"{c['force'].max() / c['force'].mean():.2f}")
+    if args.analyze:
+        for name in ("classical", "multicontact"):
+            lines.append("\n" + analysis_of(args.mcdem, os.path.join(args.out, name), name))
     summary = "\n".join(lines) + f"\n\n{args.threads} thread(s); `{' '.join(sys.argv)}`\n"
     open(os.path.join(args.out, "summary.md"), "w").write(summary)
     print(summary)

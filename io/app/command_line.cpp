@@ -1,5 +1,6 @@
-// The `mcdem` executable: `mcdem run SCENE`, `mcdem check SCENE`, `mcdem pack`, --help,
-// --version.
+// The `mcdem` executable: `mcdem run SCENE`, `mcdem check SCENE`, `mcdem pack`,
+// `mcdem analyze OUT_DIR`, --help, --version.
+#include "io/app/analyze_command.hpp"
 #include "io/app/pack_command.hpp"
 #include "io/app/run_driver.hpp"
 
@@ -130,6 +131,38 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
   return pack;
 }
 
+CLI::App* add_analyze_command(CLI::App& app, mcdem::io::AnalyzeArguments& a) {
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "measure a run's contact networks frame by frame and the plate's response, "
+                 "writing analysis.csv, analysis-forces.csv, analysis-plate.csv, analysis.toml "
+                 "and the analysis-*.png figures");
+  analyze->footer(
+      "Per frame: P(f/<f>) and its exponential tail, the coordination with and without\n"
+      "rattlers, the fabric anisotropy, the exponent of f against the overlap the law saw and\n"
+      "against the geometric one, the mean overlaps. From probes.csv (else the frames' walls):\n"
+      "the exponent beta of the plate force against its advance since first contact, and the\n"
+      "mean overlap against that advance. The frames must hold \"contacts\". Definitions: the\n"
+      "user guide's section on mcdem analyze.\n\n"
+      "Example: mcdem analyze out --wall top");
+  analyze
+      ->add_option("target", a.target,
+                   "a run's output folder (frames.h5, probes.csv) or a "
+                   "frames file")
+      ->required();
+  analyze->add_option("--frame", a.frame, "only this frame (0 is the first)");
+  analyze->add_option("--wall", a.wall, "the plate, by its scene name")
+      ->each([&a](const std::string&) { a.wall_given = true; })
+      ->capture_default_str();
+  analyze->add_option("--bin-width", a.bin_width, "width of the bins of P(f/<f>), in f/<f>")
+      ->check(positive_number_check)
+      ->capture_default_str();
+  analyze->add_option("--out", a.out, "the folder to write into (default: the frames' folder)");
+  analyze->add_flag("--overwrite", a.overwrite, "replace an earlier analysis in that folder");
+  analyze->add_flag(
+      "--no-figures", [&a](std::int64_t) { a.figures = false; }, "write the tables only");
+  return analyze;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -169,6 +202,8 @@ int main(int argc, char** argv) {
 
   mcdem::io::PackArguments pack_arguments;
   CLI::App* pack = add_pack_command(app, pack_arguments);
+  mcdem::io::AnalyzeArguments analyze_arguments;
+  CLI::App* analyze = add_analyze_command(app, analyze_arguments);
 
   try {
     app.parse(argc, argv);
@@ -181,6 +216,8 @@ int main(int argc, char** argv) {
                error.what());
     return static_cast<int>(ExitStatus::refused);
   }
+  if (analyze->parsed())
+    return static_cast<int>(mcdem::io::analyze_frames(analyze_arguments, std::cout));
   options.threads = clamped_thread_count(options.threads);
   pack_arguments.threads = clamped_thread_count(pack_arguments.threads);
   if (!output_directory.empty()) options.output_directory = output_directory;

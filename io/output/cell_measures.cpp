@@ -1,5 +1,7 @@
 #include "io/output/cell_measures.hpp"
 
+#include "io/output/coordination.hpp"
+
 #include <algorithm>
 #include <numbers>
 #include <vector>
@@ -7,11 +9,6 @@
 namespace mcdem::io {
 
 namespace {
-
-struct Coordination {
-  double all = 0.0, rattler_free = 0.0;
-  std::size_t rattlers = 0;
-};
 
 // Whether row entry s of grain i touches, by the contact loop's own test: δ_eff > 0 with the
 // multiple-contact model, else centres closer than the radius sum (the nearest image's).
@@ -29,38 +26,18 @@ bool touches(const Simulation& simulation, std::size_t i, std::uint32_t s) {
 
 // The touching pairs from the neighbour rows and the contact state, so that a restarted run's
 // first row needs nothing a checkpoint does not keep.
-Coordination coordination(const Simulation& simulation) {
+Coordination cell_coordination(const Simulation& simulation) {
   const NeighborList& list = simulation.neighbor_list();
   const std::size_t grains = list.size();
-  Coordination out;
-  if (grains == 0) return out;
-  std::vector<std::uint32_t> count(grains, 0), first(grains + 1, 0), partners;
+  if (grains == 0) return {};
+  std::vector<std::uint32_t> first(grains + 1, 0), partners;
   partners.reserve(list.partners.size());
   for (std::size_t i = 0; i < grains; ++i) {
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s)
-      if (touches(simulation, i, s)) partners.push_back(list.partners[s]), ++count[i];
+      if (touches(simulation, i, s)) partners.push_back(list.partners[s]);
     first[i + 1] = static_cast<std::uint32_t>(partners.size());
   }
-  out.all = static_cast<double>(partners.size()) / static_cast<double>(grains);
-  std::vector<char> removed(grains, 0);
-  std::vector<std::uint32_t> pending;
-  for (std::uint32_t i = 0; i < grains; ++i)
-    if (count[i] < fewest_load_bearing_contacts) pending.push_back(i), removed[i] = 1;
-  while (!pending.empty()) {
-    const std::uint32_t i = pending.back();
-    pending.pop_back();
-    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-      const std::uint32_t j = partners[k];
-      if (removed[j]) continue;
-      if (--count[j] < fewest_load_bearing_contacts) pending.push_back(j), removed[j] = 1;
-    }
-  }
-  std::uint64_t kept = 0, contacts = 0;
-  for (std::size_t i = 0; i < grains; ++i)
-    if (!removed[i]) ++kept, contacts += count[i];
-  out.rattlers = grains - kept;
-  out.rattler_free = kept ? static_cast<double>(contacts) / static_cast<double>(kept) : 0.0;
-  return out;
+  return coordination(first, partners);
 }
 
 } // namespace
@@ -88,7 +65,7 @@ CellMeasures measure_cell(const Simulation& simulation) {
   m.stress = {symmetric(0, 0), symmetric(1, 1), symmetric(2, 2),
               symmetric(0, 1), symmetric(0, 2), symmetric(1, 2)};
   m.pressure = 0.0 - (m.stress[0] + m.stress[1] + m.stress[2]) / 3.0; // +0 for an empty cell
-  const Coordination z = coordination(simulation);
+  const Coordination z = cell_coordination(simulation);
   m.coordination = z.all, m.rattler_free_coordination = z.rattler_free, m.rattlers = z.rattlers;
   return m;
 }

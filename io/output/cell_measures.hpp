@@ -20,10 +20,6 @@ struct CellMeasures {
   std::size_t rattlers = 0;
 };
 
-// Grains with fewer contacts than this carry no stable load (d + 1 in three dimensions), as is
-// usual in jamming studies: removed one after the other with their contacts until none is left.
-inline constexpr std::uint32_t fewest_load_bearing_contacts = 4;
-
 // From the last evaluation's virial, which the caller asked the simulation for (measure_virial),
 // and the contact state.
 CellMeasures measure_cell(const Simulation& simulation);

@@ -1,5 +1,7 @@
 # tests of the HDF5 frames, XDMF, contact network, stress, checkpoints and restarts
 mcdem_add_test_suite(hdf5_tests
+  analyze_refusal_test.cpp
+  analyze_test.cpp
   checkpoint_test.cpp
   contact_record_test.cpp
   frames_test.cpp
