@@ -76,7 +76,10 @@ void measure_coordination(const FrameContacts& c, std::size_t grains, FrameMeasu
   std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
   for (const auto& [a, b] : c.rows)
     partners[next[a]++] = b, partners[next[b]++] = a;
-  const Coordination z = coordination(first, partners);
+  std::vector<std::uint32_t> walls(grains, 0);
+  for (std::uint32_t grain : c.wall_grains)
+    ++walls[grain];
+  const Coordination z = coordination(first, partners, walls);
   m.coordination = z.all, m.rattler_free_coordination = z.rattler_free, m.rattlers = z.rattlers;
 }
 

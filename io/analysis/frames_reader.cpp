@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string_view>
 
@@ -184,6 +185,37 @@ void read_contacts(const Reader& r, FramesData& out) {
   }
 }
 
+// The grains' rows of /wall_contacts/grain, which names them by tag.
+void read_wall_contacts(const Reader& r, FramesData& out) {
+  const hsize_t frames = out.frame_count();
+  const auto tags = r.read<std::uint32_t>("particles/tag", out.radius.size());
+  if (tags.size() != out.radius.size() || !std::is_sorted(tags.begin(), tags.end()) ||
+      std::adjacent_find(tags.begin(), tags.end()) != tags.end())
+    r.refuse("particles/tag", "is not one ascending tag per grain");
+  const auto start = r.read<std::uint64_t>("wall_contacts/frame_start", frames);
+  const auto count = r.read<std::uint64_t>("wall_contacts/frame_count", frames);
+  const hsize_t rows = r.shape("wall_contacts/grain", 0, {})[0];
+  std::uint64_t end = 0;
+  for (hsize_t k = 0; k < frames; ++k) {
+    if (start[k] != end || count[k] > rows - start[k])
+      r.refuse("wall_contacts/frame_count",
+               fmt::format("frame {} is rows {} to {}, which do not follow the frame before "
+                           "within the {} rows of wall_contacts/grain",
+                           k, start[k], start[k] + count[k], rows));
+    end = start[k] + count[k];
+  }
+  const auto grain = r.read<std::uint32_t>("wall_contacts/grain", end);
+  for (hsize_t k = 0; k < frames; ++k)
+    for (std::uint64_t row = start[k]; row < start[k] + count[k]; ++row) {
+      const auto at = std::lower_bound(tags.begin(), tags.end(), grain[row]);
+      if (at == tags.end() || *at != grain[row])
+        r.refuse("wall_contacts/grain",
+                 fmt::format("row {} names grain {}, which particles/tag does not hold", row,
+                             grain[row]));
+      out.contacts[k].wall_grains.push_back(static_cast<std::uint32_t>(at - tags.begin()));
+    }
+}
+
 } // namespace
 
 FramesData read_frames(const std::filesystem::path& file) {
@@ -212,6 +244,7 @@ FramesData read_frames(const std::filesystem::path& file) {
                fmt::format("row {} is {}; it must be positive", i, out.radius[i]));
   read_walls(r, out, walls);
   read_contacts(r, out);
+  read_wall_contacts(r, out);
   return out;
 }
 

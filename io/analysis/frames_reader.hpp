@@ -20,6 +20,7 @@ struct FrameContacts {
   std::vector<double> overlap;     // geometric δ_L [m]
   std::vector<double> law_overlap; // the overlap the normal law saw: δ_eff, or δ_L without the
                                    // multiple-contact model [m]
+  std::vector<std::uint32_t> wall_grains; // the grain row of each grain–wall contact
 };
 
 // A wall in every frame.

@@ -18,10 +18,13 @@ struct Coordination {
 };
 
 // Each grain's touching partners, grain i's at partners[first[i] .. first[i + 1]) (first has
-// one entry more than there are grains); a touching pair is listed from both of its grains. The
-// rattlers removed do not depend on the order they are found in: what is left is the largest
-// part of the network in which every grain keeps fewest_load_bearing_contacts.
+// one entry more than there are grains); a touching pair is listed from both of its grains.
+// `held[i]`, when given, counts contacts of grain i that are never removed (with walls) towards
+// its fewest_load_bearing_contacts, not towards the coordination. The rattlers removed do not
+// depend on the order they are found in: what is left is the largest part of the network in
+// which every grain keeps fewest_load_bearing_contacts.
 Coordination coordination(const std::vector<std::uint32_t>& first,
-                          const std::vector<std::uint32_t>& partners);
+                          const std::vector<std::uint32_t>& partners,
+                          const std::vector<std::uint32_t>& held = {});
 
 } // namespace mcdem::io

@@ -22,6 +22,7 @@ HandFrames small_frames() {
   h.radius = {1e-3, 1e-3, 1.1e-3};
   h.frames = {{{0, 1, {0, 0, 0.2}, 1e-5, 1e-5}, {1, 2, {0.1, 0, 0}, 2e-5, 2e-5}},
               {{0, 2, {0, 0.3, 0}, 3e-5, 3e-5}}};
+  h.wall_contacts = {{2}, {0, 1}};
   h.walls.push_back({"top", {0, 0, -1}, {{0, 0, 0.01}, {0, 0, 0.009}}, {{}, {0, 0, 0.1}}});
   return h;
 }
@@ -117,6 +118,16 @@ TEST(AnalyzeRefusal, DatasetsOfTheWrongKind) {
          h5::write_fixed(root, "contacts/frame_count", H5T_NATIVE_UINT64, {2}, count);
        },
        {"contacts/frame_count: frame 1 ends at row 7, past the 3 rows"}},
+      {"wall contact of an unknown grain",
+       [](hid_t root) {
+         const std::uint32_t tags[3] = {3, 1, 40};
+         h5::remove_link(root, "wall_contacts/grain");
+         h5::write_fixed(root, "wall_contacts/grain", H5T_NATIVE_UINT32, {3}, tags);
+       },
+       {"wall_contacts/grain: row 2 names grain 40, which particles/tag does not hold"}},
+      {"no wall contacts",
+       [](hid_t root) { h5::remove_link(root, "wall_contacts"); },
+       {"wall_contacts/frame_start: is missing"}},
       {"forces as text",
        [](hid_t root) {
          h5::remove_link(root, "contacts/overlap");

@@ -74,6 +74,10 @@ HandFrames hertz_network(std::size_t grains, std::size_t pairs, std::uint32_t se
     frame.push_back({std::min(a, b), std::max(a, b), f * n, delta, delta});
   }
   h.frames.push_back(frame);
+  // Every fifth grain on a wall, some twice: walls hold grains the pairs alone would not.
+  h.wall_contacts.push_back({});
+  for (std::uint32_t i = 0; i < grains; i += 5)
+    h.wall_contacts[0].insert(h.wall_contacts[0].end(), i % 2 ? 1 : 2, i);
   h.walls.push_back({"top", {0, 0, -1}, {{0, 0, 1}}, {{0, 0, 0}}});
   return h;
 }
@@ -86,13 +90,17 @@ std::vector<double> forces_of(const std::vector<HandContact>& frame) {
 }
 
 // The rattlers by another route than the code's: every grain below 4 contacts among those left
-// is removed at once, round after round, until a round removes none.
+// (its wall contacts included) is removed at once, round after round, until a round removes
+// none.
 std::pair<double, std::size_t> rattler_free(const std::vector<HandContact>& frame,
+                                            const std::vector<std::uint32_t>& on_walls,
                                             std::size_t grains) {
   std::vector<bool> kept(grains, true);
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<int> degree(grains, 0);
+    for (std::uint32_t i : on_walls)
+      ++degree[i];
     for (const HandContact& c : frame)
       if (kept[c.a] && kept[c.b]) ++degree[c.a], ++degree[c.b];
     for (std::size_t i = 0; i < grains; ++i)
@@ -136,7 +144,9 @@ TEST(Analyze, HandMadeNetworkGivesItsDistributionCoordinationFabricAndHertzExpon
   EXPECT_EQ(filled, bins_with_forces) << "every force is in a bin";
 
   EXPECT_DOUBLE_EQ(table.at(0, "coordination"), 2.0 * 250 / 80);
-  const auto [z_free, rattlers] = rattler_free(frame, 80);
+  const auto [z_free, rattlers] = rattler_free(frame, h.wall_contacts[0], 80);
+  const auto [z_free_alone, rattlers_alone] = rattler_free(frame, {}, 80);
+  EXPECT_LT(rattlers, rattlers_alone) << "the walls hold grains that would be rattlers";
   EXPECT_GT(rattlers, 0u) << "the network has rattlers to remove";
   EXPECT_LT(rattlers, 80u) << "and a load-bearing core";
   EXPECT_DOUBLE_EQ(table.at(0, "rattler_free_coordination"), z_free);

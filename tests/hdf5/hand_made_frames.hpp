@@ -28,6 +28,7 @@ struct HandFrames {
   std::vector<double> radius;
   bool multi_contact = false;
   std::vector<std::vector<HandContact>> frames;
+  std::vector<std::vector<std::uint32_t>> wall_contacts; // per frame, grain rows; none if empty
   std::vector<HandWall> walls;
 };
 
@@ -102,6 +103,21 @@ inline void write_hand_made_frames(const std::filesystem::path& file, const Hand
   h5::write_fixed(g, "overlap", H5T_NATIVE_DOUBLE, {rows}, overlap.data());
   if (h.multi_contact)
     h5::write_fixed(g, "effective_overlap", H5T_NATIVE_DOUBLE, {rows}, effective.data());
+
+  const h5::Handle on_walls = h5::create_group(root, "wall_contacts");
+  std::vector<std::uint64_t> wall_start, wall_count;
+  std::vector<std::uint32_t> grain_tags;
+  for (hsize_t k = 0; k < frames; ++k) {
+    wall_start.push_back(grain_tags.size());
+    if (k < h.wall_contacts.size())
+      for (std::uint32_t row : h.wall_contacts[k])
+        grain_tags.push_back(row + 1);
+    wall_count.push_back(grain_tags.size() - wall_start.back());
+  }
+  h5::write_fixed(on_walls.get(), "frame_start", H5T_NATIVE_UINT64, {frames}, wall_start.data());
+  h5::write_fixed(on_walls.get(), "frame_count", H5T_NATIVE_UINT64, {frames}, wall_count.data());
+  h5::write_fixed(on_walls.get(), "grain", H5T_NATIVE_UINT32, {grain_tags.size()},
+                  grain_tags.data());
 }
 
 } // namespace mcdem::io::testing
