@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string_view>
+#include <type_traits>
 
 namespace mcdem::io {
 
@@ -109,7 +110,9 @@ void read_walls(const Reader& r, FramesData& out, hsize_t walls) {
   const hsize_t frames = out.frame_count();
   std::vector<std::string> names;
   if (walls > 0) {
-    r.shape("walls/name", walls, {});
+    // Read whole into a buffer of one pointer per wall: no more rows than walls.
+    if (r.shape("walls/name", walls, {})[0] != walls)
+      r.refuse("walls/name", fmt::format("does not hold one name per wall ({})", walls));
     try {
       const hdf5::Handle group = hdf5::open_group(r.root(), "walls");
       const hdf5::Handle dataset = hdf5::open_dataset(group.get(), "name");

@@ -20,7 +20,9 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 namespace mcdem::io {
 

@@ -2,7 +2,8 @@
 // dataset named, and writes nothing: a folder without frames, a file that is not HDF5, HDF5 that
 // is not mcdem's, frames without the contact network, a dataset of the wrong shape, out-of-range
 // rows, NaN, a frame that does not exist, a wall that is not there, a bad probes.csv, and an
-// earlier analysis without --overwrite. Then the figures, drawn headless where matplotlib is.
+// earlier analysis without --overwrite. Then the figures, drawn headless where matplotlib is
+// (skipped without it, a failure under CI=true).
 #include "tests/hdf5/hand_made_frames.hpp"
 #include "tests/io/mcdem_process.hpp"
 
@@ -125,6 +126,12 @@ TEST(AnalyzeRefusal, DatasetsOfTheWrongKind) {
          h5::write_fixed(root, "wall_contacts/grain", H5T_NATIVE_UINT32, {3}, tags);
        },
        {"wall_contacts/grain: row 2 names grain 40, which particles/tag does not hold"}},
+      {"more wall names than walls",
+       [](hid_t root) {
+         h5::remove_link(root, "walls/name");
+         h5::write_strings(root, "walls/name", {"top", "floor"});
+       },
+       {"walls/name: does not hold one name per wall (1)"}},
       {"no wall contacts",
        [](hid_t root) { h5::remove_link(root, "wall_contacts"); },
        {"wall_contacts/frame_start: is missing"}},
@@ -181,8 +188,11 @@ bool png(const std::filesystem::path& file) {
 // The figure script run by the command, headless (MPLBACKEND=Agg, no display), on the
 // hand-made frames with a plate.
 TEST(AnalyzeFigures, DrawnHeadlessWhereMatplotlibIs) {
-  if (std::system(SYSTEM_PYTHON " -c 'import matplotlib' > /dev/null 2>&1") != 0)
+  if (std::system(SYSTEM_PYTHON " -c 'import matplotlib' > /dev/null 2>&1") != 0) {
+    const char* ci = std::getenv("CI");
+    if (ci && std::string(ci) == "true") FAIL() << "matplotlib is missing under CI=true";
     GTEST_SKIP() << SYSTEM_PYTHON " with matplotlib is not installed";
+  }
   ScratchFolder folder;
   write_hand_made_frames(folder.path() / "frames.h5", small_frames());
   const Outcome outcome = run_mcdem(folder, "analyze . --out figures",
