@@ -105,6 +105,10 @@ and dropped; none changed a result unless it says so.
 - A law-of-cosines form of the Boussinesq term: about a quarter fewer flops in the term, but close
   contact points lose precision and results change; considered, not built.
 - The contact blocks handed to the threads dynamically: no faster on two threads.
+- In a periodic cell, each list entry's image found at the rebuild (a one-byte code) and every
+  item shifted by it, without rounding and without splitting a batch into runs: slower than
+  rounding the items of the grains that reach through a face (`step/hertz_mindlin_periodic`,
+  10⁵ grains, 11.1 against 10.7 ms in alternating rounds), same bits.
 - The geometric terms of each grain's mixed-precision sums kept between steps, over its
   candidates, and reused while every candidate's contact point and normal stay within a
   tolerance of where the terms were made (this changes results, by about the tolerance: at 10⁻³
@@ -341,6 +345,37 @@ def stage_tables(stages, quick, headline):
     return text + [""]
 
 
+def periodic_cost(stages, quick):
+    """The step in a periodic cell against the walled packing of the same recipe, per grain and
+    per neighbour-list entry: the walled packing's surface grains have fewer partners."""
+    size = "10000" if quick else "100000"
+    pattern = f"step/hertz_mindlin(_periodic)?/grains:{size}/threads:1"
+    r = (google_benchmark(stages, pattern, quick) if quick
+         else google_benchmark_interleaved(stages, pattern, os.environ))
+    walled = r[f"step/hertz_mindlin/grains:{size}/threads:1"]
+    periodic = r[f"step/hertz_mindlin_periodic/grains:{size}/threads:1"]
+    text = ["## A periodic cell", "",
+            f"`build/bench/mcdem_stages --benchmark_filter='{pattern}'"
+            f"{'' if quick else ' --benchmark_enable_random_interleaving=true'}` "
+            f"({'one short repetition' if quick else 'medians of six, interleaved'}): the same "
+            "recipe packed by `mcdem pack` between walls and by `mcdem pack --periodic`. A grain "
+            "near a face takes the nearest image of its partners through it; the walled packing's "
+            "grains near its walls have fewer partners, so the fair comparison is per list entry, "
+            "which the compaction and the law scale with.", "",
+            "| packing | ms per step | list entries per grain | contacts per grain | "
+            "ns per list entry |", "|---|---|---|---|---|"]
+    for label, b in (("walls", walled), ("periodic", periodic)):
+        per_entry = b["ms"] * 1e6 / (b["list_entries_per_grain"] * int(size))
+        text.append(f"| {label} | {b['ms']:.3g} | {b['list_entries_per_grain']:.3f} | "
+                    f"{b['contacts_per_grain']:.3f} | {per_entry:.3g} |")
+    per_step = periodic["ms"] / walled["ms"]
+    per_entry = per_step * walled["list_entries_per_grain"] / periodic["list_entries_per_grain"]
+    text += ["", f"Periodic over walled: {100 * (per_step - 1):+.1f} % per step, "
+             f"{100 * (per_entry - 1):+.1f} % per list entry (wall contacts count in the walled "
+             "packing's contacts).", ""]
+    return text
+
+
 def google_benchmark_interleaved(binary, pattern, env):
     arguments = [binary, f"--benchmark_filter={pattern}", "--benchmark_format=json",
                  "--benchmark_repetitions=6", "--benchmark_report_aggregates_only=true",
@@ -456,6 +491,7 @@ def main():
         headline = {}
         body = hydrogel(build / "mcdem", args.quick, folder, headline)
         body += stage_tables(build / "bench" / "mcdem_stages", args.quick, headline)
+        body += periodic_cost(build / "bench" / "mcdem_stages", args.quick)
         body += multi_contact_cost(build / "bench" / "multi_contact_cost", args.quick, headline)
         body += machine_bounds(build / "bench" / "machine_bounds", args.quick)
         body += peers(build, args.quick, args.peers)

@@ -22,6 +22,12 @@ void step(benchmark::State& state, mcdem::ModelChoice effects, bool periodic) {
   state.counters["bytes_per_grain"] = bytes / static_cast<double>(grains);
   state.counters["bytes_per_contact"] = bytes / static_cast<double>(sim.contact_count());
   state.counters["rebuilds"] = static_cast<double>(sim.rebuild_count());
+  // Whose count the contact loop's compaction scales with: beside the contacts, to compare
+  // packings whose rows differ (a walled one's surface grains have fewer partners).
+  state.counters["list_entries_per_grain"] =
+      static_cast<double>(sim.neighbor_list().partners.size()) / static_cast<double>(grains);
+  state.counters["contacts_per_grain"] =
+      static_cast<double>(sim.contact_count()) / static_cast<double>(grains);
 }
 BENCHMARK_CAPTURE(step, hertz_mindlin, mcdem::support::model_with(true, true, false, false), false)
     ->Apply(mcdem::bench::grains_and_threads);
