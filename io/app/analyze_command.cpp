@@ -1,4 +1,5 @@
 #include "io/app/analyze_command.hpp"
+#include "io/app/output_folder.hpp"
 
 #include "io/analysis/compression.hpp"
 #include "io/analysis/contact_measures.hpp"
@@ -29,13 +30,6 @@ namespace mcdem::io {
 namespace {
 
 constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
-
-bool is_analysis_file(const std::string& name) {
-  return name == analysis_table_file || name == analysis_forces_file ||
-         name == analysis_plate_file || name == analysis_summary_file ||
-         (name.rfind("analysis-", 0) == 0 && name.size() > 13 &&
-          name.compare(name.size() - 4, 4, ".png") == 0);
-}
 
 std::vector<std::filesystem::path> analysis_files_in(const std::filesystem::path& directory) {
   std::vector<std::filesystem::path> found;

@@ -26,12 +26,6 @@ struct AnalyzeArguments {
   bool figures = true;
 };
 
-// The files an analysis writes, which a later one replaces only with --overwrite.
-inline constexpr const char* analysis_table_file = "analysis.csv";
-inline constexpr const char* analysis_forces_file = "analysis-forces.csv";
-inline constexpr const char* analysis_plate_file = "analysis-plate.csv";
-inline constexpr const char* analysis_summary_file = "analysis.toml";
-
 ExitStatus analyze_frames(const AnalyzeArguments& arguments, std::ostream& out);
 
 } // namespace mcdem::io

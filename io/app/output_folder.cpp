@@ -17,17 +17,23 @@
 
 namespace mcdem::io {
 
+bool is_analysis_file(const std::string& name) {
+  return name == analysis_table_file || name == analysis_forces_file ||
+         name == analysis_plate_file || name == analysis_summary_file ||
+         (name.starts_with("analysis-") && name.ends_with(".png"));
+}
+
 namespace {
 
 constexpr const char* probes_name = "probes.csv";
 
 bool is_run_file(const std::string& name) {
   const auto starts = [&](std::string_view prefix) { return name.starts_with(prefix); };
-  return name == probes_name || name == summary_file_name || name == frames_file_name ||
-         name == xdmf_file_name || name == checkpoint_file_name || name == run_identity_file_name ||
-         name == std::string(checkpoint_file_name) + ".tmp" || starts("probes-until-step-") ||
-         starts("summary-until-step-") || starts("frames-until-step-") ||
-         starts("checkpoint-until-step-");
+  return is_analysis_file(name) || name == probes_name || name == summary_file_name ||
+         name == frames_file_name || name == xdmf_file_name || name == checkpoint_file_name ||
+         name == run_identity_file_name || name == std::string(checkpoint_file_name) + ".tmp" ||
+         starts("probes-until-step-") || starts("summary-until-step-") ||
+         starts("frames-until-step-") || starts("checkpoint-until-step-");
 }
 
 // The last step frames.h5 holds a frame of; 0 when it holds none or cannot be read (the frame

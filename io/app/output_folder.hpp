@@ -13,8 +13,16 @@
 
 namespace mcdem::io {
 
+// The files `mcdem analyze` writes, which a later analysis replaces only with --overwrite.
+inline constexpr const char* analysis_table_file = "analysis.csv";
+inline constexpr const char* analysis_forces_file = "analysis-forces.csv";
+inline constexpr const char* analysis_plate_file = "analysis-plate.csv";
+inline constexpr const char* analysis_summary_file = "analysis.toml";
+bool is_analysis_file(const std::string& name); // those and its figures, analysis-*.png
+
 // The files of an earlier run found in `directory` (probes, summary, frames, checkpoint, the
-// run's identity and the files a restart sets aside).
+// run's identity, the files a restart sets aside, and an analysis of them: a new run replaces
+// that only with --overwrite, and then with the rest, so that no analysis outlives its run).
 std::vector<std::filesystem::path> run_files_in(const std::filesystem::path& directory);
 
 // Throws InputError naming the files when `directory` holds another run's files.

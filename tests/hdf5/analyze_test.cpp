@@ -356,4 +356,25 @@ TEST(Analyze, HertzExponentOfARunAtRest) {
   }
 }
 
+// An analysis describes the run beside it: a new run into that folder refuses it as it refuses
+// the run's own files, and with --overwrite replaces it with the rest, so no analysis of an
+// earlier run is left beside a later run's frames.
+TEST(Analyze, AnAnalysisGoesWithItsRun) {
+  ScratchFolder folder;
+  folder.write("grains.csv", grid_grains());
+  folder.write("scene.toml", resting_scene(false));
+  ASSERT_EQ(run_mcdem(folder, "run scene.toml --out out --threads 1").status, 0);
+  ASSERT_EQ(run_mcdem(folder, "analyze out --no-figures").status, 0);
+  for (const char* file : {"probes.csv", "summary.toml", "frames.h5", "frames.xdmf", "run.toml"})
+    std::filesystem::remove(folder.path() / "out" / file);
+  const Outcome refused = run_mcdem(folder, "run scene.toml --out out --threads 1");
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("holds the files of another run (analysis"), std::string::npos)
+      << refused.err;
+  ASSERT_EQ(run_mcdem(folder, "run scene.toml --out out --threads 1 --overwrite").status, 0);
+  for (const char* file : {"analysis.csv", "analysis-forces.csv", "analysis.toml"})
+    EXPECT_FALSE(std::filesystem::exists(folder.path() / "out" / file)) << file;
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "out" / "frames.h5"));
+}
+
 } // namespace
