@@ -3,6 +3,7 @@
 #include "kernel/first_touch.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/prefix_sum.hpp"
+#include "kernel/tuning.hpp"
 
 #include <algorithm>
 
@@ -96,24 +97,13 @@ struct StencilCopy {
   }
 };
 
+// Grain i's partners in index order appended to `rows`, returning how many; ORs into `across`
+// whether one is reached through a face. `found` holds every candidate: each is written and then
+// kept or overwritten.
 template <bool periodic>
-std::uint32_t count_partners(StencilCopy& s, const Domain& domain, const Vec3& xi, double ri,
-                             double margin) {
-  s.test<periodic>(domain, xi, ri, margin);
-  std::uint32_t count = 0;
-  for (std::uint32_t k = 0; k < s.size; ++k)
-    count += s.kept[k];
-  // The grain itself is among its candidates, and passes the test unless its position is not
-  // finite.
-  return count - within_reach<periodic>(domain, xi - xi, ri, ri, margin);
-}
-
-// Grain i's partners in index order into `row`; ORs into `across` whether one is reached through a
-// face. `found` holds every candidate: each is written and then kept or overwritten.
-template <bool periodic>
-void fill_row(StencilCopy& s, const Domain& domain, std::uint32_t i, const Vec3& xi, double ri,
-              double margin, std::vector<std::uint32_t>& found, std::uint32_t* row,
-              std::uint8_t& across) {
+std::uint32_t append_row(StencilCopy& s, const Domain& domain, std::uint32_t i, const Vec3& xi,
+                         double ri, double margin, std::vector<std::uint32_t>& found,
+                         std::vector<std::uint32_t>& rows, std::uint8_t& across) {
   s.test<periodic, periodic>(domain, xi, ri, margin);
   if (found.size() < s.size) found.resize(2 * s.size);
   std::uint32_t n = 0;
@@ -125,8 +115,18 @@ void fill_row(StencilCopy& s, const Domain& domain, std::uint32_t i, const Vec3&
     n += kept;
   }
   std::sort(found.data(), found.data() + n);
-  std::copy(found.data(), found.data() + n, row);
+  const std::size_t at = rows.size();
+  rows.resize(at + n);
+  for (std::uint32_t k = 0; k < n; ++k)
+    rows[at + k] = found[k];
+  return n;
 }
+
+// The rows of one chunk of cells (tuning::neighbor_chunk_cells), in the order of its cells'
+// grains, before their places in the list are known.
+struct ChunkRows {
+  std::vector<std::uint32_t> partners, walls;
+};
 
 template <class Visit>
 void visit_walls(const Particles& p, const std::vector<Wall>& walls, std::size_t i, double margin,
@@ -136,48 +136,73 @@ void visit_walls(const Particles& p, const std::vector<Wall>& walls, std::size_t
       visit(static_cast<std::uint32_t>(w));
 }
 
+// One pass over the cells: each chunk of cells tests its grains' candidates once and writes
+// their rows to a buffer of its own, setting each row's length; the rows are then copied into
+// place. A row's content does not depend on the chunk, so the list is the same for any thread
+// count.
 template <bool periodic>
 NeighborList build_rows(const Particles& particles, const std::vector<Wall>& walls, double margin,
                         CellGrid& grid, const Domain& domain) {
   const std::size_t n = particles.size();
   grid.build(particles, 2.0 * largest_radius(particles) + margin, domain);
-  const BinnedGrains binned = bin_grains(particles, grid);
   const std::uint32_t* sorted = grid.sorted_grains().data();
   NeighborList list;
   resize_for_parallel_fill(list.offsets, n + 1);
   resize_for_parallel_fill(list.wall_offsets, n + 1);
   list.offsets[0] = list.wall_offsets[0] = 0;
-  // Each cell's grains written by the one iteration of their cell, which the loops share out.
-  const auto for_each_cell = [&](auto&& body) {
-    parallel_for(grid.cell_count(), [&](std::size_t cell) {
-      if (grid.cell_start(cell) == grid.cell_start(cell + 1)) return;
-      thread_local StencilCopy stencil;
-      stencil.gather(grid, binned, cell);
+  if constexpr (periodic) resize_for_parallel_fill(list.across, n);
+  constexpr std::size_t chunk_cells = tuning::neighbor_chunk_cells;
+  const std::size_t cells = grid.cell_count();
+  const auto for_each_grain_in = [&](std::size_t first_cell, std::size_t last_cell,
+                                     auto&& cell_start, auto&& grain) {
+    for (std::size_t cell = first_cell; cell < last_cell; ++cell) {
+      if (grid.cell_start(cell) == grid.cell_start(cell + 1)) continue;
+      cell_start(cell);
       for (std::uint32_t k = grid.cell_start(cell); k < grid.cell_start(cell + 1); ++k)
-        body(stencil, sorted[k]);
-    });
+        grain(sorted[k]);
+    }
   };
-  for_each_cell([&](StencilCopy& stencil, std::uint32_t i) {
-    std::uint32_t wall_count = 0;
-    list.offsets[i + 1] = count_partners<periodic>(stencil, domain, particles.position(i),
-                                                   particles.radius[i], margin);
-    visit_walls(particles, walls, i, margin, [&](std::uint32_t) { ++wall_count; });
-    list.wall_offsets[i + 1] = wall_count;
-  });
+  std::vector<ChunkRows> rows((cells + chunk_cells - 1) / chunk_cells);
+  {
+    const BinnedGrains binned = bin_grains(particles, grid);
+    parallel_for_ranges(cells, chunk_cells, [&](std::size_t first_cell, std::size_t last_cell) {
+      thread_local StencilCopy stencil;
+      thread_local std::vector<std::uint32_t> found;
+      ChunkRows& out = rows[first_cell / chunk_cells];
+      for_each_grain_in(
+          first_cell, last_cell, [&](std::size_t cell) { stencil.gather(grid, binned, cell); },
+          [&](std::uint32_t i) {
+            std::uint8_t across = 0;
+            list.offsets[i + 1] =
+                append_row<periodic>(stencil, domain, i, particles.position(i), particles.radius[i],
+                                     margin, found, out.partners, across);
+            if constexpr (periodic) list.across[i] = across;
+            const std::size_t walls_before = out.walls.size();
+            visit_walls(particles, walls, i, margin,
+                        [&](std::uint32_t wall) { out.walls.push_back(wall); });
+            list.wall_offsets[i + 1] = static_cast<std::uint32_t>(out.walls.size() - walls_before);
+          });
+    });
+  }
   inclusive_scan_in_parallel(list.offsets);
   inclusive_scan_in_parallel(list.wall_offsets);
-  list.partners.resize(list.offsets[n]);
-  list.walls.resize(list.wall_offsets[n]);
-  if constexpr (periodic) resize_for_parallel_fill(list.across, n);
-  for_each_cell([&](StencilCopy& stencil, std::uint32_t i) {
-    thread_local std::vector<std::uint32_t> found;
-    std::uint8_t across = 0;
-    fill_row<periodic>(stencil, domain, i, particles.position(i), particles.radius[i], margin,
-                       found, list.partners.data() + list.offsets[i], across);
-    if constexpr (periodic) list.across[i] = across;
-    std::uint32_t* wall_row = list.walls.data() + list.wall_offsets[i];
-    std::uint32_t w = 0;
-    visit_walls(particles, walls, i, margin, [&](std::uint32_t wall) { wall_row[w++] = wall; });
+  resize_for_parallel_fill(list.partners, list.offsets[n]);
+  resize_for_parallel_fill(list.walls, list.wall_offsets[n]);
+  parallel_for_ranges(cells, chunk_cells, [&](std::size_t first_cell, std::size_t last_cell) {
+    ChunkRows& chunk = rows[first_cell / chunk_cells];
+    const std::uint32_t* partners = chunk.partners.data();
+    const std::uint32_t* wall_rows = chunk.walls.data();
+    for_each_grain_in(
+        first_cell, last_cell, [](std::size_t) {},
+        [&](std::uint32_t i) {
+          // A few entries a row: plain loops, not a library copy per row.
+          for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s)
+            list.partners[s] = *partners++;
+          for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w)
+            list.walls[w] = *wall_rows++;
+        });
+    std::vector<std::uint32_t>().swap(chunk.partners);
+    std::vector<std::uint32_t>().swap(chunk.walls);
   });
   return list;
 }

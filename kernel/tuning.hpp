@@ -27,6 +27,13 @@ inline constexpr std::size_t contact_batch_grains = 256;
 // Benchmark: bench/peers/run_peers.py (200 steps of a 10⁵-grain packing), mcdem's time
 inline constexpr std::size_t partner_prefetch_distance = 32;
 
+// Cells of the grid per chunk of the neighbour rows' one pass (kernel/neighbor_list.cpp): a chunk
+// writes its grains' rows into a buffer of its own, in cell order, and the buffers are copied
+// into place once every row's length is known. Enough chunks (about 80 at 10⁵ grains) for the
+// threads to share, few enough that the buffers' growth is rare.
+// Benchmark: mcdem_stages --benchmark_filter='neighbor_list_build/grains:100000'
+inline constexpr std::size_t neighbor_chunk_cells = 512;
+
 // Targets of one grain's multiple-contact sums taken at a time (kernel/multi_contact.cpp): a
 // fixed trip count that the compiler turns into whole vector instructions (8 doubles: one
 // AVX-512 register), with no remainder loop for the short rows of a dense packing.
