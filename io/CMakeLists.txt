@@ -67,8 +67,19 @@ add_library(mcdem_io
 add_library(mcdem::io ALIAS mcdem_io)
 target_link_libraries(mcdem_io PUBLIC mcdem_io_scene mcdem_io_checkpoint mcdem::packing)
 
+# `mcdem fit`: the measured curve, its match with the scene's, the search, the fit's folder.
+add_library(mcdem_io_fit
+  fit/curve_match.cpp
+  fit/fit_command.cpp
+  fit/fit_folder.cpp
+  fit/least_squares.cpp
+  fit/measured_curve.cpp)
+target_link_libraries(mcdem_io_fit PUBLIC mcdem_io)
+target_compile_definitions(mcdem_io_fit
+                           PRIVATE MCDEM_PLOT_FIT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_fit.py")
+
 add_executable(mcdem app/command_line.cpp)
-target_link_libraries(mcdem PRIVATE mcdem::io CLI11::CLI11)
+target_link_libraries(mcdem PRIVATE mcdem::io mcdem_io_fit CLI11::CLI11)
 target_compile_definitions(mcdem PRIVATE MCDEM_VERSION="${PROJECT_VERSION}")
 set_target_properties(mcdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
@@ -79,7 +90,8 @@ if(MCDEM_PRECOMPILE_HEADERS)
                             <algorithm> <cmath> <cstdint> <filesystem> <optional> <string>
                             <string_view> <vector>)
   # Every library above files/ (system/ stands beside it and needs none of these headers).
-  foreach(library mcdem_io_particles mcdem_io_output mcdem_io_checkpoint mcdem_io_scene mcdem_io)
+  foreach(library mcdem_io_particles mcdem_io_output mcdem_io_checkpoint mcdem_io_scene mcdem_io
+                  mcdem_io_fit)
     target_precompile_headers(${library} REUSE_FROM mcdem_io_files)
   endforeach()
 endif()

@@ -61,4 +61,23 @@ MaterialTable::MaterialTable(std::vector<Material> materials,
   }
 }
 
+MaterialTable MaterialTable::with_youngs_modulus(std::uint32_t material,
+                                                 double youngs_modulus) const {
+  MaterialTable changed = *this;
+  changed.materials_[material].youngs_modulus = youngs_modulus;
+  const std::size_t n = materials_.size();
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      if (a != material && b != material) continue;
+      const std::size_t k = a * n + b;
+      PairConstants& c = changed.constants_[k];
+      c.effective_modulus = effective_modulus(changed.materials_[a], changed.materials_[b]);
+      c.effective_shear_modulus =
+          effective_shear_modulus(changed.materials_[a], changed.materials_[b]);
+      changed.columns_.effective_modulus[k] = c.effective_modulus;
+      changed.columns_.effective_shear_modulus[k] = c.effective_shear_modulus;
+    }
+  return changed;
+}
+
 } // namespace mcdem

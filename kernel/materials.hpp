@@ -79,6 +79,10 @@ public:
   // The normal law the damping factors and stiffnesses were made for.
   std::string_view normal_law() const { return normal_law_; }
 
+  // The same table with `material`'s Young's modulus changed: E* and G* of its pairs follow,
+  // the damping factors and friction stay (they depend on the restitution and the pair alone).
+  MaterialTable with_youngs_modulus(std::uint32_t material, double youngs_modulus) const;
+
 private:
   std::string_view normal_law_;
   std::vector<Material> materials_;

@@ -1,7 +1,8 @@
-// The `mcdem` executable: `mcdem run SCENE`, `mcdem check SCENE`, `mcdem pack`, --help,
-// --version.
+// The `mcdem` executable: `mcdem run SCENE`, `mcdem check SCENE`, `mcdem pack`, `mcdem fit
+// SCENE`, --help, --version.
 #include "io/app/pack_command.hpp"
 #include "io/app/run_driver.hpp"
+#include "io/fit/fit_command.hpp"
 
 #include "io/system/memory_limit.hpp"
 #include "io/system/wait_policy.hpp"
@@ -130,6 +131,66 @@ CLI::App* add_pack_command(CLI::App& app, mcdem::io::PackArguments& a) {
   return pack;
 }
 
+CLI::App* add_fit_command(CLI::App& app, mcdem::io::FitArguments& a) {
+  using mcdem::io::Abscissa, mcdem::io::Branch;
+  CLI::App* fit = app.add_subcommand(
+      "fit", "find the multiple-contact geometric_factor (and optionally a Young's modulus) for "
+             "which a scene's wall-force curve best matches a measured one");
+  fit->footer("Least squares (Levenberg-Marquardt) over runs of the scene in this process; the\n"
+              "runs are kept in DIR/fit_runs.csv, and the same command continues a stopped fit.\n"
+              "Writes DIR/fit_curve.csv (measured and fitted force), DIR/fit_result.toml and,\n"
+              "with python3 and matplotlib, DIR/fit_curve.png.\n\n"
+              "Example: mcdem fit scene.toml --curve measured.csv --wall top --branch loading");
+  fit->add_option("scene", a.scene, "scene file (TOML) with [model.multi_contact]")->required();
+  fit->add_option("--curve", a.curve,
+                  "measured curve: CSV of two columns, the abscissa and the force [N]")
+      ->required();
+  fit->add_option("--out", a.output, "output directory of the fit")->capture_default_str();
+  fit->add_option("--wall", a.wall,
+                  "the wall whose force the curve measures (default: the scene's one moving "
+                  "wall)");
+  fit->add_option_function<std::string>(
+         "--abscissa",
+         [&a](const std::string& v) {
+           a.abscissa = v == "time" ? Abscissa::time : Abscissa::displacement;
+         },
+         "the curve's first column: displacement (of the wall along its normal from its start "
+         "[m]) or time [s] (default: displacement)")
+      ->check(CLI::IsMember({"displacement", "time"}));
+  fit->add_option_function<std::string>(
+         "--branch",
+         [&a](const std::string& v) {
+           a.branch = v == "loading"     ? Branch::loading
+                      : v == "unloading" ? Branch::unloading
+                                         : Branch::all;
+         },
+         "which part of the scene's curve the file measures: loading, unloading or all "
+         "(default: all)")
+      ->check(CLI::IsMember({"loading", "unloading", "all"}));
+  fit->add_option("--start", a.start, "geometric_factor to start from (default: the scene's)")
+      ->check(CLI::NonNegativeNumber);
+  fit->add_flag("--fit-modulus", a.fit_modulus, "fit a material's Young's modulus as well");
+  fit->add_option("--material", a.material,
+                  "the material whose modulus is fitted (default: the grains' one material)");
+  fit->add_option("--start-modulus", a.start_modulus,
+                  "Young's modulus [Pa] to start from (default: the scene's)")
+      ->check(positive_number_check);
+  fit->add_option("--tolerance", a.tolerance,
+                  "the search stops at a step below this in geometric_factor (and in the "
+                  "modulus, relative), in [1e-12, 0.1]")
+      ->check(CLI::Range(1e-12, 0.1))
+      ->capture_default_str();
+  fit->add_option("--max-iterations", a.most_iterations, "iterations of the search, at most")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  fit->add_flag("--figure,!--no-figure", a.figure,
+                "draw DIR/fit_curve.png with tools/plot_fit.py (default; needs python3 with "
+                "matplotlib)");
+  fit->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
+      ->check(thread_count_check);
+  return fit;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -169,6 +230,8 @@ int main(int argc, char** argv) {
 
   mcdem::io::PackArguments pack_arguments;
   CLI::App* pack = add_pack_command(app, pack_arguments);
+  mcdem::io::FitArguments fit_arguments;
+  CLI::App* fit = add_fit_command(app, fit_arguments);
 
   try {
     app.parse(argc, argv);
@@ -183,6 +246,8 @@ int main(int argc, char** argv) {
   }
   options.threads = clamped_thread_count(options.threads);
   pack_arguments.threads = clamped_thread_count(pack_arguments.threads);
+  fit_arguments.threads = clamped_thread_count(fit_arguments.threads);
+  if (fit->parsed()) return static_cast<int>(mcdem::io::run_fit(fit_arguments, std::cout));
   if (!output_directory.empty()) options.output_directory = output_directory;
   if (!restart.empty()) options.restart = restart;
   if (pack->parsed()) {

@@ -3,6 +3,7 @@ mcdem_add_test_suite(kernel_tests
   action_reaction_test.cpp
   contact_blocks_test.cpp
   loop_failure_test.cpp
+  materials_test.cpp
   blow_up_test.cpp
   neighbor_list_test.cpp
   neutral_effects_test.cpp
