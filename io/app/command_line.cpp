@@ -168,7 +168,15 @@ CLI::App* add_fit_command(CLI::App& app, mcdem::io::FitArguments& a) {
          "(default: all)")
       ->check(CLI::IsMember({"loading", "unloading", "all"}));
   fit->add_option("--start", a.start, "geometric_factor to start from (default: the scene's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            double number = 0.0;
+            if (!CLI::detail::lexical_cast(value, number) || !(number >= 0.0) ||
+                !std::isfinite(number))
+              return "is " + value + "; it must be a number of at least 0";
+            return {};
+          },
+          "GAMMA"));
   fit->add_flag("--fit-modulus", a.fit_modulus, "fit a material's Young's modulus as well");
   fit->add_option("--material", a.material,
                   "the material whose modulus is fitted (default: the grains' one material)");
@@ -178,7 +186,26 @@ CLI::App* add_fit_command(CLI::App& app, mcdem::io::FitArguments& a) {
   fit->add_option("--tolerance", a.tolerance,
                   "the search stops at a step below this in geometric_factor (and in the "
                   "modulus, relative), in [1e-12, 0.1]")
-      ->check(CLI::Range(1e-12, 0.1))
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            double number = 0.0;
+            if (!CLI::detail::lexical_cast(value, number) || !(number >= 1e-12 && number <= 0.1))
+              return "is " + value + "; it must be a number in [1e-12, 0.1]";
+            return {};
+          },
+          "TOLERANCE"))
+      ->capture_default_str();
+  fit->add_option("--difference-step", a.difference_step,
+                  "the step of the forward differences of the Jacobian, in geometric_factor (and "
+                  "in the modulus, relative), in [1e-6, 0.1]")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            double number = 0.0;
+            if (!CLI::detail::lexical_cast(value, number) || !(number >= 1e-6 && number <= 0.1))
+              return "is " + value + "; it must be a number in [1e-6, 0.1]";
+            return {};
+          },
+          "STEP"))
       ->capture_default_str();
   fit->add_option("--max-iterations", a.most_iterations, "iterations of the search, at most")
       ->check(CLI::Range(1, 1000))

@@ -137,7 +137,8 @@ std::string setup_text(const FitArguments& a, const Scene& scene, const Wall& wa
       a.scene.string(), a.curve.string(), scene_digest(scene), curve_digest(a.curve), wall.name,
       to_string(a.abscissa), to_string(a.branch), names, starts);
   if (a.fit_modulus) text += fmt::format("material = \"{}\"\n", material);
-  text += fmt::format("tolerance = {}\nmost_iterations = {}\n", a.tolerance, a.most_iterations);
+  text += fmt::format("tolerance = {}\ndifference_step = {}\nmost_iterations = {}\n", a.tolerance,
+                      a.difference_step, a.most_iterations);
   return text;
 }
 
@@ -315,8 +316,8 @@ ExitStatus run_fit(const FitArguments& a, std::ostream& out) {
 
     std::vector<SearchParameter> parameters;
     parameters.push_back({"geometric_factor",
-                          a.start.value_or(scene.setup.multi_contact.geometric_factor), false, 1e-3,
-                          a.tolerance, 0.0});
+                          a.start.value_or(scene.setup.multi_contact.geometric_factor), false,
+                          a.difference_step, a.tolerance, 0.0});
     std::optional<std::uint32_t> material;
     std::string material_name;
     if (a.fit_modulus) {
@@ -327,7 +328,7 @@ ExitStatus run_fit(const FitArguments& a, std::ostream& out) {
       const Material& m = scene.setup.materials.material(*material);
       material_name = m.name;
       parameters.push_back({"youngs_modulus", a.start_modulus.value_or(m.youngs_modulus), true,
-                            1e-3, a.tolerance, 0.0});
+                            a.difference_step, a.tolerance, 0.0});
     }
     std::vector<std::string> names;
     for (const SearchParameter& p : parameters)

@@ -26,6 +26,7 @@ struct FitArguments {
   std::string material;                // whose modulus; empty: the grains' one material
   std::optional<double> start_modulus; // absent: the scene's
   double tolerance = 1e-5;             // on γ, and relative on the modulus
+  double difference_step = 1e-2;       // likewise, of the Jacobian's forward differences
   std::size_t most_iterations = 30;
   bool figure = true; // draw fit_curve.png with tools/plot_fit.py
   int threads = 0;
