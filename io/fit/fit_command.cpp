@@ -219,8 +219,16 @@ private:
     setup.record_first_evaluation = false;
     setup.multi_contact.geometric_factor = theta[0];
     if (material_) setup.materials = setup.materials.with_youngs_modulus(*material_, theta[1]);
-    const bool safe =
-        !material_ || setup.dt <= time_step_bound(setup.particles, setup.materials, law_).safe_dt;
+    bool safe = true;
+    if (material_) {
+      const double bound = time_step_bound(setup.particles, setup.materials, law_).safe_dt;
+      safe = setup.dt <= bound;
+      if (!safe)
+        fmt::print(stderr,
+                   "mcdem: fit: youngs_modulus {:.9g} Pa needs a time step below {:.6g} s, the "
+                   "scene's is {:.6g} s: not run\n",
+                   theta[1], bound, setup.dt);
+    }
     if (safe) try {
         Simulation simulation(std::move(setup));
         std::vector<double> row_forces;

@@ -47,14 +47,15 @@ private:
 };
 
 struct Curve {
-  std::vector<double> displacement, force;
+  std::vector<double> time, displacement, force;
 };
 
-// The lid's curve of `mcdem run` at γ: its displacement down from where it starts, and
-// wall.lid.fz, the grains' push on it (the lid's normal is −z).
-Curve curve_of_a_run(const ScratchFolder& folder, double gamma) {
-  const std::string name = fmt::format("truth_{}", gamma);
-  folder.write(name + ".toml", column_with_gamma(gamma));
+// The lid's curve of `mcdem run` of `scene` in the folder `name`: the time, the lid's
+// displacement down from where it starts, and wall.lid.fz, the grains' push on it (the lid's
+// normal is −z).
+Curve curve_of_a_run(const ScratchFolder& folder, const std::string& name,
+                     const std::string& scene) {
+  folder.write(name + ".toml", scene);
   const Outcome run = run_mcdem(folder, fmt::format("run {0}.toml --out {0} --threads 1", name));
   EXPECT_EQ(run.status, 0) << run.err;
   std::istringstream probes(contents(folder.path() / name / "probes.csv"));
@@ -67,7 +68,7 @@ Curve curve_of_a_run(const ScratchFolder& folder, double gamma) {
     return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), wanted) -
                                     columns.begin());
   };
-  const std::size_t z = column("wall.lid.z"), fz = column("wall.lid.fz");
+  const std::size_t t = column("time"), z = column("wall.lid.z"), fz = column("wall.lid.fz");
   Curve curve;
   double z0 = 0.0;
   while (std::getline(probes, line)) {
@@ -75,33 +76,47 @@ Curve curve_of_a_run(const ScratchFolder& folder, double gamma) {
     for (std::stringstream row(line); std::getline(row, line, ',');)
       values.push_back(std::stod(line));
     if (curve.force.empty()) z0 = values[z];
+    curve.time.push_back(values[t]);
     curve.displacement.push_back(z0 - values[z]);
     curve.force.push_back(values[fz]);
   }
   return curve;
 }
 
+// The curve of tests/fit/column.toml at γ.
+Curve curve_of_a_run(const ScratchFolder& folder, double gamma) {
+  return curve_of_a_run(folder, fmt::format("truth_{}", gamma), column_with_gamma(gamma));
+}
+
 // Written with 17 digits, so the file holds the run's values exactly.
-void write_curve(const ScratchFolder& folder, const std::string& name, const Curve& curve) {
-  std::string text = "displacement,force\n";
+void write_curve(const ScratchFolder& folder, const std::string& name, const Curve& curve,
+                 bool against_time = false) {
+  std::string text = against_time ? "time,force\n" : "displacement,force\n";
   for (std::size_t i = 0; i < curve.force.size(); ++i)
-    text += fmt::format("{:.17g},{:.17g}\n", curve.displacement[i], curve.force[i]);
+    text += fmt::format("{:.17g},{:.17g}\n", against_time ? curve.time[i] : curve.displacement[i],
+                        curve.force[i]);
   folder.write(name, text);
 }
 
 struct FitResult {
   double gamma = 0.0, sigma = 0.0;
-  std::size_t runs = 0;
+  std::size_t runs = 0, points = 0;
+  double modulus = NAN; // with --fit-modulus
 };
 
 FitResult result_in(const std::filesystem::path& directory) {
   const std::string text = contents(directory / "fit_result.toml");
-  const auto number = [&](const std::string& key) {
+  const auto number = [&](const std::string& key, std::string_view from = {}) {
     std::smatch match;
-    EXPECT_TRUE(std::regex_search(text, match, std::regex(key + " = ([^ \\n]+)"))) << key;
+    const std::string part(text.substr(from.empty() ? 0 : text.find(from)));
+    EXPECT_TRUE(std::regex_search(part, match, std::regex(key + " = ([^ \\n]+)"))) << key;
     return match.empty() ? NAN : std::stod(match[1]);
   };
-  return {number("value"), number("sigma"), static_cast<std::size_t>(number("runs"))};
+  FitResult result{number("value"), number("sigma"), static_cast<std::size_t>(number("runs")),
+                   static_cast<std::size_t>(number("points"))};
+  if (text.find("[youngs_modulus]") != std::string::npos)
+    result.modulus = number("value", "[youngs_modulus]");
+  return result;
 }
 
 // Without the figure, which takes python3 longer than the fit takes.
@@ -190,6 +205,43 @@ TEST(FitCommand, TheUncertaintyIsTheSpreadOfTheFitsOverNoiseDraws) {
   const double sigma = sigma_sum / draws;
   EXPECT_GT(sigma, spread / 1.6) << "spread " << spread;
   EXPECT_LT(sigma, spread * 1.6) << "spread " << spread;
+}
+
+TEST(FitCommand, FitsTheModulusWithGamma) {
+  // A curve made at γ = 1.125 and E = 1.3e5 Pa, fitted from γ = 0.8 and the scene's 1e5 Pa.
+  // The scene's dt of 4e-4 s is below the safe bound up to E = 2e5 Pa (the automatic one is
+  // the bound at 1e5 Pa, which every stiffer trial would exceed). Without noise the misfit is
+  // 0 at the truth, so both come back to far better than 1e-3.
+  const ScratchFolder folder;
+  const std::string scene = replaced(contents(column_scene), "dt = \"auto\"", "dt = 4e-4");
+  folder.write("start.toml", scene);
+  const std::string truth =
+      replaced(replaced(scene, "geometric_factor = 1.0", "geometric_factor = 1.125"),
+               "youngs_modulus = 1e5", "youngs_modulus = 1.3e5");
+  write_curve(folder, "curve.csv", curve_of_a_run(folder, "truth", truth));
+  const Outcome outcome =
+      run_mcdem(folder, "fit start.toml --no-figure --curve curve.csv --start 0.8 --fit-modulus "
+                        "--out fit --threads 1");
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  const FitResult result = result_in(folder.path() / "fit");
+  EXPECT_NEAR(result.gamma, 1.125, 1e-3);
+  EXPECT_NEAR(result.modulus, 1.3e5, 1e-3 * 1.3e5);
+}
+
+TEST(FitCommand, FitsOneBranchOfACurveAgainstTime) {
+  // The whole curve against time, of which --branch unloading takes the points whose time lies
+  // in the lid's way up, from its lowest row (t = 0.05 s lies between two rows) to the end.
+  const ScratchFolder folder;
+  const Curve curve = curve_of_a_run(folder, 1.125);
+  write_curve(folder, "curve.csv", curve, true);
+  const Outcome outcome = fit(folder, "--curve curve.csv --abscissa time --branch unloading "
+                                      "--start 0.8 --out fit --threads 1");
+  ASSERT_EQ(outcome.status, 0) << outcome.err;
+  const auto lowest = std::max_element(curve.displacement.begin(), curve.displacement.end());
+  const auto unloading = static_cast<std::size_t>(curve.displacement.end() - lowest);
+  const FitResult result = result_in(folder.path() / "fit");
+  EXPECT_EQ(result.points, unloading);
+  EXPECT_NEAR(result.gamma, 1.125, 1e-3);
 }
 
 TEST(FitCommand, TheSameFitOnOneAndTwoThreadsGivesTheSameBits) {
