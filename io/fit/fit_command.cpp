@@ -17,12 +17,14 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <bit>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <new>
@@ -73,13 +75,6 @@ std::string curve_digest(const std::filesystem::path& curve) {
   Digest digest;
   digest.add(file_bytes(curve));
   return digest.hex();
-}
-
-std::string shell_word(const std::string& word) {
-  std::string quoted = "'";
-  for (char c : word)
-    quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
 }
 
 std::size_t wall_index(const Scene& scene, const std::string& name) {
@@ -292,11 +287,21 @@ std::optional<std::filesystem::path> draw_figure(const std::filesystem::path& di
     fmt::print(out, "mcdem: skipped the figure: {} is not there\n", script.string());
     return std::nullopt;
   }
-  const std::string command = fmt::format("python3 {} {} {} 2>&1", shell_word(script.string()),
-                                          shell_word((directory / fit_curve_file_name).string()),
-                                          shell_word(figure.string()));
-  const int raw = std::system(command.c_str());
-  const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  const std::string script_path = script.string(),
+                    curve = (directory / fit_curve_file_name).string(),
+                    figure_path = figure.string();
+  char python[] = "python3";
+  char* const argv[] = {python, const_cast<char*>(script_path.c_str()),
+                        const_cast<char*>(curve.c_str()), const_cast<char*>(figure_path.c_str()),
+                        nullptr};
+  pid_t child = 0;
+  int status = 127; // what a shell says of a command it cannot find
+  if (::posix_spawnp(&child, python, nullptr, nullptr, argv, environ) == 0) {
+    int raw = 0;
+    while (::waitpid(child, &raw, 0) < 0 && errno == EINTR) {
+    }
+    status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
   if (status == 0) return figure;
   fmt::print(out, "mcdem: skipped the figure: {}\n",
              status == 127 ? "no python3 on the PATH"

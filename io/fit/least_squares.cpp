@@ -162,7 +162,8 @@ SearchResult least_squares(const std::vector<SearchParameter>& parameters,
                               : "the runs within the tolerance of the current point fail";
         break;
       } else {
-        lambda *= 10.0;
+        // At least halve the step: a λ far below 1 barely shortens it, and each try is a run.
+        lambda = std::max(10.0 * lambda, 1.0);
       }
     }
     if (!stepped) break;

@@ -1,5 +1,6 @@
 # tests of `mcdem fit` (io/fit/): the search against closed forms, the command on a small scene
 mcdem_add_test_suite(fit_tests
+  first_loading_scene_test.cpp
   fit_command_test.cpp
   least_squares_test.cpp)
 target_link_libraries(fit_tests PRIVATE mcdem_io_fit)

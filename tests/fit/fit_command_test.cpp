@@ -9,13 +9,20 @@
 
 #include <fmt/format.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace mcdem::io::testing {
@@ -277,6 +284,51 @@ TEST(FitCommand, AStoppedFitContinuesFromTheRunsInItsFolder) {
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_NE(again.out.find("4 from the folder"), std::string::npos) << again.out;
   EXPECT_EQ(contents(folder.path() / "fit" / "fit_result.toml"), whole);
+}
+
+std::size_t lines_in(const std::filesystem::path& file) {
+  const std::string text = contents(file);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(FitCommand, CtrlCStopsAFitThatTheSameCommandContinues) {
+  // The lid's program stretched to 2 s (3520 steps, tens of milliseconds a run), so that the
+  // signal comes during a run: after the second has its row.
+  const ScratchFolder folder;
+  const std::string slow = replaced(
+      replaced(contents(column_scene), "times = [0.0, 0.05, 0.1]", "times = [0.0, 1.0, 2.0]"),
+      "duration = 0.1", "duration = 2.0");
+  folder.write("slow.toml", slow);
+  write_curve(folder, "curve.csv", curve_of_a_run(folder, "truth", slow));
+  const std::string arguments = "--no-figure --curve curve.csv --start 0.8 --threads 1 --out";
+  ASSERT_EQ(run_mcdem(folder, "fit slow.toml " + arguments + " whole").status, 0);
+
+  const std::string command =
+      fmt::format("cd '{}' && exec '{}' fit slow.toml {} parts > parts.log 2>&1",
+                  folder.path().string(), MCDEM_EXECUTABLE, arguments);
+  const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  const auto runs = folder.path() / "parts" / "fit_runs.csv";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (lines_in(runs) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  kill(pid, SIGINT);
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 4) << contents(folder.path() / "parts.log");
+  EXPECT_NE(contents(folder.path() / "parts.log").find("the same command continues the fit"),
+            std::string::npos);
+  const std::size_t kept = lines_in(runs) - 1;
+  EXPECT_GE(kept, 2u);
+
+  const Outcome again = run_mcdem(folder, "fit slow.toml " + arguments + " parts");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find(fmt::format("{} from the folder", kept)), std::string::npos)
+      << again.out;
+  EXPECT_EQ(contents(folder.path() / "parts" / "fit_result.toml"),
+            contents(folder.path() / "whole" / "fit_result.toml"));
 }
 
 TEST(FitCommand, RefusesAFolderOfAnotherFitOrOfARun) {
