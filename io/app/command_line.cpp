@@ -1,8 +1,9 @@
 // The `mcdem` executable: `mcdem run SCENE`, `mcdem check SCENE`, `mcdem pack`,
-// `mcdem analyze OUT_DIR`, --help, --version.
+// `mcdem analyze OUT_DIR`, `mcdem fit SCENE`, --help, --version.
 #include "io/app/analyze_command.hpp"
 #include "io/app/pack_command.hpp"
 #include "io/app/run_driver.hpp"
+#include "io/fit/fit_command.hpp"
 
 #include "io/system/memory_limit.hpp"
 #include "io/system/wait_policy.hpp"
@@ -163,6 +164,93 @@ CLI::App* add_analyze_command(CLI::App& app, mcdem::io::AnalyzeArguments& a) {
   return analyze;
 }
 
+CLI::App* add_fit_command(CLI::App& app, mcdem::io::FitArguments& a) {
+  using mcdem::io::Abscissa, mcdem::io::Branch;
+  CLI::App* fit = app.add_subcommand(
+      "fit", "find the multiple-contact geometric_factor (and optionally a Young's modulus) for "
+             "which a scene's wall-force curve best matches a measured one");
+  fit->footer("Least squares (Levenberg-Marquardt) over runs of the scene in this process; the\n"
+              "runs are kept in DIR/fit_runs.csv, and the same command continues a stopped fit.\n"
+              "Writes DIR/fit_curve.csv (measured and fitted force), DIR/fit_result.toml and,\n"
+              "with python3 and matplotlib, DIR/fit_curve.png.\n\n"
+              "Example: mcdem fit scene.toml --curve measured.csv --wall top --branch loading");
+  fit->add_option("scene", a.scene, "scene file (TOML) with [model.multi_contact]")->required();
+  fit->add_option("--curve", a.curve,
+                  "measured curve: CSV of two columns, the abscissa and the force [N]")
+      ->required();
+  fit->add_option("--out", a.output, "output directory of the fit")->capture_default_str();
+  fit->add_option("--wall", a.wall,
+                  "the wall whose force the curve measures (default: the scene's one moving "
+                  "wall)");
+  fit->add_option_function<std::string>(
+         "--abscissa",
+         [&a](const std::string& v) {
+           a.abscissa = v == "time" ? Abscissa::time : Abscissa::displacement;
+         },
+         "the curve's first column: displacement (of the wall along its normal from its start "
+         "[m]) or time [s] (default: displacement)")
+      ->check(CLI::IsMember({"displacement", "time"}));
+  fit->add_option_function<std::string>(
+         "--branch",
+         [&a](const std::string& v) {
+           a.branch = v == "loading"     ? Branch::loading
+                      : v == "unloading" ? Branch::unloading
+                                         : Branch::all;
+         },
+         "which part of the scene's curve the file measures: loading, unloading or all "
+         "(default: all)")
+      ->check(CLI::IsMember({"loading", "unloading", "all"}));
+  fit->add_option("--start", a.start, "geometric_factor to start from (default: the scene's)")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            double number = 0.0;
+            if (!CLI::detail::lexical_cast(value, number) || !(number >= 0.0) ||
+                !std::isfinite(number))
+              return "is " + value + "; it must be a number of at least 0";
+            return {};
+          },
+          "GAMMA"));
+  fit->add_flag("--fit-modulus", a.fit_modulus, "fit a material's Young's modulus as well");
+  fit->add_option("--material", a.material,
+                  "the material whose modulus is fitted (default: the grains' one material)");
+  fit->add_option("--start-modulus", a.start_modulus,
+                  "Young's modulus [Pa] to start from (default: the scene's)")
+      ->check(positive_number_check);
+  fit->add_option("--tolerance", a.tolerance,
+                  "the search stops at a step below this in geometric_factor (and in the "
+                  "modulus, relative), in [1e-12, 0.1]")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            double number = 0.0;
+            if (!CLI::detail::lexical_cast(value, number) || !(number >= 1e-12 && number <= 0.1))
+              return "is " + value + "; it must be a number in [1e-12, 0.1]";
+            return {};
+          },
+          "TOLERANCE"))
+      ->capture_default_str();
+  fit->add_option("--difference-step", a.difference_step,
+                  "the step of the forward differences of the Jacobian, in geometric_factor (and "
+                  "in the modulus, relative), in [1e-6, 0.1]")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            double number = 0.0;
+            if (!CLI::detail::lexical_cast(value, number) || !(number >= 1e-6 && number <= 0.1))
+              return "is " + value + "; it must be a number in [1e-6, 0.1]";
+            return {};
+          },
+          "STEP"))
+      ->capture_default_str();
+  fit->add_option("--max-iterations", a.most_iterations, "iterations of the search, at most")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  fit->add_flag("--figure,!--no-figure", a.figure,
+                "draw DIR/fit_curve.png with tools/plot_fit.py (default; needs python3 with "
+                "matplotlib)");
+  fit->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
+      ->check(thread_count_check);
+  return fit;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -204,6 +292,8 @@ int main(int argc, char** argv) {
   CLI::App* pack = add_pack_command(app, pack_arguments);
   mcdem::io::AnalyzeArguments analyze_arguments;
   CLI::App* analyze = add_analyze_command(app, analyze_arguments);
+  mcdem::io::FitArguments fit_arguments;
+  CLI::App* fit = add_fit_command(app, fit_arguments);
 
   try {
     app.parse(argc, argv);
@@ -220,6 +310,8 @@ int main(int argc, char** argv) {
     return static_cast<int>(mcdem::io::analyze_frames(analyze_arguments, std::cout));
   options.threads = clamped_thread_count(options.threads);
   pack_arguments.threads = clamped_thread_count(pack_arguments.threads);
+  fit_arguments.threads = clamped_thread_count(fit_arguments.threads);
+  if (fit->parsed()) return static_cast<int>(mcdem::io::run_fit(fit_arguments, std::cout));
   if (!output_directory.empty()) options.output_directory = output_directory;
   if (!restart.empty()) options.restart = restart;
   if (pack->parsed()) {
