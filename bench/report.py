@@ -31,23 +31,24 @@ CASE = ROOT / "cases" / "hydrogel-compression"
 # The comparison with LAMMPS and LIGGGHTS needs both codes installed; where they are not, the page
 # carries the last run of the same command, with the commit and date it was run at.
 PEERS_LAST_RUN = """\
-Last run: `bench/peers/run_peers.py --repeats 3`, with the code of commit feb7a16, 2026-12-17, on 2
-cores of an AMD EPYC (AVX-512, 24 GiB) shared with other jobs, LAMMPS (29 Sep 2021) and LIGGGHTS
-from Debian 12; 10⁵ glass beads from `mcdem pack`, 1000 steps, the same Hertz–Mindlin model with
-Tsuji damping and tangential history in all three codes, the same dt and skin; each code's own
-loop time, the codes interleaved, median of three rounds; two runs an hour apart.
+Last run: `bench/peers/run_peers.py --repeats 3`, with the code of commit 60dee9e, 2026-12-24, on 2
+cores of an AMD EPYC (AVX-512, 24 GiB), quiet (load average below 1.5), LAMMPS (29 Sep 2021) from
+Debian 12 (LIGGGHTS was not installed for this run; its last figures, commit feb7a16 on
+2026-12-17 on a shared machine: mcdem 2.17 and 2.42 times as fast at one worker); 10⁵
+glass beads from `mcdem pack`, 1000 steps, the same Hertz–Mindlin model with Tsuji damping and
+tangential history in both codes, the same dt and skin; each code's own loop time, the codes
+interleaved, median of three rounds (the rounds of each code within 1 %).
 
-| code | workers | loop time, run 1 / run 2 [s] | particle-steps/s | mcdem is faster by |
+| code | workers | loop time [s] | particle-steps/s | mcdem is faster by |
 |---|---|---|---|---|
-| mcdem | 1 thread | 11.10 / 14.20 | 9.0 M / 7.0 M | – |
-| LAMMPS | 1 rank | 28.93 / 33.46 | 3.5 M / 3.0 M | **2.61 / 2.36** |
-| LIGGGHTS | 1 rank | 24.12 / 34.36 | 4.1 M / 2.9 M | **2.17 / 2.42** |
-| mcdem | 2 threads | 6.65 / 6.96 | 15.0 M / 14.4 M | – |
-| LAMMPS | 2 ranks | 14.47 / 14.00 | 6.9 M / 7.1 M | 2.18 / 2.01 |
-| LIGGGHTS | 2 ranks | 13.13 / 12.88 | 7.6 M / 7.8 M | 1.97 / 1.85 |
+| mcdem | 1 thread | 9.89 | 10.1 M | – |
+| LAMMPS | 1 rank | 20.35 | 4.9 M | **2.06** |
+| mcdem | 2 threads | 5.26 | 19.0 M | – |
+| LAMMPS | 2 ranks | 10.11 | 9.9 M | 1.92 |
 
-The three codes end in the same state: 301 494 contacts in mcdem against 301 490 in LAMMPS,
-kinetic energies within 0.3 %, wall loads equal to five digits.
+Neither code rebuilt its neighbour list in the 1000 steps of this settled packing, so the ratio
+is of the contact forces and the integration alone. Both end in the same state: 301 494 contacts
+in mcdem against 301 490 in LAMMPS, kinetic energies within 0.2 %, wall loads equal to five digits.
 """
 
 CHOICES = """\
@@ -80,6 +81,12 @@ What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against
   8.4 ms of CPU time a build at 10⁴ grains, 50–61 against 92–113 ms at 10⁵ (one thread, three
   alternating rounds on a machine shared with other jobs).
 - The copy is a plain loop: a library copy per array and run was slower than the tests it fed.
+- One pass: each chunk of 512 cells (`tuning::neighbor_chunk_cells`) writes its grains' rows to
+  a buffer of its own as it tests them, and the rows are copied into place once every row's
+  length is known. A count pass and a fill pass each copied every stencil and tested every
+  candidate. 34.1–34.6 against 47.3–48.3 ms a build at 10⁵ grains on one thread, 19.0 against
+  26.1 ms on two, 2.9 against 4.1 ms at 10⁴ (alternating rounds). The buffers hold one more copy
+  of the new rows while they are made, 4 bytes an entry; the stencil copies are freed by then.
 """
 
 NOT_TAKEN = """\
@@ -350,14 +357,13 @@ def periodic_cost(stages, quick):
     per neighbour-list entry: the walled packing's surface grains have fewer partners."""
     size = "10000" if quick else "100000"
     pattern = f"step/hertz_mindlin(_periodic)?/grains:{size}/threads:1"
-    r = (google_benchmark(stages, pattern, quick) if quick
-         else google_benchmark_interleaved(stages, pattern, os.environ))
+    r = google_benchmark(stages, pattern, quick) if quick else fastest_interleaved(stages, pattern)
     walled = r[f"step/hertz_mindlin/grains:{size}/threads:1"]
     periodic = r[f"step/hertz_mindlin_periodic/grains:{size}/threads:1"]
     text = ["## A periodic cell", "",
             f"`build/bench/mcdem_stages --benchmark_filter='{pattern}'"
             f"{'' if quick else ' --benchmark_enable_random_interleaving=true'}` "
-            f"({'one short repetition' if quick else 'medians of six, interleaved'}): the same "
+            f"({'one short repetition' if quick else 'fastest of five repetitions of 2 s, interleaved'}): the same "
             "recipe packed by `mcdem pack` between walls and by `mcdem pack --periodic`. A grain "
             "near a face takes the nearest image of its partners through it; the walled packing's "
             "grains near its walls have fewer partners, so the fair comparison is per list entry, "
@@ -374,6 +380,23 @@ def periodic_cost(stages, quick):
              f"{100 * (per_entry - 1):+.1f} % per list entry (wall contacts count in the walled "
              "packing's contacts).", ""]
     return text
+
+
+def fastest_interleaved(binary, pattern):
+    """The fastest of five interleaved repetitions of 2 s of each benchmark: a difference of a few
+    percent between two benchmarks, which the medians of short runs on a shared machine blur."""
+    arguments = [binary, f"--benchmark_filter={pattern}", "--benchmark_format=json",
+                 "--benchmark_repetitions=5", "--benchmark_enable_random_interleaving=true",
+                 "--benchmark_min_time=2"]
+    results = {}
+    for b in json.loads(run(arguments))["benchmarks"]:
+        if b.get("run_type") == "aggregate":
+            continue
+        scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+        name = b.get("run_name", b["name"]).replace("/real_time", "")
+        if name not in results or b["real_time"] * scale < results[name]["ms"]:
+            results[name] = dict(b, ms=b["real_time"] * scale)
+    return results
 
 
 def google_benchmark_interleaved(binary, pattern, env):
@@ -455,8 +478,8 @@ def summary(headline):
             f"lagged {ratios('multi-contact, lagged')}; "
             f"iterated to 1e-4 {ratios('multi-contact, iterated 1e-4')}; "
             f"lagged with mixed-precision sums {ratios('multi-contact, lagged, mixed')} |",
-            "| against LAMMPS and LIGGGHTS, one core, 10⁵ grains | mcdem 2.36 and 2.61 times as "
-            "fast as LAMMPS, 2.17 and 2.42 times as fast as LIGGGHTS (commit feb7a16, below) |",
+            "| against LAMMPS, 10⁵ grains | mcdem 2.06 times as fast on one core, 1.92 on two "
+            "(commit 60dee9e, below) |",
             ""]
 
 

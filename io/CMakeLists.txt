@@ -86,7 +86,7 @@ add_library(mcdem_io_fit
   fit/curve_match.cpp
   fit/fit_command.cpp
   fit/fit_folder.cpp
-  fit/least_squares.cpp
+  fit/levenberg_marquardt.cpp
   fit/measured_curve.cpp)
 target_link_libraries(mcdem_io_fit PUBLIC mcdem_io)
 target_compile_definitions(mcdem_io_fit

@@ -53,6 +53,7 @@ import shutil
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -348,8 +349,10 @@ def run_mcdem(mcdem, folder, threads):
     header, last = rows[0].split(","), rows[-1].split(",")
     value = dict(zip(header, map(float, last)))
     walls = {a: abs(value[f"wall.{a}lo.f{a}"]) + abs(value[f"wall.{a}hi.f{a}"]) for a in "xyz"}
+    summary = tomllib.loads((folder / f"out-{threads}" / "summary.toml").read_text())
     return seconds, {"kinetic": value["kinetic_energy"], "contacts": value["contacts"],
-                     "walls": walls}
+                     "walls": walls, "neighbour": summary["stages"]["neighbour"]["seconds"],
+                     "builds": summary["run"]["rebuilds"]}
 
 
 def lammps_input(data, box, dt, skin, steps, wall_modulus):
@@ -380,18 +383,25 @@ run {steps}
 
 
 def run_peer(executable, name, mpirun, folder, ranks):
-    """Runs LAMMPS or LIGGGHTS on `name`.in with `ranks` MPI ranks: the last thermo row, loop time."""
+    """Runs LAMMPS or LIGGGHTS on `name`.in with `ranks` MPI ranks: the last thermo row, loop time
+    and its neighbour stage (the "Neigh" row of its timing table, average over ranks [s], and the
+    builds)."""
     out, _ = run([*mpi_prefix(mpirun, ranks), executable, "-in", f"{name}.in", "-log", "none"],
                  folder, serial_env(), log=folder / f"{name}-{ranks}.log")
-    return last_thermo(out)
+    row, seconds = last_thermo(out)
+    neigh = re.search(r"^Neigh\s*\|\s*[0-9.eE+-]+\s*\|\s*([0-9.eE+-]+)", out, re.M)
+    builds = re.search(r"Neighbor list builds = (\d+)", out)
+    neighbour = {"neighbour": float(neigh.group(1)), "builds": int(builds.group(1))} \
+        if neigh and builds else {}
+    return row, seconds, neighbour
 
 
 def run_lammps(lammps, mpirun, folder, ranks):
-    row, seconds = run_peer(lammps, "lammps", mpirun, folder, ranks)
+    row, seconds, neighbour = run_peer(lammps, "lammps", mpirun, folder, ranks)
     wall_contacts = row["cx"] + row["cy"] + row["cz"]
     return seconds, {"kinetic": row["KinEng"] + row["rotation"],
                      "contacts": row["pairs"] / 2 + wall_contacts, "pairs": row["pairs"] / 2,
-                     "walls": {a: row[f"f{a}"] for a in "xyz"}}
+                     "walls": {a: row[f"f{a}"] for a in "xyz"}, **neighbour}
 
 
 def liggghts_input(data, box, dt, skin, steps):
@@ -421,8 +431,9 @@ run {steps}
 
 
 def run_liggghts(liggghts, mpirun, folder, ranks):
-    row, seconds = run_peer(liggghts, "liggghts", mpirun, folder, ranks)
-    return seconds, {"kinetic": row["KinEng"] + row["rotation"], "pairs": row["pairs"] / 2}
+    row, seconds, neighbour = run_peer(liggghts, "liggghts", mpirun, folder, ranks)
+    return seconds, {"kinetic": row["KinEng"] + row["rotation"], "pairs": row["pairs"] / 2,
+                     **neighbour}
 
 
 def main():
@@ -521,6 +532,17 @@ def main():
         rate = count * args.steps / seconds
         mine = count * args.steps / results[("mcdem", w)][0]
         print(f"  {name:9s} {w:7d} {seconds:9.2f} {rate:17.4g} {mine / rate:13.2f} {load:5.2f}")
+
+    print("\nneighbour stage of the same rounds (mcdem: summary.toml's stages.neighbour, the "
+          "displacement checks included; the peers: the Neigh row of their timing table):")
+    print(f"  {'code':9s} {'workers':>7s} {'neighbour [s]':>14s} {'builds':>7s} "
+          f"{'ms per build':>13s} {'of the loop':>12s}")
+    for (name, w), (seconds, state, _) in results.items():
+        if "neighbour" in state:
+            per_build = (f"{1e3 * state['neighbour'] / state['builds']:13.1f}" if state["builds"]
+                         else f"{'-':>13s}")
+            print(f"  {name:9s} {w:7d} {state['neighbour']:14.3f} {state['builds']:7d} "
+                  f"{per_build} {100 * state['neighbour'] / seconds:11.1f}%")
 
     print(f"\nthe packing after {args.steps} steps, one worker (a settled packing should stay "
           "as it started, in every code):")

@@ -8,7 +8,7 @@
 #include "io/files/output_error.hpp"
 #include "io/files/whole_file.hpp"
 #include "io/fit/fit_folder.hpp"
-#include "io/fit/least_squares.hpp"
+#include "io/fit/levenberg_marquardt.hpp"
 #include "io/fit/measured_curve.hpp"
 #include "io/scene/scene.hpp"
 #include "io/system/interrupt.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // `mcdem fit SCENE --curve FILE`: the multiple-contact model's γ (and, optionally, a material's
 // Young's modulus) for which the scene's wall-force curve comes closest to a measured one, by
-// least squares (io/fit/least_squares.hpp) over runs of the scene made in this process, each
+// least squares (io/fit/levenberg_marquardt.hpp) over runs of the scene made in this process, each
 // from the scene's parsed start with only those parameters changed (docs/user-guide.md,
 // "mcdem fit").
 #include "io/app/exit_status.hpp"

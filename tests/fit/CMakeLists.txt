@@ -2,7 +2,7 @@
 mcdem_add_test_suite(fit_tests
   first_loading_scene_test.cpp
   fit_command_test.cpp
-  least_squares_test.cpp)
+  levenberg_marquardt_test.cpp)
 target_link_libraries(fit_tests PRIVATE mcdem_io_fit)
 add_dependencies(fit_tests mcdem)
 target_compile_definitions(fit_tests PRIVATE MCDEM_EXECUTABLE="$<TARGET_FILE:mcdem>"

@@ -1,4 +1,4 @@
-#include "io/fit/least_squares.hpp"
+#include "io/fit/levenberg_marquardt.hpp"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 // The search of `mcdem fit` against closed forms: linear least squares, whose minimum and
 // standard error are exact formulas, and a two-parameter exponential it must recover from far
 // away.
-#include "io/fit/least_squares.hpp"
+#include "io/fit/levenberg_marquardt.hpp"
 
 #include <gtest/gtest.h>
 
