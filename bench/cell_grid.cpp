@@ -20,6 +20,16 @@ void cell_grid_build(benchmark::State& state) {
     benchmark::DoNotOptimize(grid);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grains));
+  // What the neighbour rows test per grain: every grain of its cell's 27-cell stencil (the
+  // report's count of the rows' arithmetic, docs/performance.md).
+  double candidates = 0.0;
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) {
+    std::uint32_t stencil = 0;
+    grid.for_each_run_around_cell(
+        c, [&](std::uint32_t first, std::uint32_t last) { stencil += last - first; });
+    candidates += static_cast<double>(stencil) * (grid.cell_start(c + 1) - grid.cell_start(c));
+  }
+  state.counters["candidates_per_grain"] = candidates / static_cast<double>(grains);
 }
 BENCHMARK(cell_grid_build)->Apply(mcdem::bench::grains_and_threads);
 

@@ -81,12 +81,19 @@ What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against
   8.4 ms of CPU time a build at 10⁴ grains, 50–61 against 92–113 ms at 10⁵ (one thread, three
   alternating rounds on a machine shared with other jobs).
 - The copy is a plain loop: a library copy per array and run was slower than the tests it fed.
-- One pass: each chunk of 512 cells (`tuning::neighbor_chunk_cells`) writes its grains' rows to
-  a buffer of its own as it tests them, and the rows are copied into place once every row's
-  length is known. A count pass and a fill pass each copied every stencil and tested every
-  candidate. 34.1–34.6 against 47.3–48.3 ms a build at 10⁵ grains on one thread, 19.0 against
-  26.1 ms on two, 2.9 against 4.1 ms at 10⁴ (alternating rounds). The buffers hold one more copy
-  of the new rows while they are made, 4 bytes an entry; the stencil copies are freed by then.
+- One pass: the cells are taken in chunks of 512 (`tuning::neighbor_chunk_cells`), each thread
+  writes its chunks' rows to a buffer of its own as it tests them, and the rows are copied into
+  place once every row's length is known. A count pass and a fill pass each copied every stencil
+  and tested every candidate. 34.2–34.3 against 47.5–48.9 ms a build at 10⁵ grains on one
+  thread, 20.4–20.7 against 26.6 ms on two, 2.9 against 4.1 ms at 10⁴ (alternating rounds). The
+  buffers hold one more copy of the new rows while they are made, 4 bytes an entry, with the
+  stencil copies freed by then; the peak through rebuilds at 10⁶ grains is unchanged, 430 bytes
+  a grain (`memory_per_grain 1000000 2`), and its six steps with two rebuilds took 1.4–2.1
+  against 2.4 s.
+- One buffer a thread, reserved for 16 entries a grain, not one a chunk: a chunk's buffer of a
+  few tens of kB came from the heap, which kept it resident once freed, and the peak at 10⁶
+  grains rose to 474 bytes a grain. Giving the free heap back after each build instead
+  (`malloc_trim`) cost more than the one pass saved.
 """
 
 NOT_TAKEN = """\
@@ -293,6 +300,9 @@ def stage_tables(stages, quick, headline):
         last = r[f"{key}/grains:{sizes[-1]}/threads:1"]["ms"] * 1e6 / int(sizes[-1])
         text.append(f"| {label} | " + " | ".join(cells) + f" | {per_grain(last)} |")
     steps = [r[f"step/hertz_mindlin/grains:{s}/threads:1"] for s in sizes]
+    largest = sizes[-1]
+    headline["stages"] = {key: r[f"{key}/grains:{largest}/threads:1"] for _, key in stages_shown}
+    headline["stage_grains"] = int(largest)
     rate = int(sizes[-1]) / (steps[-1]["ms"] * 1e-3)
     headline["step"] = (f"{rate / 1e6:.1f} M particle-steps/s ({steps[-1]['ms']:.3g} ms per step "
                         f"of {int(sizes[-1]):,} grains".replace(",", " ") +
@@ -434,7 +444,58 @@ def multi_contact_cost(binary, quick, headline):
     return text
 
 
-def machine_bounds(binary, quick):
+# The least each stage of the classical step must move between the core and memory and compute,
+# per grain, counted from the code: every array it reads or writes once (8 bytes a double, 4 an
+# index), and the arithmetic it cannot skip. E is the list entries, C the stencil candidates and
+# Z the contacts per grain (the benchmarks' counters); a pair is evaluated once, E/2 items a
+# grain. The Hertz–Mindlin force of a touching pair is about 100 flops (the separation's norm,
+# the Hertz stiffness, damping, the spring's update and Coulomb's cap, the torques).
+def stage_needs(entries, candidates, contacts):
+    items = entries / 2
+    return [
+        ("cell grid", "cell_grid_build", 3 * 8 + 2 * 4, 0,
+         "centres read; a cell and a place in the sorted order written"),
+        ("Verlet rows", "neighbor_list_build", 2 * 4 * 8 + 4 * entries + 2 * 4, 9 * candidates,
+         "grid-order copies of centres and radii written and read, the rows written; "
+         "9 flops a candidate"),
+        ("space-filling reorder", "space_filling_reorder", 2 * 152 + 4, 0,
+         "every per-grain array (152 bytes) read and written"),
+        ("contact forces", "contact_forces/hertz_mindlin",
+         11 * 8 + 6 * 8 + items * (8 + 2 * 24), 8 * items + 100 * contacts / 2,
+         "centres, radii, motion read, forces and torques written; each item's indices read, "
+         "its spring read and written; 8 flops a reach test"),
+        ("integration", "integration", 2 * (14 * 8 + 6 * 8) + 9 * 8, 2 * 12 + 6,
+         "two half kicks (forces, torques, motion, inverse mass and inertia read, motion "
+         "written) and a drift"),
+    ]
+
+
+def stage_bounds(headline, bandwidth, flops):
+    stages, grains = headline["stages"], headline["stage_grains"]
+    entries = stages["neighbor_list_build"]["entries_per_grain"]
+    candidates = stages["cell_grid_build"]["candidates_per_grain"]
+    contacts = stages["contact_forces/hertz_mindlin"]["contacts_per_grain"]
+    text = ["## Where each stage stands against its bound", "",
+            f"The same {grains:,} grains' stages (the tables above, ns a grain) against the least "
+            "time their memory traffic and arithmetic take at the rates above, counted from the "
+            f"code (`stage_needs` in bench/report.py) with {entries:.2f} list entries, "
+            f"{candidates:.1f} stencil candidates and {contacts:.2f} contacts a grain. A stage "
+            "whose arrays stay in the caches can beat the memory bound.".replace(",", " ", 1), "",
+            "| stage | measured [ns] | bytes | flops | memory bound [ns] | arithmetic bound [ns] "
+            "| measured / bound | counted |", "|---|---|---|---|---|---|---|---|"]
+    for label, key, bytes_moved, work, what in stage_needs(entries, candidates, contacts):
+        measured = stages[key]["ms"] * 1e6 / grains
+        memory, arithmetic = 1e9 * bytes_moved / bandwidth, 1e9 * work / flops
+        text.append(f"| {label} | {measured:.3g} | {bytes_moved:.0f} | {work:.0f} | "
+                    f"{memory:.2g} | {arithmetic:.2g} | {measured / max(memory, arithmetic):.2g} "
+                    f"| {what} |")
+    return text + ["", "Far above both bounds the stages wait on what the counts leave out: the "
+                   "latency of loads that depend on an index (a partner's values, a candidate's "
+                   "cell), short loops of a few items, and the scalar passes that keep the "
+                   "vector loops free of gathers.", ""]
+
+
+def machine_bounds(binary, quick, headline):
     r = google_benchmark(binary, ".", quick)
     triad = r["memory_triad"]
     multiply_adds = r["multiply_add"]["items_per_second"]
@@ -447,7 +508,7 @@ def machine_bounds(binary, quick):
             f"| multiply-adds (2 flops each) | {2 * multiply_adds / 1e9:.1f} Gflop/s |",
             f"| square roots | {r['square_root']['items_per_second'] / 1e9:.1f} G/s |",
             f"| divisions | {r['division']['items_per_second'] / 1e9:.1f} G/s |", ""]
-    return text
+    return text + stage_bounds(headline, triad["bytes_per_second"], 2 * multiply_adds)
 
 
 def peers(build, quick, asked):
@@ -516,7 +577,7 @@ def main():
         body += stage_tables(build / "bench" / "mcdem_stages", args.quick, headline)
         body += periodic_cost(build / "bench" / "mcdem_stages", args.quick)
         body += multi_contact_cost(build / "bench" / "multi_contact_cost", args.quick, headline)
-        body += machine_bounds(build / "bench" / "machine_bounds", args.quick)
+        body += machine_bounds(build / "bench" / "machine_bounds", args.quick, headline)
         body += peers(build, args.quick, args.peers)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(head + summary(headline) + body) + "\n" + CHOICES + "\n" + NOT_TAKEN)

@@ -103,7 +103,7 @@ struct StencilCopy {
 template <bool periodic>
 std::uint32_t append_row(StencilCopy& s, const Domain& domain, std::uint32_t i, const Vec3& xi,
                          double ri, double margin, std::vector<std::uint32_t>& found,
-                         std::vector<std::uint32_t>& rows, std::uint8_t& across) {
+                         AlignedVector<std::uint32_t>& rows, std::uint8_t& across) {
   s.test<periodic, periodic>(domain, xi, ri, margin);
   if (found.size() < s.size) found.resize(2 * s.size);
   std::uint32_t n = 0;
@@ -122,10 +122,18 @@ std::uint32_t append_row(StencilCopy& s, const Domain& domain, std::uint32_t i, 
   return n;
 }
 
-// The rows of one chunk of cells (tuning::neighbor_chunk_cells), in the order of its cells'
-// grains, before their places in the list are known.
-struct ChunkRows {
-  std::vector<std::uint32_t> partners, walls;
+// The rows a thread made, chunk after chunk of cells (tuning::neighbor_chunk_cells), before
+// their places in the list are known. One buffer a thread, not one a chunk: at 10⁶ grains a
+// thread's is large enough to be mapped on its own (kernel/aligned_vector.hpp) and goes back to
+// the system when freed, where a chunk's few tens of kB came from the heap, which kept them
+// resident and raised the peak through rebuilds (docs/performance.md).
+struct ThreadRows {
+  AlignedVector<std::uint32_t> partners, walls;
+};
+
+// Where a chunk's rows begin: in which thread's buffer, and at which entries.
+struct ChunkPlace {
+  std::size_t thread = 0, partners = 0, walls = 0;
 };
 
 template <class Visit>
@@ -162,13 +170,21 @@ NeighborList build_rows(const Particles& particles, const std::vector<Wall>& wal
         grain(sorted[k]);
     }
   };
-  std::vector<ChunkRows> rows((cells + chunk_cells - 1) / chunk_cells);
+  // Room for more entries than a dense packing's rows hold, so that a buffer rarely grows (and is
+  // copied) while it is filled; only what is written becomes resident.
+  constexpr std::size_t room_per_grain = 16;
+  std::vector<ThreadRows> rows(static_cast<std::size_t>(thread_count()));
+  for (ThreadRows& buffer : rows)
+    buffer.partners.reserve(room_per_grain * (n / rows.size() + 1));
+  std::vector<ChunkPlace> places((cells + chunk_cells - 1) / chunk_cells);
   {
     const BinnedGrains binned = bin_grains(particles, grid);
     parallel_for_ranges(cells, chunk_cells, [&](std::size_t first_cell, std::size_t last_cell) {
       thread_local StencilCopy stencil;
       thread_local std::vector<std::uint32_t> found;
-      ChunkRows& out = rows[first_cell / chunk_cells];
+      const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+      ThreadRows& out = rows[thread];
+      places[first_cell / chunk_cells] = {thread, out.partners.size(), out.walls.size()};
       for_each_grain_in(
           first_cell, last_cell, [&](std::size_t cell) { stencil.gather(grid, binned, cell); },
           [&](std::uint32_t i) {
@@ -189,9 +205,9 @@ NeighborList build_rows(const Particles& particles, const std::vector<Wall>& wal
   resize_for_parallel_fill(list.partners, list.offsets[n]);
   resize_for_parallel_fill(list.walls, list.wall_offsets[n]);
   parallel_for_ranges(cells, chunk_cells, [&](std::size_t first_cell, std::size_t last_cell) {
-    ChunkRows& chunk = rows[first_cell / chunk_cells];
-    const std::uint32_t* partners = chunk.partners.data();
-    const std::uint32_t* wall_rows = chunk.walls.data();
+    const ChunkPlace& place = places[first_cell / chunk_cells];
+    const std::uint32_t* partners = rows[place.thread].partners.data() + place.partners;
+    const std::uint32_t* wall_rows = rows[place.thread].walls.data() + place.walls;
     for_each_grain_in(
         first_cell, last_cell, [](std::size_t) {},
         [&](std::uint32_t i) {
@@ -201,8 +217,6 @@ NeighborList build_rows(const Particles& particles, const std::vector<Wall>& wal
           for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w)
             list.walls[w] = *wall_rows++;
         });
-    std::vector<std::uint32_t>().swap(chunk.partners);
-    std::vector<std::uint32_t>().swap(chunk.walls);
   });
   return list;
 }
