@@ -144,10 +144,10 @@ void visit_walls(const Particles& p, const std::vector<Wall>& walls, std::size_t
       visit(static_cast<std::uint32_t>(w));
 }
 
-// One pass over the cells: each chunk of cells tests its grains' candidates once and writes
-// their rows to a buffer of its own, setting each row's length; the rows are then copied into
-// place. A row's content does not depend on the chunk, so the list is the same for any thread
-// count.
+// One pass over the cells: each chunk of cells tests its grains' candidates once and its thread
+// appends their rows to its own buffer, setting each row's length; the rows are then copied into
+// place. A row's content does not depend on the chunk or the thread, so the list is the same
+// for any thread count.
 template <bool periodic>
 NeighborList build_rows(const Particles& particles, const std::vector<Wall>& walls, double margin,
                         CellGrid& grid, const Domain& domain) {

@@ -27,10 +27,11 @@ inline constexpr std::size_t contact_batch_grains = 256;
 // Benchmark: bench/peers/run_peers.py (200 steps of a 10⁵-grain packing), mcdem's time
 inline constexpr std::size_t partner_prefetch_distance = 32;
 
-// Cells of the grid per chunk of the neighbour rows' one pass (kernel/neighbor_list.cpp): a chunk
-// writes its grains' rows into a buffer of its own, in cell order, and the buffers are copied
-// into place once every row's length is known. Enough chunks (about 80 at 10⁵ grains) for the
-// threads to share, few enough that the buffers' growth is rare.
+// Cells of the grid per chunk of the neighbour rows' one pass (kernel/neighbor_list.cpp): the
+// unit the threads share out; each thread appends its chunks' rows to its own buffer, in cell
+// order, and notes where each chunk's rows begin, so that they are copied into place once every
+// row's length is known. Enough chunks (about 80 at 10⁵ grains) for the threads to share, few
+// enough that noting their places costs nothing.
 // Benchmark: mcdem_stages --benchmark_filter='neighbor_list_build/grains:100000'
 inline constexpr std::size_t neighbor_chunk_cells = 512;
 
