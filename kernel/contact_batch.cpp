@@ -25,7 +25,9 @@ template <class... Arrays> void prefetch(std::uint32_t grain, const Arrays*... a
 // the kept pairs. The test is the item loop's first one, on the same bits (the separation's sign
 // does not change its square), so that loop still decides which of the kept items touch.
 // Items [first, last) are kept from position `kept` on; returns where the next would go.
-template <bool periodic>
+enum class Image { none, untilted, tilted }; // which nearest image a run of items takes
+
+template <Image image>
 std::size_t
 compact_within_reach(const Domain& domain, std::size_t first, std::size_t last, std::size_t kept,
                      const std::uint32_t* __restrict grain, const std::uint32_t* __restrict partner,
@@ -40,8 +42,9 @@ compact_within_reach(const Domain& domain, std::size_t first, std::size_t last, 
     prefetch(partner_ahead(k, last, partner), x, y, z, radius);
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     double dx = x[b] - x[a], dy = y[b] - y[a], dz = z[b] - z[a];
-    if constexpr (periodic) {
-      const Vec3 shortest = domain.minimum_image({dx, dy, dz});
+    if constexpr (image != Image::none) {
+      const Vec3 shortest = image == Image::tilted ? domain.minimum_image({dx, dy, dz})
+                                                   : domain.minimum_image_untilted({dx, dy, dz});
       dx = shortest.x, dy = shortest.y, dz = shortest.z;
     }
     const double radius_a = radius[a], radius_b = radius[b];
@@ -171,28 +174,37 @@ void move_kept_springs(std::size_t items, std::size_t kept, const std::uint32_t*
 // The kept items' springs move to near_spring and every slot is cleared: an entry out of reach
 // has no spring, and evaluate_batch puts the evaluated ones back.
 void ContactBatch::keep_within_reach(const Particles& p, const Domain& domain,
-                                     const std::uint8_t* across, Vec3* springs,
+                                     const BatchGrains& grains, Vec3* springs,
                                      double* normal_states, bool with_velocity, bool with_spin) {
   KeptPairs& pairs = kept.pairs;
-  const auto compact = [&]<bool shifted>(std::size_t first, std::size_t last, std::size_t at) {
-    return compact_within_reach<shifted>(
+  const auto compact = [&]<Image image>(std::size_t first, std::size_t last, std::size_t at) {
+    return compact_within_reach<image>(
         domain, first, last, at, taken.grain, taken.partner, p.x.data(), p.y.data(), p.z.data(),
         p.radius.data(), kept.grain.data(), kept.partner.data(), kept.slot.data(), pairs.sx.data(),
         pairs.sy.data(), pairs.sz.data(), pairs.ra.data(), pairs.rb.data());
   };
-  if (!across) {
-    kept.size = compact.template operator()<false>(0, taken.size, 0);
+  if (!grains.across) {
+    kept.size = compact.template operator()<Image::none>(0, taken.size, 0);
   } else {
-    // Runs of items whose grains have, or have not, a partner through a face: only the first
-    // take the nearest image, a grain's items being consecutive.
+    // Runs of grains that have, or have not, a partner through a face: only the first's items
+    // take the nearest image. The runs are found grain by grain, a grain's items being
+    // consecutive, rather than item by item.
+    const std::uint32_t* offsets = grains.item_offsets;
+    const bool tilted = domain.tilted();
     std::size_t at = 0;
-    for (std::size_t first = 0; first < taken.size;) {
-      const std::uint8_t shifted = across[taken.grain[first]];
+    for (std::size_t first = 0; first < grains.count;) {
+      const std::uint8_t shifted = grains.across[first];
       std::size_t last = first + 1;
-      while (last < taken.size && across[taken.grain[last]] == shifted)
+      while (last < grains.count && grains.across[last] == shifted)
         ++last;
-      at = shifted ? compact.template operator()<true>(first, last, at)
-                   : compact.template operator()<false>(first, last, at);
+      const std::size_t first_item = offsets[first] - offsets[0];
+      const std::size_t last_item = offsets[last] - offsets[0];
+      if (!shifted)
+        at = compact.template operator()<Image::none>(first_item, last_item, at);
+      else if (tilted)
+        at = compact.template operator()<Image::tilted>(first_item, last_item, at);
+      else
+        at = compact.template operator()<Image::untilted>(first_item, last_item, at);
       first = last;
     }
     kept.size = at;

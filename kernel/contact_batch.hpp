@@ -105,6 +105,15 @@ struct ItemForces {
   AlignedVector<double> normal_force; // N of the normal force −N n on a, when recording
 };
 
+// The grains whose items a batch took, for the nearest image: which of them reach through a face
+// (NeighborList::across from the batch's first grain on, or null outside a periodic cell), and
+// where each one's items start (ContactItems::offsets from the same grain, count + 1 of them).
+struct BatchGrains {
+  const std::uint8_t* across = nullptr;
+  const std::uint32_t* item_offsets = nullptr;
+  std::size_t count = 0;
+};
+
 struct ContactBatch {
   ItemRun taken;
   TakenOverlaps overlaps;
@@ -141,8 +150,7 @@ struct ContactBatch {
   // kept.pairs, with the velocities or the spins only where the law reads them. The inverse masses
   // go with the velocities, though only damping reads them (docs/performance.md).
   // In a periodic cell the separations are the nearest images' (kernel/domain.hpp).
-  // `across` (NeighborList::across, or null) says which grains' items take the nearest image.
-  void keep_within_reach(const Particles& p, const Domain& domain, const std::uint8_t* across,
+  void keep_within_reach(const Particles& p, const Domain& domain, const BatchGrains& grains,
                          Vec3* springs, double* normal_states, bool with_velocity, bool with_spin);
   // After take(), for the multiple-contact model: sets every taken item's δ_eff (under lagged
   // coupling from this step's sums, with the probes' change and induced overlap; under iterated
@@ -354,7 +362,9 @@ void evaluate_batch(std::size_t first_grain, std::size_t last_grain, const Parti
     batch.keep_touching(p, *mc.rows, mc.lagged, mc.gap, first_spring, first_normal_state,
                         Model::needs.velocity, Model::needs.spin);
   else
-    batch.keep_within_reach(p, domain, list.across.empty() ? nullptr : list.across.data(),
+    batch.keep_within_reach(p, domain,
+                            {list.across.empty() ? nullptr : list.across.data() + first_grain,
+                             state.items.offsets.data() + first_grain, last_grain - first_grain},
                             first_spring, first_normal_state, Model::needs.velocity,
                             Model::needs.spin);
   // Picked per batch: the rest of the loop is the same for one material or several.

@@ -58,6 +58,17 @@ struct Domain {
     return d;
   }
 
+  // Whether a tilt shifts a periodic axis's images: if not, minimum_image_untilted gives
+  // minimum_image's separations.
+  bool tilted() const { return xy_shift_ != 0.0 || xz_shift_ != 0.0 || yz_shift_ != 0.0; }
+  // minimum_image in an untilted cell: the three axes' roundings are independent, not a chain.
+  Vec3 minimum_image_untilted(Vec3 d) const {
+    d.x -= std::nearbyint(d.x * inverse_x_) * x_shift_;
+    d.y -= std::nearbyint(d.y * inverse_y_) * y_shift_;
+    d.z -= std::nearbyint(d.z * inverse_z_) * z_shift_;
+    return d;
+  }
+
   // The distance between each pair of opposite faces: the cell's widths across a, b and c.
   Vec3 widths() const;
   // Fractional coordinates s of a point, x = lo + s_a a + s_b b + s_c c.
