@@ -7,8 +7,44 @@
 #include "kernel/model/normal.hpp"
 #include "kernel/multi_contact_coupling.hpp"
 #include "kernel/parallel.hpp"
+#include "kernel/tuning.hpp"
 
 namespace {
+
+// The Boussinesq terms the double sums compute and the lanes they take, per grain, for the
+// performance report's bound (bench/report.py, stage_needs): every source (a candidate that
+// pushes) against every other candidate of its grain, and the lanes of the chunks of eight
+// (four for a last chunk of at most four, kernel/tuning.hpp) that the sums run over a grain's
+// row entries and walls.
+struct SumWork {
+  double terms = 0.0, lanes = 0.0;
+};
+
+SumWork sum_work(const mcdem::NeighborList& list, const mcdem::MultiContactRows& rows, double gap) {
+  constexpr std::size_t width = mcdem::tuning::multi_contact_target_lanes,
+                        half = mcdem::tuning::multi_contact_half_lanes;
+  SumWork work;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    std::size_t candidates = 0, sources = 0;
+    const auto count = [&](double overlap, double force) {
+      candidates += overlap > -gap;
+      sources += overlap > -gap && force > 0.0;
+    };
+    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s)
+      count(rows.overlap[s], rows.elastic_force[s]);
+    for (std::uint32_t w = list.wall_offsets[i]; w < list.wall_offsets[i + 1]; ++w)
+      count(rows.wall_overlap[w], rows.wall_elastic_force[w]);
+    const std::size_t entries =
+        list.offsets[i + 1] - list.offsets[i] + list.wall_offsets[i + 1] - list.wall_offsets[i];
+    std::size_t lanes = 0;
+    for (std::size_t first = 0; first<entries; first += entries - first> half ? width : half)
+      lanes += entries - first > half ? width : half;
+    work.terms += static_cast<double>(sources * (candidates - 1));
+    work.lanes += static_cast<double>(sources * lanes);
+  }
+  const auto grains = static_cast<double>(list.size());
+  return {work.terms / grains, work.lanes / grains};
+}
 
 void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling,
                          mcdem::SumPrecision precision) {
@@ -36,6 +72,9 @@ void multi_contact_stage(benchmark::State& state, mcdem::Coupling coupling,
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grains));
   state.counters["sweeps"] = report.sweeps;
+  const SumWork work = sum_work(sim.neighbor_list(), rows, mc.gap);
+  state.counters["terms_per_grain"] = work.terms;
+  state.counters["lanes_per_grain"] = work.lanes;
 }
 constexpr auto in_double = mcdem::SumPrecision::double_precision;
 constexpr auto mixed = mcdem::SumPrecision::mixed;

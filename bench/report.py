@@ -278,7 +278,8 @@ def stage_tables(stages, quick, headline):
     sizes = ["10000"] if quick else ["10000", "100000"]
     grains = "|".join(sizes)
     filter_classical = (f"(cell_grid_build|neighbor_list_build|space_filling_reorder|"
-                        f"contact_forces/hertz_mindlin|integration|step/hertz_mindlin)/"
+                        f"contact_forces/hertz_mindlin|integration|step/hertz_mindlin|"
+                        f"multi_contact_stage/lagged)/"
                         f"grains:({grains})/threads:1")
     r = google_benchmark(stages, filter_classical, quick)
     repetition = "one short repetition" if quick else "medians of three repetitions"
@@ -302,6 +303,8 @@ def stage_tables(stages, quick, headline):
     steps = [r[f"step/hertz_mindlin/grains:{s}/threads:1"] for s in sizes]
     largest = sizes[-1]
     headline["stages"] = {key: r[f"{key}/grains:{largest}/threads:1"] for _, key in stages_shown}
+    headline["stages"]["multi_contact_stage/lagged"] = \
+        r[f"multi_contact_stage/lagged/grains:{largest}/threads:1"]
     headline["stage_grains"] = int(largest)
     rate = int(sizes[-1]) / (steps[-1]["ms"] * 1e-3)
     headline["step"] = (f"{rate / 1e6:.1f} M particle-steps/s ({steps[-1]['ms']:.3g} ms per step "
@@ -444,55 +447,74 @@ def multi_contact_cost(binary, quick, headline):
     return text
 
 
-# The least each stage of the classical step must move between the core and memory and compute,
-# per grain, counted from the code: every array it reads or writes once (8 bytes a double, 4 an
-# index), and the arithmetic it cannot skip. E is the list entries, C the stencil candidates and
-# Z the contacts per grain (the benchmarks' counters); a pair is evaluated once, E/2 items a
-# grain. The Hertz–Mindlin force of a touching pair is about 100 flops (the separation's norm,
-# the Hertz stiffness, damping, the spring's update and Coulomb's cap, the torques).
-def stage_needs(entries, candidates, contacts):
+# The least each stage must move between the core and memory and compute, per grain, counted
+# from the code: every array it reads or writes once (8 bytes a double, 4 an index), the
+# arithmetic it cannot skip, and its square roots and divisions, which have units of their own.
+# E is the list entries, C the stencil candidates and Z the contacts per grain (the benchmarks'
+# counters); a pair is evaluated once, E/2 items a grain. The Hertz–Mindlin force of a touching
+# pair is about 100 flops (the separation's norm, the Hertz stiffness, damping, the spring's
+# update and Coulomb's cap, the torques). L is the lanes the multiple-contact sums compute a
+# grain (multi_contact_stage's lanes_per_grain: each source against a whole chunk of targets),
+# each 45 flops, a square root and a division (add_source_terms in kernel/multi_contact.cpp).
+def stage_needs(entries, candidates, contacts, lanes):
     items = entries / 2
     return [
-        ("cell grid", "cell_grid_build", 3 * 8 + 2 * 4, 0,
+        ("cell grid", "cell_grid_build", 3 * 8 + 2 * 4, 0, (0, 0),
          "centres read; a cell and a place in the sorted order written"),
         ("Verlet rows", "neighbor_list_build", 2 * 4 * 8 + 4 * entries + 2 * 4, 9 * candidates,
-         "grid-order copies of centres and radii written and read, the rows written; "
+         (0, 0), "grid-order copies of centres and radii written and read, the rows written; "
          "9 flops a candidate"),
-        ("space-filling reorder", "space_filling_reorder", 2 * 152 + 4, 0,
+        ("space-filling reorder", "space_filling_reorder", 2 * 152 + 4, 0, (0, 0),
          "every per-grain array (152 bytes) read and written"),
         ("contact forces", "contact_forces/hertz_mindlin",
          11 * 8 + 6 * 8 + items * (8 + 2 * 24), 8 * items + 100 * contacts / 2,
+         (contacts / 2, contacts / 2),
          "centres, radii, motion read, forces and torques written; each item's indices read, "
          "its spring read and written; 8 flops a reach test"),
-        ("integration", "integration", 2 * (14 * 8 + 6 * 8) + 9 * 8, 2 * 12 + 6,
+        ("integration", "integration", 2 * (14 * 8 + 6 * 8) + 9 * 8, 2 * 12 + 6, (0, 0),
          "two half kicks (forces, torques, motion, inverse mass and inertia read, motion "
          "written) and a drift"),
+        ("multiple-contact sums (lagged)", "multi_contact_stage/lagged",
+         4 * 8 + entries * (4 + 24 + 4 * 8), 30 * entries + 45 * lanes,
+         (entries + lanes, entries + lanes),
+         f"{lanes:.0f} lanes a grain; each entry's partner read, its normal, overlap and sum "
+         "written, its force and effective overlap read; 30 flops an entry for its geometry "
+         "and set-up"),
     ]
 
 
-def stage_bounds(headline, bandwidth, flops):
+def stage_bounds(headline, bandwidth, flops, roots, divisions):
     stages, grains = headline["stages"], headline["stage_grains"]
     entries = stages["neighbor_list_build"]["entries_per_grain"]
     candidates = stages["cell_grid_build"]["candidates_per_grain"]
     contacts = stages["contact_forces/hertz_mindlin"]["contacts_per_grain"]
+    lanes = stages["multi_contact_stage/lagged"]["lanes_per_grain"]
+    terms = stages["multi_contact_stage/lagged"]["terms_per_grain"]
     text = ["## Where each stage stands against its bound", "",
             f"The same {grains:,} grains' stages (the tables above, ns a grain) against the least "
             "time their memory traffic and arithmetic take at the rates above, counted from the "
             f"code (`stage_needs` in bench/report.py) with {entries:.2f} list entries, "
             f"{candidates:.1f} stencil candidates and {contacts:.2f} contacts a grain. A stage "
-            "whose arrays stay in the caches can beat the memory bound.".replace(",", " ", 1), "",
+            "whose arrays stay in the caches can beat the memory bound. The arithmetic bound is "
+            "the larger of the flops' time and that of the square roots and divisions, which "
+            "run on units of their own.".replace(",", " ", 1), "",
             "| stage | measured [ns] | bytes | flops | memory bound [ns] | arithmetic bound [ns] "
             "| measured / bound | counted |", "|---|---|---|---|---|---|---|---|"]
-    for label, key, bytes_moved, work, what in stage_needs(entries, candidates, contacts):
+    for label, key, bytes_moved, work, (sqrts, divides), what in \
+            stage_needs(entries, candidates, contacts, lanes):
         measured = stages[key]["ms"] * 1e6 / grains
-        memory, arithmetic = 1e9 * bytes_moved / bandwidth, 1e9 * work / flops
+        memory = 1e9 * bytes_moved / bandwidth
+        arithmetic = 1e9 * max(work / flops, sqrts / roots + divides / divisions)
         text.append(f"| {label} | {measured:.3g} | {bytes_moved:.0f} | {work:.0f} | "
                     f"{memory:.2g} | {arithmetic:.2g} | {measured / max(memory, arithmetic):.2g} "
                     f"| {what} |")
     return text + ["", "Far above both bounds the stages wait on what the counts leave out: the "
                    "latency of loads that depend on an index (a partner's values, a candidate's "
                    "cell), short loops of a few items, and the scalar passes that keep the "
-                   "vector loops free of gathers.", ""]
+                   "vector loops free of gathers. The multiple-contact sums compute "
+                   f"{lanes:.0f} lanes a grain for {terms:.0f} terms that count "
+                   f"({terms / lanes:.0%}): a source's chunk of eight targets runs whole over a "
+                   "row of fewer.", ""]
 
 
 def machine_bounds(binary, quick, headline):
@@ -508,7 +530,9 @@ def machine_bounds(binary, quick, headline):
             f"| multiply-adds (2 flops each) | {2 * multiply_adds / 1e9:.1f} Gflop/s |",
             f"| square roots | {r['square_root']['items_per_second'] / 1e9:.1f} G/s |",
             f"| divisions | {r['division']['items_per_second'] / 1e9:.1f} G/s |", ""]
-    return text + stage_bounds(headline, triad["bytes_per_second"], 2 * multiply_adds)
+    return text + stage_bounds(headline, triad["bytes_per_second"], 2 * multiply_adds,
+                               r["square_root"]["items_per_second"],
+                               r["division"]["items_per_second"])
 
 
 def peers(build, quick, asked):
