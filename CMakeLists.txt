@@ -15,6 +15,7 @@ option(MCDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(MCDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MCDEM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MCDEM_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
+option(MCDEM_LAMMPS "Build the LAMMPS styles of lammps/ and their launcher (tools/setup-lammps)" OFF)
 # ccache caches no file built with a precompiled header unless its sloppiness says so, and a cached
 # build needs none: where the compiler launcher is ccache they are off.
 if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
@@ -64,4 +65,7 @@ if(MCDEM_BUILD_BENCH)
 endif()
 if(MCDEM_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(MCDEM_LAMMPS)
+  add_subdirectory(lammps)
 endif()
