@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""The speed of pair_style mcdem against LAMMPS' own pair_style granular (hertz/material, damping
+tsuji, tangential mindlin, with the coefficients that make the two the same model, as
+lammps/tests/granular_agreement.py maps them) on one periodic packing from `mcdem pack`, at the
+given rank counts: the loop time of each, best of the repetitions, and their ratio.
+
+    lammps/speed.py --mcdem build-lammps/mcdem --launcher build-lammps/lammps/lmp_mcdem \
+        [--count 100000] [--steps 500] [--ranks 1 2] [--repeats 3] [--work DIR]
+
+With --weak, the packing grows with the ranks (count grains a rank): the weak-scaling series,
+ready for a machine with more cores than this one.
+"""
+import argparse
+import math
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "tests"))
+from granular_agreement import granular_restitution  # noqa: E402
+from lammps_runs import run_lammps  # noqa: E402
+
+YOUNGS, POISSON, RESTITUTION, FRICTION = 63e9, 0.22, 0.1, 0.5  # mcdem pack's glass, as settled
+DT = 1.7e-7
+
+
+def pairs():
+    shear_over_normal = (1 - POISSON * POISSON) / (2 * (2 - POISSON) * (1 + POISSON))
+    return {
+        "mcdem": "pair_style mcdem normal hertz damping restitution tangential mindlin\n"
+                 f"pair_coeff 1 1 youngs_modulus {YOUNGS!r} poisson_ratio {POISSON!r} "
+                 f"restitution {RESTITUTION!r} friction {FRICTION!r}",
+        "granular": "pair_style granular\n"
+                    f"pair_coeff * * hertz/material {YOUNGS!r} "
+                    f"{granular_restitution(RESTITUTION)!r} {POISSON!r} damping tsuji "
+                    f"tangential mindlin NULL {math.sqrt(4 * shear_over_normal)!r} {FRICTION!r}",
+    }
+
+
+def deck(data, pair, steps):
+    return f"""units si
+atom_style sphere
+boundary p p p
+newton on
+comm_modify vel yes
+read_data {data}
+{pair}
+neighbor 1e-4 bin
+neigh_modify delay 0 every 1 check yes
+fix integrate all nve/sphere
+timestep {DT!r}
+thermo {steps}
+run {steps}
+"""
+
+
+def loop_time(folder):
+    log = open(os.path.join(folder, "log.lammps")).read()
+    return float(re.search(r"Loop time of ([0-9.eE+-]+)", log).group(1))
+
+
+def packing(mcdem, work, count):
+    data = os.path.join(work, f"periodic-{count}.data")
+    if not os.path.exists(data):
+        subprocess.run([mcdem, "pack", "--count", str(count), "--seed", "1", "--periodic", "-o",
+                        data], check=True, capture_output=True)
+    return data
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--mcdem", required=True)
+    parser.add_argument("--launcher", required=True)
+    parser.add_argument("--count", type=int, default=100000)
+    parser.add_argument("--steps", type=int, default=500)
+    parser.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--weak", action="store_true")
+    parser.add_argument("--work", default="out/lammps-speed")
+    args = parser.parse_args()
+    os.makedirs(args.work, exist_ok=True)
+    print("| ranks | grains | pair mcdem [s] | pair granular [s] | granular / mcdem |")
+    print("|---|---|---|---|---|")
+    for n in args.ranks:
+        count = args.count * n if args.weak else args.count
+        data = packing(args.mcdem, args.work, count)
+        best = {}
+        for name, pair in pairs().items():
+            folder = os.path.join(args.work, f"{name}-{count}-{n}")
+            times = []
+            for _ in range(args.repeats):
+                run_lammps(args.launcher, deck(data, pair, args.steps), folder, n)
+                times.append(loop_time(folder))
+            best[name] = min(times)
+        print(f"| {n} | {count} | {best['mcdem']:.3f} | {best['granular']:.3f} | "
+              f"{best['granular'] / best['mcdem']:.2f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
