@@ -21,7 +21,8 @@ target_link_libraries(mcdem_lammps_laws PUBLIC fmt::fmt OpenMP::OpenMP_CXX mcdem
 # The styles see the source tree's headers before the installed ones, which are the same files
 # for the classes both have; LAMMPS bundles its own fmt, which the styles therefore never mix
 # with the system's.
-add_library(mcdem_lammps_styles OBJECT pair_mcdem.cpp fix_mcdem_wall.cpp)
+add_library(mcdem_lammps_styles OBJECT pair_mcdem.cpp pair_mcdem_induced.cpp fix_mcdem_wall.cpp
+                                       fix_mcdem_contacts.cpp)
 target_include_directories(mcdem_lammps_styles BEFORE PUBLIC ${MCDEM_LAMMPS_SOURCE}/src)
 target_include_directories(mcdem_lammps_styles PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcdem_lammps_styles PUBLIC LAMMPS::lammps MPI::MPI_CXX OpenMP::OpenMP_CXX

@@ -39,6 +39,7 @@ FixMcdemWall::FixMcdemWall(LAMMPS* instance, int narg, char** arg) : Fix(instanc
   global_freq = 1;
   extvector = 0;
   dynamic_group_allow = 1;
+  maxexchange = columns;
 
   bool has_point = false, has_normal = false;
   std::vector<double> times;
@@ -108,7 +109,7 @@ FixMcdemWall::FixMcdemWall(LAMMPS* instance, int narg, char** arg) : Fix(instanc
 
 FixMcdemWall::~FixMcdemWall() {
   atom->delete_callback(id, Atom::GROW);
-  memory->destroy(springs_);
+  memory->destroy(state_);
 }
 
 int FixMcdemWall::setmask() {
@@ -128,10 +129,15 @@ void FixMcdemWall::post_force(int) {
   add_wall_forces(pair_->spring_time_step());
 }
 
+void FixMcdemWall::place() {
+  wall_.move_to(update->atime +
+                static_cast<double>(update->ntimestep - update->atimestep) * update->dt);
+}
+
 void FixMcdemWall::add_wall_forces(double dt) {
-  const double time =
-      update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
-  wall_.move_to(time);
+  place();
+  const bool induced = pair_->induced();
+  const double gap = pair_->gap();
   double** x = atom->x;
   double** v = atom->v;
   double** omega = atom->omega;
@@ -147,17 +153,24 @@ void FixMcdemWall::add_wall_forces(double dt) {
   Vec3 load;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
+    double* state = state_[i];
     const double overlap = radius[i] - wall_.signed_distance({x[i][0], x[i][1], x[i][2]});
-    if (!(overlap > 0.0)) {
-      springs_[i][0] = springs_[i][1] = springs_[i][2] = 0.0;
+    // The multiple-contact model's δ_eff, which the pair set for a candidate within the gap; the
+    // geometric overlap otherwise.
+    const double effective = induced && overlap > -gap ? state[step_column] : overlap;
+    state[effective_column] = effective;
+    state[elastic_column] = 0.0;
+    if (!(effective > 0.0)) {
+      state[spring_x] = state[spring_y] = state[spring_z] = 0.0;
       continue;
     }
-    const ContactGeometry g{normal, overlap, contact_lever(radius[i], overlap), 0.0};
+    const ContactGeometry g{normal, effective, contact_lever(radius[i], overlap), 0.0};
     const BodyMotion motion{{v[i][0], v[i][1], v[i][2]}, {omega[i][0], omega[i][1], omega[i][2]}};
-    Vec3 spring{springs_[i][0], springs_[i][1], springs_[i][2]};
+    Vec3 spring{state[spring_x], state[spring_y], state[spring_z]};
     const ContactForce cf = law(g, motion, wall_motion, radius[i], rmass[i],
                                 pair_->constants(type[i], material_type_), spring, dt);
-    springs_[i][0] = spring.x, springs_[i][1] = spring.y, springs_[i][2] = spring.z;
+    state[spring_x] = spring.x, state[spring_y] = spring.y, state[spring_z] = spring.z;
+    state[elastic_column] = cf.elastic_normal_force;
     const Vec3 t = cross(g.lever_a * g.normal, cf.tangential_on_a) + cf.rolling_torque_on_a;
     f[i][0] += cf.force_on_a.x, f[i][1] += cf.force_on_a.y, f[i][2] += cf.force_on_a.z;
     torque[i][0] += t.x, torque[i][1] += t.y, torque[i][2] += t.z;
@@ -182,32 +195,33 @@ double FixMcdemWall::compute_vector(int n) {
 }
 
 double FixMcdemWall::memory_usage() {
-  return 3.0 * sizeof(double) * atom->nmax;
+  return static_cast<double>(columns * sizeof(double)) * atom->nmax;
 }
 
 void FixMcdemWall::grow_arrays(int nmax) {
-  memory->grow(springs_, nmax, 3, "mcdem/wall:springs");
+  memory->grow(state_, nmax, columns, "mcdem/wall:state");
 }
 
 void FixMcdemWall::copy_arrays(int i, int j, int) {
-  for (int k = 0; k < 3; ++k)
-    springs_[j][k] = springs_[i][k];
+  for (int k = 0; k < columns; ++k)
+    state_[j][k] = state_[i][k];
 }
 
 void FixMcdemWall::set_arrays(int i) {
-  springs_[i][0] = springs_[i][1] = springs_[i][2] = 0.0;
+  for (int k = 0; k < columns; ++k)
+    state_[i][k] = 0.0;
 }
 
 int FixMcdemWall::pack_exchange(int i, double* buf) {
-  for (int k = 0; k < 3; ++k)
-    buf[k] = springs_[i][k];
-  return 3;
+  for (int k = 0; k < columns; ++k)
+    buf[k] = state_[i][k];
+  return columns;
 }
 
 int FixMcdemWall::unpack_exchange(int nlocal, double* buf) {
-  for (int k = 0; k < 3; ++k)
-    springs_[nlocal][k] = buf[k];
-  return 3;
+  for (int k = 0; k < columns; ++k)
+    state_[nlocal][k] = buf[k];
+  return columns;
 }
 
 } // namespace mcdem::lammps

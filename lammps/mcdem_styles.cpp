@@ -1,5 +1,6 @@
 #include "lammps/mcdem_styles.h"
 
+#include "lammps/fix_mcdem_contacts.h"
 #include "lammps/fix_mcdem_wall.h"
 #include "lammps/pair_mcdem.h"
 
@@ -15,6 +16,11 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["mcdem/wall"] = [](LAMMPS_NS::LAMMPS* l, int narg,
                                              char** arg) -> LAMMPS_NS::Fix* {
     return new FixMcdemWall(l, narg, arg);
+  };
+  // The multiple-contact model's per-pair state, which the pair style adds itself.
+  (*lmp->modify->fix_map)["MCDEM_CONTACTS"] = [](LAMMPS_NS::LAMMPS* l, int narg,
+                                                 char** arg) -> LAMMPS_NS::Fix* {
+    return new FixMcdemContacts(l, narg, arg);
   };
 }
 

@@ -1,6 +1,7 @@
 #include "lammps/pair_mcdem.h"
 
 #include "lammps/contact_models.hpp"
+#include "lammps/fix_mcdem_contacts.h"
 
 #include "kernel/contact_lever.hpp"
 #include "kernel/model/registry.hpp"
@@ -56,6 +57,8 @@ PairMcdem::~PairMcdem() {
     modify->delete_fix(history_fix_id);
   else
     modify->delete_fix(placeholder_fix_id);
+  if (contacts_) modify->delete_fix("MCDEM_CONTACTS");
+  memory->destroy(sums_);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -75,10 +78,15 @@ void PairMcdem::allocate() {
 }
 
 // pair_style mcdem [normal NAME] [damping NAME] [tangential NAME] [rolling NAME] [PARAMETER VALUE]
-//                  [step0_springs advance|hold]
-// with the slots and names of a scene's [model] table and the normal law's own parameters.
+//                  [step0_springs advance|hold] [overlap geometric|induced]
+//                  [geometric_factor G] [coupling lagged|iterated] [gap G] [tolerance T]
+//                  [max_sweeps N] [relaxation W] [contacts_per_grain N]
+// with the slots and names of a scene's [model] table, the normal law's own parameters and the
+// keys of [model.multi_contact].
 void PairMcdem::settings(int narg, char** arg) {
   choice_ = ModelChoice{};
+  multi_ = MultiContactSettings{};
+  gap_given_ = false;
   std::vector<std::pair<std::string, const char*>> parameters;
   for (int k = 0; k < narg; k += 2) {
     const std::string key = arg[k];
@@ -92,7 +100,30 @@ void PairMcdem::settings(int narg, char** arg) {
       choice_.tangential = arg[k + 1];
     else if (key == "rolling")
       choice_.rolling = arg[k + 1];
-    else if (key == "step0_springs") {
+    else if (key == "overlap")
+      choice_.overlap = arg[k + 1];
+    else if (key == "coupling") {
+      const std::string value = arg[k + 1];
+      if (value != "lagged" && value != "iterated")
+        error->all(FLERR,
+                   "pair_style mcdem: coupling is lagged or iterated, not " + quoted(arg[k + 1]));
+      multi_.coupling = value == "lagged" ? Coupling::lagged : Coupling::iterated;
+    } else if (key == "geometric_factor" || key == "gap" || key == "tolerance" ||
+               key == "relaxation") {
+      const double value = utils::numeric(FLERR, arg[k + 1], false, lmp);
+      if (!(value > 0.0 || (key == "gap" && value == 0.0)))
+        error->all(FLERR, "pair_style mcdem: " + key + " must be positive");
+      if (key == "relaxation" && value > 1.0)
+        error->all(FLERR, "pair_style mcdem: relaxation must be at most 1");
+      if (key == "geometric_factor") multi_.geometric_factor = value;
+      if (key == "gap") multi_.gap = value, gap_given_ = true;
+      if (key == "tolerance") multi_.tolerance = value;
+      if (key == "relaxation") multi_.relaxation = value;
+    } else if (key == "max_sweeps" || key == "contacts_per_grain") {
+      const int value = utils::inumeric(FLERR, arg[k + 1], false, lmp);
+      if (value < 1) error->all(FLERR, "pair_style mcdem: " + key + " must be at least 1");
+      (key == "max_sweeps" ? multi_.max_sweeps : contacts_per_grain_) = value;
+    } else if (key == "step0_springs") {
       const std::string value = arg[k + 1];
       if (value != "advance" && value != "hold")
         error->all(FLERR,
@@ -112,8 +143,9 @@ void PairMcdem::settings(int narg, char** arg) {
                                 [&](const model::LawParameter& q) { return q.key == key; });
     if (p == law.parameters.end())
       error->all(FLERR, "pair_style mcdem: unknown keyword '" + key +
-                            "': expected normal, damping, tangential, rolling, step0_springs or "
-                            "a parameter of the " +
+                            "': expected normal, damping, tangential, rolling, step0_springs, "
+                            "overlap, geometric_factor, coupling, gap, tolerance, max_sweeps, "
+                            "relaxation, contacts_per_grain or a parameter of the " +
                             choice_.normal + " normal law");
     const double value = utils::numeric(FLERR, text, false, lmp);
     if (!(value > 0.0)) error->all(FLERR, "pair_style mcdem: " + key + " must be positive");
@@ -139,6 +171,7 @@ void PairMcdem::choose_model() {
     compute_pairs_ = &PairMcdem::compute_pairs<Model>;
     law_ = static_cast<ContactLaw>(&Model::evaluate);
   });
+  if (found && induced()) compute_pairs_ = induced_step();
   if (found) return;
   const model::NormalLaw law = normal_law(choice_.normal);
   if (law.keeps_state)
@@ -270,6 +303,11 @@ void PairMcdem::init_style() {
     error->all(FLERR, "pair mcdem needs the ghost atoms' velocities: comm_modify vel yes");
   build_table();
 
+  find_largest_radii();
+  if (induced()) {
+    set_up_induced();
+    return;
+  }
   const bool history = choice_.has_tangential();
   const int request = neighbor->request(this, instance_me);
   neighbor->requests[request]->size = 1;
@@ -280,7 +318,6 @@ void PairMcdem::init_style() {
     fix_history_->pair = this;
     fix_dummy_ = nullptr;
   }
-  find_largest_radii();
 }
 
 double PairMcdem::init_one(int i, int j) {
@@ -288,7 +325,8 @@ double PairMcdem::init_one(int i, int j) {
   // A type without atoms yet: the largest reach there is, so the bins stay finite.
   if (largest_radius_[i] == 0.0 || largest_radius_[j] == 0.0)
     reach = 2.0 * *std::max_element(largest_radius_.begin(), largest_radius_.end());
-  return reach;
+  // A candidate of the multiple-contact model need not touch: it is within the gap.
+  return induced() ? reach + multi_.gap : reach;
 }
 
 double PairMcdem::spring_time_step() const {

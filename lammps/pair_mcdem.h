@@ -6,6 +6,7 @@
 #include "kernel/contact_evaluation.hpp"
 #include "kernel/materials.hpp"
 #include "kernel/model/model_choice.hpp"
+#include "kernel/multi_contact.hpp"
 
 #include "pair.h"
 
@@ -18,6 +19,10 @@ class FixNeighHistory;
 } // namespace LAMMPS_NS
 
 namespace mcdem::lammps {
+
+class FixMcdemContacts;
+class FixMcdemWall;
+struct PairState;
 
 // One contact through the chosen model, for the styles that evaluate contacts of their own (the
 // walls of fix mcdem/wall): the arguments of ContactModel::evaluate.
@@ -47,6 +52,13 @@ public:
   // advances them, which `step0_springs advance` follows at step 0 (and only there).
   double spring_time_step() const;
   bool has_tangential() const { return choice_.has_tangential(); }
+  // The multiple-contact model (`overlap induced`): the walls' contacts take part in the sums,
+  // which this style computes for them, and their candidates are those within the gap.
+  bool induced() const { return choice_.induced_overlap(); }
+  double gap() const { return multi_.gap; }
+
+  int pack_forward_comm(int n, int* list, double* buf, int pbc_flag, int* pbc) override;
+  void unpack_forward_comm(int n, int first, double* buf) override;
 
 private:
   struct TypeMaterial {
@@ -61,6 +73,26 @@ private:
   void build_table();
   void find_largest_radii();
   template <class Model> void compute_pairs(double dt);
+  template <class Model> void compute_induced(double dt);
+  using ComputeStep = void (PairMcdem::*)(double);
+  ComputeStep induced_step() const;
+  void set_up_induced();
+
+  // A candidate contact of an owned grain in this step's multiple-contact evaluation.
+  struct Candidate {
+    int partner;      // the atom, or −1 − k for the k-th wall
+    Vec3 normal;      // from the lower tag towards the higher (a wall: from the grain)
+    Vec3 outward;     // from the grain towards the contact
+    double overlap;   // δ_L
+    double sum = 0.0; // this grain's induced overlap at the contact
+    double previous_effective, previous_force;
+    Vec3 spring;
+  };
+  void gather_candidates(int i, std::vector<Candidate>& out) const;
+  void add_induced_sums(int i, std::vector<Candidate>& contacts) const;
+  void sum_and_share();
+  double target_overlap(int i, const Candidate& c) const;
+  template <class Model> double sweep_to_tolerance();
 
   ModelChoice choice_;
   bool settings_given_ = false;
@@ -69,6 +101,19 @@ private:
   MaterialTable table_;
   ContactLaw law_ = nullptr;
   void (PairMcdem::*compute_pairs_)(double) = nullptr;
+  MultiContactSettings multi_;
+  bool gap_given_ = false;
+  int contacts_per_grain_ = 16;
+  FixMcdemContacts* contacts_ = nullptr;
+  std::vector<FixMcdemWall*> walls_;
+  // Per atom, owned and ghost: the count, then (partner tag, induced sum) for each candidate of
+  // the atom; the ghosts' rows come from their owners in a forward communication.
+  double** sums_ = nullptr;
+  int sums_rows_ = 0;
+  std::vector<Candidate> candidates_, scratch_;
+  bool started_lagging_ = false;
+  std::vector<int> candidate_offsets_;
+  std::vector<PairState> states_;
   bool springs_advance_at_step0_ = false;
   std::vector<double> largest_radius_; // by type, over all ranks
   LAMMPS_NS::FixDummy* fix_dummy_ = nullptr;

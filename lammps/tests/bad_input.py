@@ -44,6 +44,16 @@ CASES = [
      "All pair coeffs are not set"),
     ("restitution out of range", GOOD_PAIR.replace("restitution 0.95", "restitution 1.5"),
      "restitution must lie in (0, 1]"),
+    ("an unknown coupling", GOOD_PAIR.replace("tangential mindlin",
+                                              "tangential mindlin overlap induced coupling sideways"),
+     "coupling is lagged or iterated, not 'sideways'"),
+    ("an unknown overlap source", GOOD_PAIR.replace("tangential mindlin",
+                                                    "tangential mindlin overlap inducted"),
+     'the overlap law "inducted" is not one of'),
+    ("no room for a grain's contacts",
+     GOOD_PAIR.replace("tangential mindlin", "tangential mindlin overlap induced gap 1e-3 "
+                                             "contacts_per_grain 1"),
+     "candidate contacts; raise pair_style mcdem contacts_per_grain"),
     ("a wall without pair mcdem",
      "pair_style granular\npair_coeff * * hertz/material 1e4 0.9 0.3 tangential linear_nohistory 0 0\n"
      "fix floor all mcdem/wall type 2 point 0 0 0 normal 0 0 1",

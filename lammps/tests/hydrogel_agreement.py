@@ -1,7 +1,9 @@
 #!/usr/bin/python3
-"""The hydrogel case (cases/hydrogel-compression/classical.toml) run by `mcdem run` and by
-lmp_mcdem on examples/in.hydrogel-classical at 1, 2 and 4 ranks: the grains' positions and the
-plate's force agree to 1e-9 relative over the first 200 steps.
+"""The hydrogel case run by `mcdem run` and by lmp_mcdem at 1, 2 and 4 ranks: the grains'
+positions and the plate's force agree to 1e-9 relative over the first 200 steps. MODEL is
+classical (cases/hydrogel-compression/classical.toml against examples/in.hydrogel-classical) or
+the multiple-contact model, lagged or iterated (multicontact.toml with that coupling and the gap
+fixed at GAP on both sides, against examples/in.hydrogel-multicontact).
 
 What limits the agreement is the order of the sums: mcdem adds a grain's contacts in its own row
 order, LAMMPS in its neighbour list's, and each pair is evaluated with the other grain first in
@@ -9,7 +11,7 @@ one of them, so each force differs from step 0 on by rounding (~1e-16), which a 
 like any perturbation. To show that it grows only as that chaos does, the same case is also run
 by mcdem with every grain moved by 1e-15 of its position: the difference of the two mcdem runs is
 the chaos of the case alone, and LAMMPS' difference must stay within a factor of it.
-Usage: hydrogel_agreement.py MCDEM LMP_MCDEM WORK_FOLDER [RANKS ...]
+Usage: hydrogel_agreement.py MCDEM LMP_MCDEM WORK_FOLDER MODEL [RANKS ...]
 """
 import csv
 import math
@@ -26,7 +28,12 @@ from lammps_runs import read_dump, run_lammps  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 CASE = os.path.join(ROOT, "cases", "hydrogel-compression")
-DECK = os.path.join(ROOT, "lammps", "examples", "in.hydrogel-classical")
+DECKS = {"classical": os.path.join(ROOT, "lammps", "examples", "in.hydrogel-classical"),
+         "lagged": os.path.join(ROOT, "lammps", "examples", "in.hydrogel-multicontact"),
+         "iterated": os.path.join(ROOT, "lammps", "examples", "in.hydrogel-multicontact")}
+SCENES = {"classical": "classical.toml", "lagged": "multicontact.toml",
+          "iterated": "multicontact.toml"}
+GAP = 5e-4  # [m] the multiple-contact gap, fixed on both sides (the deck's default)
 STEPS, FRAMES = 200, 50
 # 1e-9 is the agreement asked for; the runs reach ~1e-13 (rounding grown over 200 steps).
 TOLERANCE = 1e-9
@@ -37,8 +44,10 @@ TOLERANCE = 1e-9
 CHAOS_FACTOR = 1000.0
 
 
-def mcdem_scene(folder, data):
-    text = open(os.path.join(CASE, "classical.toml")).read()
+def mcdem_scene(folder, data, model):
+    text = open(os.path.join(CASE, SCENES[model])).read()
+    if model != "classical":
+        text = re.sub(r'(?m)^coupling = .*$', f'coupling = "{model}"\ngap = {GAP!r}', text)
     text = text.replace('file = "data/hydrogel-514.data"', f'file = "{data}"')
     text = re.sub(r"(?m)^duration = .*$", f"duration = {STEPS * 1e-5!r}", text)
     text = re.sub(r"(?m)^every = .*$", "every = 1\n\n[output.frames]\nevery = "
@@ -66,8 +75,8 @@ def moved_data(folder):
     return path
 
 
-def run_mcdem(mcdem, folder, data):
-    scene = mcdem_scene(folder, data)
+def run_mcdem(mcdem, folder, data, model):
+    scene = mcdem_scene(folder, data, model)
     subprocess.run([mcdem, "run", scene, "--out", os.path.join(folder, "out"), "--threads", "1",
                     "--overwrite"], check=True, capture_output=True)
     with h5py.File(os.path.join(folder, "out", "frames.h5")) as f:
@@ -77,10 +86,12 @@ def run_mcdem(mcdem, folder, data):
     return positions, force
 
 
-def run_launcher(launcher, folder, ranks):
-    run_lammps(launcher, open(DECK).read(), folder, ranks,
-               {"data": os.path.join(CASE, "data", "hydrogel-514.data"), "steps": STEPS,
-                "every": 1, "frames": FRAMES})
+def run_launcher(launcher, folder, ranks, model):
+    variables = {"data": os.path.join(CASE, "data", "hydrogel-514.data"), "steps": STEPS,
+                 "every": 1, "frames": FRAMES}
+    if model != "classical":
+        variables.update({"coupling": model, "gap": GAP})
+    run_lammps(launcher, open(DECKS[model]).read(), folder, ranks, variables)
     frames = read_dump(os.path.join(folder, "grains.dump"))
     positions = {s: list(zip(c["x"], c["y"], c["z"])) for s, c in frames.items()}
     force = {}
@@ -104,20 +115,21 @@ def differences(a, b):
 
 
 def main():
-    mcdem, launcher, work = sys.argv[1:4]
-    ranks = [int(r) for r in sys.argv[4:]] or [1, 2, 4]
+    mcdem, launcher, work, model = sys.argv[1:5]
+    ranks = [int(r) for r in sys.argv[5:]] or [1, 2, 4]
     os.makedirs(work, exist_ok=True)
     reference = run_mcdem(mcdem, os.path.join(work, "mcdem"),
-                          os.path.join(CASE, "data", "hydrogel-514.data"))
+                          os.path.join(CASE, "data", "hydrogel-514.data"), model)
     chaos_folder = os.path.join(work, "mcdem-moved")
     os.makedirs(chaos_folder, exist_ok=True)
-    chaos = differences(run_mcdem(mcdem, chaos_folder, moved_data(chaos_folder)), reference)
+    chaos = differences(run_mcdem(mcdem, chaos_folder, moved_data(chaos_folder), model),
+                        reference)
     print("mcdem, the grains moved by 1e-15: positions " +
           " ".join(f"{s}:{d:.1e}" for s, d in chaos[0].items()) + f"; plate force {chaos[1]:.1e}")
     failures = []
     for n in ranks:
         frames, force, steps = differences(
-            run_launcher(launcher, os.path.join(work, f"lammps-{n}"), n), reference)
+            run_launcher(launcher, os.path.join(work, f"lammps-{n}"), n, model), reference)
         print(f"lmp_mcdem at {n} rank(s): positions " +
               " ".join(f"{s}:{d:.1e}" for s, d in frames.items()) +
               f"; plate force over {steps} steps {force:.1e}")
