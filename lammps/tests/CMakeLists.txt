@@ -1,6 +1,7 @@
 # The styles against LAMMPS' own granular pair, against `mcdem run` at 1, 2 and 4 ranks (the
-# hydrogel case with each model, a periodic packing), and on bad decks (lammps/tests/*.py, with Debian's
-# python3 for h5py). They start MPI runs of their own, so they run one at a time.
+# hydrogel case and a periodic packing, each with the classical and the multiple-contact model,
+# lagged and iterated), and on bad decks (lammps/tests/*.py, with Debian's python3 for h5py).
+# They start MPI runs of their own, so they run one at a time.
 set(data ${PROJECT_SOURCE_DIR}/cases/hydrogel-compression/data/hydrogel-514.data)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_test(NAME lammps_granular_agreement
@@ -11,16 +12,17 @@ foreach(model classical lagged iterated)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hydrogel_agreement.py
                    $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/hydrogel-${model} ${model}
                    1 2 4)
-  list(APPEND hydrogel_tests lammps_hydrogel_${model}_agreement)
+  list(APPEND agreement_tests lammps_hydrogel_${model}_agreement)
+  add_test(NAME lammps_periodic_${model}_agreement
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/periodic_agreement.py
+                   $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/periodic-${model} ${model}
+                   1 2 4)
+  list(APPEND agreement_tests lammps_periodic_${model}_agreement)
 endforeach()
-add_test(NAME lammps_periodic_agreement
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/periodic_agreement.py
-                 $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/periodic 1 2 4)
 add_test(NAME lammps_bad_input
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.py
                  $<TARGET_FILE:lmp_mcdem> ${data} ${work}/bad)
-set_tests_properties(lammps_granular_agreement ${hydrogel_tests} lammps_periodic_agreement
-                     lammps_bad_input
+set_tests_properties(lammps_granular_agreement ${agreement_tests} lammps_bad_input
                      PROPERTIES RUN_SERIAL TRUE LABELS lammps)
 # What the tests run, built with them.
 add_custom_target(mcdem_lammps_tests DEPENDS lmp_mcdem mcdem mcdem_plugin)

@@ -2,9 +2,10 @@
 """A periodic packing of 10⁴ glass grains from `mcdem pack --periodic`, run by `mcdem run` (its
 own scene) and by lmp_mcdem on examples/in.periodic-packing at 1, 2 and 4 ranks: positions
 (relative to the cell's edge, nearest image) and the cell's pressure agree to 1e-9 over the
-first 200 steps. The pressure on LAMMPS' side is its virial pressure plus Σ m v²/(3V), which is
+first 200 steps, with MODEL classical, or the multiple-contact model lagged or iterated (γ = 1.125,
+the gap fixed at GAP on both sides). The pressure on LAMMPS' side is its virial pressure plus Σ m v²/(3V), which is
 the scene's cell.pressure (contacts and the grains' m v ⊗ v, docs/user-guide.md).
-Usage: periodic_agreement.py MCDEM LMP_MCDEM WORK_FOLDER [RANKS ...]
+Usage: periodic_agreement.py MCDEM LMP_MCDEM WORK_FOLDER MODEL [RANKS ...]
 """
 import csv
 import os
@@ -20,6 +21,7 @@ from lammps_runs import read_dump, run_lammps  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 DECK = os.path.join(os.path.dirname(HERE), "examples", "in.periodic-packing")
 STEPS, FRAMES, DT = 200, 50, 1.7e-7  # dt below the scene's automatic 1.714e-7
+GAP = 5e-5  # [m] 0.05 of the mean radius
 # Asked for; both sides evaluate the same law on the same inputs, and what differs is the order
 # of each grain's sum of contacts (~1e-16 a step), which 200 steps of a jammed packing do not
 # raise anywhere near 1e-9.
@@ -27,8 +29,8 @@ TOLERANCE = 1e-9
 
 
 def main():
-    mcdem, launcher, work = sys.argv[1:4]
-    ranks = [int(r) for r in sys.argv[4:]] or [1, 2, 4]
+    mcdem, launcher, work, model = sys.argv[1:5]
+    ranks = [int(r) for r in sys.argv[5:]] or [1, 2, 4]
     os.makedirs(work, exist_ok=True)
     data = os.path.join(work, "periodic-10k.data")
     subprocess.run([mcdem, "pack", "--count", "10000", "--seed", "1", "--periodic", "--threads",
@@ -36,6 +38,9 @@ def main():
     scene = open(data[:-len(".data")] + ".toml").read()
     scene = re.sub(r'(?m)^dt = .*$', f"dt = {DT!r}", scene)
     scene = re.sub(r"(?m)^steps = .*$", f"steps = {STEPS}", scene)
+    if model != "classical":
+        scene = scene.replace("[[materials]]", "[model.multi_contact]\ngeometric_factor = 1.125\n"
+                              f'coupling = "{model}"\ngap = {GAP!r}\n\n[[materials]]', 1)
     scene += f'\n[output]\nevery = 1\n\n[output.frames]\nevery = {FRAMES}\nfields = ["position"]\n'
     scene_path = os.path.join(work, "scene.toml")
     with open(scene_path, "w") as f:
@@ -52,8 +57,10 @@ def main():
     failures = []
     for n in ranks:
         folder = os.path.join(work, f"lammps-{n}")
-        run_lammps(launcher, open(DECK).read(), folder, n,
-                   {"data": data, "steps": STEPS, "every": 1, "frames": FRAMES, "dt": DT})
+        variables = {"data": data, "steps": STEPS, "every": 1, "frames": FRAMES, "dt": DT}
+        if model != "classical":
+            variables.update({"overlap": "induced", "coupling": model, "gap": GAP})
+        run_lammps(launcher, open(DECK).read(), folder, n, variables)
         frames = read_dump(os.path.join(folder, "grains.dump"))
         position_differences = {}
         for step, columns in frames.items():
