@@ -2,10 +2,12 @@
 """The speed of pair_style mcdem against LAMMPS' own pair_style granular (hertz/material, damping
 tsuji, tangential mindlin, with the coefficients that make the two the same model, as
 lammps/tests/granular_agreement.py maps them) on one periodic packing from `mcdem pack`, at the
-given rank counts: the loop time of each, best of the repetitions, and their ratio.
+given rank counts: the loop time of each, best of the repetitions, and their ratio; with
+--multi-contact also pair mcdem's multiple-contact model (γ = 1.125, gap 0.05 r̄), lagged and
+iterated, and its cost over the classical model inside LAMMPS.
 
     lammps/speed.py --mcdem build-lammps/mcdem --launcher build-lammps/lammps/lmp_mcdem \
-        [--count 100000] [--steps 500] [--ranks 1 2] [--repeats 3] [--work DIR]
+        [--count 100000] [--steps 500] [--ranks 1 2] [--repeats 3] [--multi-contact] [--work DIR]
 
 With --weak, the packing grows with the ranks (count grains a rank): the weak-scaling series,
 ready for a machine with more cores than this one.
@@ -25,17 +27,24 @@ YOUNGS, POISSON, RESTITUTION, FRICTION = 63e9, 0.22, 0.1, 0.5  # mcdem pack's gl
 DT = 1.7e-7
 
 
-def pairs():
+def pairs(multi_contact):
     shear_over_normal = (1 - POISSON * POISSON) / (2 * (2 - POISSON) * (1 + POISSON))
-    return {
+    coefficients = (f"pair_coeff 1 1 youngs_modulus {YOUNGS!r} poisson_ratio {POISSON!r} "
+                    f"restitution {RESTITUTION!r} friction {FRICTION!r}")
+    chosen = {
         "mcdem": "pair_style mcdem normal hertz damping restitution tangential mindlin\n"
-                 f"pair_coeff 1 1 youngs_modulus {YOUNGS!r} poisson_ratio {POISSON!r} "
-                 f"restitution {RESTITUTION!r} friction {FRICTION!r}",
+                 + coefficients,
         "granular": "pair_style granular\n"
                     f"pair_coeff * * hertz/material {YOUNGS!r} "
                     f"{granular_restitution(RESTITUTION)!r} {POISSON!r} damping tsuji "
                     f"tangential mindlin NULL {math.sqrt(4 * shear_over_normal)!r} {FRICTION!r}",
     }
+    if multi_contact:
+        for coupling in ("lagged", "iterated"):
+            chosen[coupling] = ("pair_style mcdem normal hertz damping restitution tangential "
+                                f"mindlin overlap induced geometric_factor 1.125 coupling "
+                                f"{coupling}\n" + coefficients)
+    return chosen
 
 
 def deck(data, pair, steps):
@@ -77,24 +86,32 @@ def main():
     parser.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--weak", action="store_true")
+    parser.add_argument("--multi-contact", action="store_true")
     parser.add_argument("--work", default="out/lammps-speed")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    print("| ranks | grains | pair mcdem [s] | pair granular [s] | granular / mcdem |")
-    print("|---|---|---|---|---|")
+    header = "| ranks | grains | pair mcdem [s] | pair granular [s] | granular / mcdem |"
+    if args.multi_contact:
+        header += " lagged [s] | lagged / mcdem | iterated [s] | iterated / mcdem |"
+    print(header)
+    print("|---" * header.count(" | ") + "|---|")
     for n in args.ranks:
         count = args.count * n if args.weak else args.count
         data = packing(args.mcdem, args.work, count)
         best = {}
-        for name, pair in pairs().items():
+        for name, pair in pairs(args.multi_contact).items():
             folder = os.path.join(args.work, f"{name}-{count}-{n}")
             times = []
             for _ in range(args.repeats):
                 run_lammps(args.launcher, deck(data, pair, args.steps), folder, n)
                 times.append(loop_time(folder))
             best[name] = min(times)
-        print(f"| {n} | {count} | {best['mcdem']:.3f} | {best['granular']:.3f} | "
-              f"{best['granular'] / best['mcdem']:.2f} |", flush=True)
+        row = (f"| {n} | {count} | {best['mcdem']:.3f} | {best['granular']:.3f} | "
+               f"{best['granular'] / best['mcdem']:.2f} |")
+        if args.multi_contact:
+            for coupling in ("lagged", "iterated"):
+                row += f" {best[coupling]:.3f} | {best[coupling] / best['mcdem']:.2f} |"
+        print(row, flush=True)
 
 
 if __name__ == "__main__":
