@@ -89,7 +89,13 @@ private:
     Vec3 spring;
   };
   void gather_candidates(int i, std::vector<Candidate>& out) const;
-  void add_induced_sums(int i, std::vector<Candidate>& contacts) const;
+  // A candidate that pushed, as the sums read it.
+  struct Source {
+    Vec3 point, inward;
+    double force, floor;
+    const Candidate* candidate;
+  };
+  void add_induced_sums(int i, Candidate* first, Candidate* last);
   void sum_and_share();
   double target_overlap(int i, const Candidate& c) const;
   template <class Model> double sweep_to_tolerance();
@@ -110,7 +116,8 @@ private:
   // the atom; the ghosts' rows come from their owners in a forward communication.
   double** sums_ = nullptr;
   int sums_rows_ = 0;
-  std::vector<Candidate> candidates_, scratch_;
+  std::vector<Candidate> candidates_;
+  std::vector<Source> sources_;
   bool started_lagging_ = false;
   std::vector<int> candidate_offsets_;
   std::vector<PairState> states_;

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstring>
 #include <mpi.h>
+#include <span>
 #include <string>
 
 using namespace LAMMPS_NS;
@@ -85,31 +86,34 @@ void PairMcdem::gather_candidates(int i, std::vector<Candidate>& out) const {
 
 // Σ_{k≠c} δ_{k→c} at each candidate c of grain i from its candidates that pushed in the state
 // the sums read (laws::Boussinesq, inward normals, the distance floored at the source's contact
-// radius).
-void PairMcdem::add_induced_sums(int i, std::vector<Candidate>& contacts) const {
+// radius), the sources taken once, in candidate order.
+void PairMcdem::add_induced_sums(int i, Candidate* first, Candidate* last) {
   const double ri = atom->radius[i];
   const Material& material = table_.material(atom->type[i] - 1);
   const double compliance = laws::Boussinesq::compliance(
       multi_.geometric_factor, material.youngs_modulus, material.poisson_ratio);
-  const auto point_of = [&](const Candidate& c) {
-    return contact_lever(ri, c.overlap) * c.outward;
-  };
-  for (Candidate& target : contacts) {
-    const Vec3 target_point = point_of(target);
-    const Vec3 target_normal = -1.0 * target.outward;
+  sources_.clear();
+  for (const Candidate* c = first; c != last; ++c) {
+    if (!(c->previous_force > 0.0)) continue;
+    const double partner_radius =
+        c->partner >= 0 ? effective_radius(ri, atom->radius[c->partner]) : ri;
+    const double floor_squared = partner_radius * c->previous_effective;
+    sources_.push_back({contact_lever(ri, c->overlap) * c->outward, -1.0 * c->outward,
+                        c->previous_force, std::sqrt(floor_squared > 0.0 ? floor_squared : 1.0),
+                        c});
+  }
+  for (Candidate* target = first; target != last; ++target) {
+    const Vec3 target_point = contact_lever(ri, target->overlap) * target->outward;
+    const Vec3 target_normal = -1.0 * target->outward;
     double sum = 0.0;
-    for (const Candidate& source : contacts) {
-      if (&source == &target || !(source.previous_force > 0.0)) continue;
-      const double partner_radius =
-          source.partner >= 0 ? effective_radius(ri, atom->radius[source.partner]) : ri;
-      const double floor_squared = partner_radius * source.previous_effective;
+    for (const Source& source : sources_) {
+      if (source.candidate == target) continue;
       laws::Boussinesq::Regularised regularised;
       sum += laws::Boussinesq::induced_overlap(
-          compliance, material.poisson_ratio, source.previous_force, -1.0 * source.outward,
-          target_normal, target_point - point_of(source),
-          std::sqrt(floor_squared > 0.0 ? floor_squared : 1.0), regularised);
+          compliance, material.poisson_ratio, source.force, source.inward, target_normal,
+          target_point - source.point, source.floor, regularised);
     }
-    target.sum = sum;
+    target->sum = sum;
   }
 }
 
@@ -119,13 +123,11 @@ void PairMcdem::sum_and_share() {
   const tagint* tag = atom->tag;
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
-    const auto first = candidates_.begin() + candidate_offsets_[ii];
-    const auto last = candidates_.begin() + candidate_offsets_[ii + 1];
-    scratch_.assign(first, last);
-    add_induced_sums(i, scratch_);
-    std::copy(scratch_.begin(), scratch_.end(), first);
+    Candidate* first = candidates_.data() + candidate_offsets_[ii];
+    Candidate* last = candidates_.data() + candidate_offsets_[ii + 1];
+    add_induced_sums(i, first, last);
     int written = 0;
-    for (const Candidate& c : scratch_) {
+    for (const Candidate& c : std::span(first, last)) {
       if (c.partner < 0) continue;
       if (written == contacts_per_grain_)
         error->one(FLERR, "pair mcdem: atom " + std::to_string(tag[i]) + " has more than " +
