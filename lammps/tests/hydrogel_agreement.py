@@ -12,6 +12,9 @@ like any perturbation. To show that it grows only as that chaos does, the same c
 by mcdem with every grain moved by 1e-15 of its position: the difference of the two mcdem runs is
 the chaos of the case alone, and LAMMPS' difference must stay within a factor of it.
 Usage: hydrogel_agreement.py MCDEM LMP_MCDEM WORK_FOLDER MODEL [RANKS ...]
+       [--steps N --frames M --report]
+With --report it prints the differences over N steps, a frame every M, and checks nothing: how
+the difference grows beyond the 200 steps, against the perturbed mcdem run's (docs/lammps.md).
 """
 import csv
 import math
@@ -115,8 +118,22 @@ def differences(a, b):
 
 
 def main():
-    mcdem, launcher, work, model = sys.argv[1:5]
-    ranks = [int(r) for r in sys.argv[5:]] or [1, 2, 4]
+    global STEPS, FRAMES
+    args = sys.argv[1:]
+    report = "--report" in args
+    if report:
+        args.remove("--report")
+    for flag in ("--steps", "--frames"):
+        if flag in args:
+            k = args.index(flag)
+            value = int(args[k + 1])
+            del args[k:k + 2]
+            if flag == "--steps":
+                STEPS = value
+            else:
+                FRAMES = value
+    mcdem, launcher, work, model = args[0:4]
+    ranks = [int(r) for r in args[4:]] or [1, 2, 4]
     os.makedirs(work, exist_ok=True)
     reference = run_mcdem(mcdem, os.path.join(work, "mcdem"),
                           os.path.join(CASE, "data", "hydrogel-514.data"), model)
@@ -144,7 +161,7 @@ def main():
         if not worst <= bound:
             failures.append(f"{n} ranks: difference {worst:.2e} beyond the case's chaos "
                             f"({CHAOS_FACTOR:g} × {bound / CHAOS_FACTOR:.2e})")
-    assert not failures, "\n".join(failures)
+    assert report or not failures, "\n".join(failures)
 
 
 if __name__ == "__main__":
