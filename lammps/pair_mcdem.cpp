@@ -10,7 +10,6 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "memory.h"
@@ -48,8 +47,7 @@ PairMcdem::PairMcdem(LAMMPS* instance) : Pair(instance) {
   finitecutflag = 1;
   // The history fix goes where the pair style was defined among the fixes, as pair granular's
   // does: a placeholder now, replaced by the real one at the first init.
-  fix_dummy_ =
-      dynamic_cast<FixDummy*>(modify->add_fix(std::string(placeholder_fix_id) + " all DUMMY"));
+  modify->add_fix(std::string(placeholder_fix_id) + " all DUMMY");
 }
 
 PairMcdem::~PairMcdem() {
@@ -316,7 +314,6 @@ void PairMcdem::init_style() {
     fix_history_ = dynamic_cast<FixNeighHistory*>(modify->replace_fix(
         placeholder_fix_id, std::string(history_fix_id) + " all NEIGH_HISTORY 3", 1));
     fix_history_->pair = this;
-    fix_dummy_ = nullptr;
   }
 }
 

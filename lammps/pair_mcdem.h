@@ -14,7 +14,6 @@
 #include <vector>
 
 namespace LAMMPS_NS {
-class FixDummy;
 class FixNeighHistory;
 } // namespace LAMMPS_NS
 
@@ -51,7 +50,6 @@ public:
   // several `run` commands advances them once a step: 0 then. mcdem's own step-0 evaluation
   // advances them, which `step0_springs advance` follows at step 0 (and only there).
   double spring_time_step() const;
-  bool has_tangential() const { return choice_.has_tangential(); }
   // The multiple-contact model (`overlap induced`): the walls' contacts take part in the sums,
   // which this style computes for them, and their candidates are those within the gap.
   bool induced() const { return choice_.induced_overlap(); }
@@ -123,7 +121,6 @@ private:
   std::vector<PairState> states_;
   bool springs_advance_at_step0_ = false;
   std::vector<double> largest_radius_; // by type, over all ranks
-  LAMMPS_NS::FixDummy* fix_dummy_ = nullptr;
   LAMMPS_NS::FixNeighHistory* fix_history_ = nullptr;
 };
 
