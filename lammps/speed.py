@@ -10,7 +10,8 @@ iterated, and its cost over the classical model inside LAMMPS.
         [--count 100000] [--steps 500] [--ranks 1 2] [--repeats 3] [--multi-contact] [--work DIR]
 
 With --weak, the packing grows with the ranks (count grains a rank): the weak-scaling series,
-ready for a machine with more cores than this one.
+ready for a machine with more cores than this one; --figure PATH draws each pair's time per step
+against the ranks (needs matplotlib).
 """
 import argparse
 import math
@@ -87,6 +88,7 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--weak", action="store_true")
     parser.add_argument("--multi-contact", action="store_true")
+    parser.add_argument("--figure")
     parser.add_argument("--work", default="out/lammps-speed")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
@@ -95,6 +97,7 @@ def main():
         header += " lagged [s] | lagged / mcdem | iterated [s] | iterated / mcdem |"
     print(header)
     print("|---" * header.count(" | ") + "|---|")
+    series = {}
     for n in args.ranks:
         count = args.count * n if args.weak else args.count
         data = packing(args.mcdem, args.work, count)
@@ -106,12 +109,36 @@ def main():
                 run_lammps(args.launcher, deck(data, pair, args.steps), folder, n)
                 times.append(loop_time(folder))
             best[name] = min(times)
+            series.setdefault(name, []).append((n, best[name] / args.steps))
         row = (f"| {n} | {count} | {best['mcdem']:.3f} | {best['granular']:.3f} | "
                f"{best['granular'] / best['mcdem']:.2f} |")
         if args.multi_contact:
             for coupling in ("lagged", "iterated"):
                 row += f" {best[coupling]:.3f} | {best[coupling] / best['mcdem']:.2f} |"
         print(row, flush=True)
+    if args.figure:
+        draw(series, args, args.figure)
+
+
+def draw(series, args, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    labels = {"mcdem": "pair mcdem", "granular": "pair granular (the same model)",
+              "lagged": "pair mcdem, multiple-contact lagged",
+              "iterated": "pair mcdem, multiple-contact iterated"}
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for name, points in series.items():
+        ax.plot([n for n, _ in points], [1e3 * t for _, t in points], "o-", label=labels[name])
+    ax.set_xlabel("MPI ranks")
+    ax.set_ylabel("LAMMPS loop time per step [ms]")
+    ax.set_xticks(args.ranks)
+    ax.set_ylim(bottom=0)
+    what = f"{args.count} grains a rank" if args.weak else f"{args.count} grains"
+    ax.set_title(f"lmp_mcdem, periodic glass packing, {what}")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
 
 
 if __name__ == "__main__":
