@@ -1,6 +1,7 @@
 # The styles against LAMMPS' own granular pair, against `mcdem run` at 1, 2 and 4 ranks (the
 # hydrogel case and a periodic packing, each with the classical and the multiple-contact model,
-# lagged and iterated), and on bad decks (lammps/tests/*.py, with Debian's python3 for h5py).
+# lagged and iterated; the packing also with rolling resistance and with a Hooke spring), and on
+# bad decks (lammps/tests/*.py, with Debian's python3 for h5py).
 # They start MPI runs of their own, so they run one at a time.
 set(data ${PROJECT_SOURCE_DIR}/cases/hydrogel-compression/data/hydrogel-514.data)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -13,6 +14,14 @@ foreach(model classical lagged iterated)
                    $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/hydrogel-${model} ${model}
                    1 2 4)
   list(APPEND agreement_tests lammps_hydrogel_${model}_agreement)
+  add_test(NAME lammps_periodic_${model}_agreement
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/periodic_agreement.py
+                   $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/periodic-${model} ${model}
+                   1 2 4)
+  list(APPEND agreement_tests lammps_periodic_${model}_agreement)
+endforeach()
+# The other laws, on the periodic packing.
+foreach(model rolling hooke)
   add_test(NAME lammps_periodic_${model}_agreement
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/periodic_agreement.py
                    $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/periodic-${model} ${model}
