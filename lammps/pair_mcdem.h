@@ -2,7 +2,9 @@
 // LAMMPS pair style `mcdem`: grain–grain forces from the engine's own contact models
 // (kernel/model/contact_model.hpp), with the pair constants the engine derives from per-type
 // materials and per-pair interactions (kernel/materials.hpp). The tangential spring of a pair is
-// its neighbour history (fix NEIGH_HISTORY), so it migrates with the atoms across ranks.
+// its neighbour history (fix NEIGH_HISTORY), so it migrates with the atoms across ranks; with the
+// multiple-contact model (pair_mcdem_induced.cpp) each grain keeps its pairs' states in fix
+// MCDEM_CONTACTS instead.
 #include "kernel/contact_evaluation.hpp"
 #include "kernel/materials.hpp"
 #include "kernel/model/model_choice.hpp"

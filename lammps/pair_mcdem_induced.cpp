@@ -76,6 +76,7 @@ void PairMcdem::gather_candidates(int i, std::vector<Candidate>& out) const {
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const FixMcdemWall& wall = *walls_[w];
+    if (!(atom->mask[i] & wall.groupbit)) continue;
     const double overlap = radius[i] - wall.wall().signed_distance(xi);
     if (!(overlap > -multi_.gap)) continue;
     const Vec3 outward = -1.0 * wall.wall().normal;
