@@ -33,5 +33,15 @@ add_test(NAME lammps_bad_input
                  $<TARGET_FILE:lmp_mcdem> ${data} ${work}/bad)
 set_tests_properties(lammps_granular_agreement ${agreement_tests} lammps_bad_input
                      PROPERTIES RUN_SERIAL TRUE LABELS lammps)
+# The plugin, loaded as the PLUGIN package would and run on the hydrogel deck, against the
+# launcher's run of the same deck.
+add_executable(mcdem_plugin_loader plugin_loader.cpp)
+target_include_directories(mcdem_plugin_loader BEFORE PRIVATE ${MCDEM_LAMMPS_SOURCE}/src)
+target_link_libraries(mcdem_plugin_loader PRIVATE LAMMPS::lammps MPI::MPI_CXX ${CMAKE_DL_LIBS})
+add_test(NAME lammps_plugin
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin_check.py
+                 $<TARGET_FILE:mcdem_plugin_loader> $<TARGET_FILE:mcdem_plugin>
+                 $<TARGET_FILE:lmp_mcdem> ${work}/plugin)
+set_tests_properties(lammps_plugin PROPERTIES RUN_SERIAL TRUE LABELS lammps)
 # What the tests run, built with them.
-add_custom_target(mcdem_lammps_tests DEPENDS lmp_mcdem mcdem mcdem_plugin)
+add_custom_target(mcdem_lammps_tests DEPENDS lmp_mcdem mcdem mcdem_plugin mcdem_plugin_loader)
