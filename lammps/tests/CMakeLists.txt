@@ -14,14 +14,9 @@ foreach(model classical lagged iterated)
                    $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/hydrogel-${model} ${model}
                    1 2 4)
   list(APPEND agreement_tests lammps_hydrogel_${model}_agreement)
-  add_test(NAME lammps_periodic_${model}_agreement
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/periodic_agreement.py
-                   $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/periodic-${model} ${model}
-                   1 2 4)
-  list(APPEND agreement_tests lammps_periodic_${model}_agreement)
 endforeach()
-# The other laws, on the periodic packing.
-foreach(model rolling hooke)
+# The periodic packing also with the other laws.
+foreach(model classical lagged iterated rolling hooke)
   add_test(NAME lammps_periodic_${model}_agreement
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/periodic_agreement.py
                    $<TARGET_FILE:mcdem> $<TARGET_FILE:lmp_mcdem> ${work}/periodic-${model} ${model}
