@@ -36,9 +36,10 @@ SumWork sum_work(const mcdem::NeighborList& list, const mcdem::MultiContactRows&
       count(rows.wall_overlap[w], rows.wall_elastic_force[w]);
     const std::size_t entries =
         list.offsets[i + 1] - list.offsets[i] + list.wall_offsets[i + 1] - list.wall_offsets[i];
+    // Each chunk starts where the last ended, so the lanes are where the last chunk ends.
     std::size_t lanes = 0;
-    for (std::size_t first = 0; first<entries; first += entries - first> half ? width : half)
-      lanes += entries - first > half ? width : half;
+    while (lanes < entries)
+      lanes += entries - lanes > half ? width : half;
     work.terms += static_cast<double>(sources * (candidates - 1));
     work.lanes += static_cast<double>(sources * lanes);
   }
