@@ -89,7 +89,10 @@ struct StencilCopy {
     const double* __restrict cr = radius.data();
     std::uint8_t* __restrict in = kept.data();
     std::uint8_t* __restrict through_face = shifted.data();
-    for (std::uint32_t k = 0; k < size; ++k) {
+    // A local bound: a byte store may alias the member, which would then be reloaded every
+    // candidate and keep the loop from vectorising.
+    const std::uint32_t candidates = size;
+    for (std::uint32_t k = 0; k < candidates; ++k) {
       const Vec3 d{cx[k] - xi.x, cy[k] - xi.y, cz[k] - xi.z};
       in[k] = within_reach<periodic>(domain, d, ri, cr[k], margin);
       if constexpr (faces) through_face[k] = through_a_face(domain, d);
@@ -105,20 +108,36 @@ std::uint32_t append_row(StencilCopy& s, const Domain& domain, std::uint32_t i, 
                          double ri, double margin, std::vector<std::uint32_t>& found,
                          AlignedVector<std::uint32_t>& rows, std::uint8_t& across) {
   s.test<periodic, periodic>(domain, xi, ri, margin);
-  if (found.size() < s.size) found.resize(2 * s.size);
+  const std::uint32_t candidates = s.size; // local, as in StencilCopy::test
+  if (found.size() < candidates) found.resize(2 * candidates);
   std::uint32_t n = 0;
-  for (std::uint32_t k = 0; k < s.size; ++k) {
+  for (std::uint32_t k = 0; k < candidates; ++k) {
     const std::uint32_t j = s.grain[k];
     const bool kept = s.kept[k] && j != i;
     if constexpr (periodic) across |= kept && s.shifted[k];
     found[n] = j;
     n += kept;
   }
-  std::sort(found.data(), found.data() + n);
+  // A dense packing's row of a few partners: each goes straight to its place in index order, its
+  // rank among them, counted by vector loops without branches, where a sort's comparisons
+  // mispredict. The counts grow as the square of the row: a large grain's long row is sorted.
+  constexpr std::uint32_t longest_ranked_row = 32;
   const std::size_t at = rows.size();
   rows.resize(at + n);
-  for (std::uint32_t k = 0; k < n; ++k)
-    rows[at + k] = found[k];
+  std::uint32_t* __restrict row = rows.data() + at;
+  if (n > longest_ranked_row) {
+    std::sort(found.data(), found.data() + n);
+    std::copy_n(found.data(), n, row);
+    return n;
+  }
+  const std::uint32_t* __restrict unsorted = found.data();
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t j = unsorted[k];
+    std::uint32_t rank = 0;
+    for (std::uint32_t m = 0; m < n; ++m)
+      rank += (unsorted[m] < j) | ((unsorted[m] == j) & (m < k));
+    row[rank] = j;
+  }
   return n;
 }
 

@@ -116,6 +116,27 @@ TEST(NeighborList, StrayGrainFarAwayCoarsensTheGridButMissesNothing) {
   expect_matches_oracle(packing.particles, packing.walls, margin, list);
 }
 
+// A dense packing's rows of a few partners and a large grain's row of many take different ways
+// to index order (kernel/neighbor_list.cpp); both must give the oracle's rows.
+TEST(NeighborList, ALargeGrainsLongRowIsComplete) {
+  support::Packing packing = irregular_packing(600, 11);
+  Particles& p = packing.particles;
+  // The middle grain grown to several times its neighbours: it reaches far more of them.
+  std::size_t middle = 0;
+  Vec3 centre{};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    centre += (1.0 / static_cast<double>(p.size())) * p.position(i);
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (squared_norm(p.position(i) - centre) < squared_norm(p.position(middle) - centre))
+      middle = i;
+  p.radius[middle] *= 4.0;
+  const double margin = 0.1e-3;
+  CellGrid grid;
+  const NeighborList list = build_neighbor_list(p, packing.walls, margin, grid);
+  EXPECT_GT(list.offsets[middle + 1] - list.offsets[middle], 32u); // the long row's way is used
+  expect_matches_oracle(p, packing.walls, margin, list);
+}
+
 TEST(CellGrid, StencilVisitsEveryGrainWithinACellSizeExactlyOnce) {
   const support::Packing packing = irregular_packing(400, 11);
   const Particles& p = packing.particles;
