@@ -5,6 +5,7 @@
 #include "kernel/prefix_sum.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 namespace mcdem {
@@ -43,11 +44,16 @@ template <class T> void carry(AlignedVector<T>& values, const OldEntries& old_en
 
 // Whether a value has a bit set: a pair whose carried values are all +0 is left out, and gets
 // exactly those zeros back (−0 is kept).
+// Word by word, without a branch: a byte loop that stops at the first set byte runs all 24
+// bytes of every zero spring, the most common value.
 template <class T> bool has_bits(const T& value) {
-  const auto* bytes = reinterpret_cast<const unsigned char*>(&value);
-  for (std::size_t k = 0; k < sizeof(T); ++k)
-    if (bytes[k] != 0) return true;
-  return false;
+  static_assert(sizeof(T) % sizeof(std::uint64_t) == 0, "whole words");
+  std::uint64_t words[sizeof(T) / sizeof(std::uint64_t)];
+  std::memcpy(words, &value, sizeof(T));
+  std::uint64_t any = 0;
+  for (const std::uint64_t word : words)
+    any |= word;
+  return any != 0;
 }
 
 // Where the carried pair of old grains a and b is, or no_entry.

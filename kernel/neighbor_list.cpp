@@ -57,7 +57,9 @@ bool through_a_face(const Domain& domain, const Vec3& separation) {
 struct StencilCopy {
   std::vector<double> x, y, z, radius;
   std::vector<std::uint32_t> grain;
-  std::vector<std::uint8_t> kept, shifted;
+  // Flags as wide as the partners' indices, which the compaction reads beside them.
+  std::vector<std::uint32_t> kept;
+  std::vector<std::uint8_t> shifted;
   std::uint32_t size = 0;
 
   void gather(const CellGrid& grid, const BinnedGrains& b, std::size_t cell) {
@@ -68,8 +70,8 @@ struct StencilCopy {
       if (grain.size() < size) {
         for (auto* a : {&x, &y, &z, &radius})
           a->resize(2 * size);
-        for (auto* a : {&kept, &shifted})
-          a->resize(2 * size);
+        kept.resize(2 * size);
+        shifted.resize(2 * size);
         grain.resize(2 * size);
       }
       // A few grains a run: a plain loop, not a library copy per array.
@@ -87,7 +89,7 @@ struct StencilCopy {
     const double* __restrict cy = y.data();
     const double* __restrict cz = z.data();
     const double* __restrict cr = radius.data();
-    std::uint8_t* __restrict in = kept.data();
+    std::uint32_t* __restrict in = kept.data();
     std::uint8_t* __restrict through_face = shifted.data();
     // A local bound: a byte store may alias the member, which would then be reloaded every
     // candidate and keep the loop from vectorising.
