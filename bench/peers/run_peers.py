@@ -43,6 +43,7 @@ more telling than absolute rates.
 
     bench/peers/run_peers.py            # 10^5 grains, 1000 steps, 1 and 2 workers
     bench/peers/run_peers.py --quick    # 10^4 grains, 200 steps: a minute
+    bench/peers/run_peers.py --drift 20 # no walls, every grain at one velocity: 20 rebuilds
 """
 
 import argparse
@@ -130,6 +131,16 @@ def read_packing(data):
 def rayleigh_time(radius, density, e, nu):
     shear = e / (2.0 * (1.0 + nu))
     return math.pi * radius * math.sqrt(density / shear) / (0.1631 * nu + 0.8766)
+
+
+def drifting_copy(data, to, velocity):
+    """The packing of `data` with every grain moving at `velocity` along x: a Velocities section,
+    which mcdem and LAMMPS read alike."""
+    text = Path(data).read_text()
+    atoms = text.split("Atoms", 1)[1].split("\n", 1)[1]
+    ids = [line.split()[0] for line in atoms.splitlines() if line.split("#")[0].split()]
+    rows = "".join(f"{i} {velocity!r} 0.0 0.0 0.0 0.0 0.0\n" for i in ids)
+    Path(to).write_text(text.rstrip("\n") + "\n\nVelocities\n\n" + rows)
 
 
 def mpi_prefix(mpirun, ranks):
@@ -304,9 +315,9 @@ def model_check(work, density, lammps, liggghts):
 
 # --- the three runs ---------------------------------------------------------------------------
 
-def mcdem_scene(data, box, dt, skin, steps):
+def mcdem_scene(data, box, dt, skin, steps, walled=True):
     walls = ""
-    for axis, (low, high) in sorted(box.items()):
+    for axis, (low, high) in sorted(box.items()) if walled else ():
         for name, point, sign in ((f"{axis}lo", low, 1.0), (f"{axis}hi", high, -1.0)):
             normal = [sign if axis == a else 0.0 for a in "xyz"]
             position = [point if axis == a else 0.0 for a in "xyz"]
@@ -337,7 +348,7 @@ steps = {steps}
 
 [output]
 every = {steps}
-probes = ["kinetic_energy", "contacts", "walls"]
+probes = ["kinetic_energy", "contacts"{', "walls"' if walled else ""}]
 """
 
 
@@ -348,22 +359,27 @@ def run_mcdem(mcdem, folder, threads):
     rows = (folder / f"out-{threads}" / "probes.csv").read_text().splitlines()
     header, last = rows[0].split(","), rows[-1].split(",")
     value = dict(zip(header, map(float, last)))
-    walls = {a: abs(value[f"wall.{a}lo.f{a}"]) + abs(value[f"wall.{a}hi.f{a}"]) for a in "xyz"}
+    walls = {a: abs(value[f"wall.{a}lo.f{a}"]) + abs(value[f"wall.{a}hi.f{a}"]) for a in "xyz"} \
+        if "wall.xlo.fx" in value else None
     summary = tomllib.loads((folder / f"out-{threads}" / "summary.toml").read_text())
-    return seconds, {"kinetic": value["kinetic_energy"], "contacts": value["contacts"],
-                     "walls": walls, "neighbour": summary["stages"]["neighbour"]["seconds"],
-                     "builds": summary["run"]["rebuilds"]}
+    state = {"kinetic": value["kinetic_energy"], "contacts": value["contacts"],
+             "neighbour": summary["stages"]["neighbour"]["seconds"],
+             "builds": summary["run"]["rebuilds"]}
+    return seconds, {**state, "walls": walls} if walls else state
 
 
-def lammps_input(data, box, dt, skin, steps, wall_modulus):
+def lammps_input(data, box, dt, skin, steps, wall_modulus, walled=True):
     pair, wall = lammps_pair_coeffs(wall_modulus)
     fixes = "".join(f"fix w{a} all wall/gran granular {wall} {a}plane {box[a][0]!r} {box[a][1]!r}"
                     f" contacts\nvariable f{a} atom abs(f_w{a}[{2 + 'xyz'.index(a)}])\n"
                     f"compute f{a} all reduce sum v_f{a}\ncompute c{a} all reduce sum f_w{a}[1]\n"
-                    for a in "xyz")
+                    for a in "xyz") if walled else ""
+    walls = " c_cx c_cy c_cz c_fx c_fy c_fz" if walled else ""
+    # Without walls the box follows the grains (shrink-wrapped, no closer than the data file's).
+    boundary = "f f f" if walled else "m m m"
     return f"""units si
 atom_style sphere
-boundary f f f
+boundary {boundary}
 comm_modify vel yes
 read_data {data}
 pair_style granular
@@ -375,7 +391,7 @@ neigh_modify delay 0 every 1 check yes
 compute rotation all erotate/sphere
 compute contacts all contact/atom
 compute pairs all reduce sum c_contacts
-thermo_style custom step atoms ke c_rotation c_pairs c_cx c_cy c_cz c_fx c_fy c_fz
+thermo_style custom step atoms ke c_rotation c_pairs{walls}
 thermo_modify format float %.10g
 thermo {steps}
 run {steps}
@@ -398,10 +414,11 @@ def run_peer(executable, name, mpirun, folder, ranks):
 
 def run_lammps(lammps, mpirun, folder, ranks):
     row, seconds, neighbour = run_peer(lammps, "lammps", mpirun, folder, ranks)
-    wall_contacts = row["cx"] + row["cy"] + row["cz"]
-    return seconds, {"kinetic": row["KinEng"] + row["rotation"],
-                     "contacts": row["pairs"] / 2 + wall_contacts, "pairs": row["pairs"] / 2,
-                     "walls": {a: row[f"f{a}"] for a in "xyz"}, **neighbour}
+    state = {"kinetic": row["KinEng"] + row["rotation"], "pairs": row["pairs"] / 2, **neighbour}
+    if "cx" not in row:  # drifting, without walls
+        return seconds, {**state, "contacts": row["pairs"] / 2}
+    return seconds, {**state, "contacts": row["pairs"] / 2 + row["cx"] + row["cy"] + row["cz"],
+                     "walls": {a: row[f"f{a}"] for a in "xyz"}}
 
 
 def liggghts_input(data, box, dt, skin, steps):
@@ -451,6 +468,10 @@ def main():
     parser.add_argument("--liggghts", default="/usr/bin/liggghts")
     parser.add_argument("--mpirun", default="/usr/bin/mpirun")
     parser.add_argument("--no-liggghts", action="store_true")
+    parser.add_argument("--drift", type=float, metavar="REBUILDS",
+                        help="take the walls away and give every grain one velocity along x, "
+                             "so that each code rebuilds its list about REBUILDS times: the "
+                             "neighbour stages on the same run (LAMMPS only)")
     parser.add_argument("--work", default=str(ROOT / "out" / "peers"),
                         help="folder for the packing, inputs and logs")
     args = parser.parse_args()
@@ -462,7 +483,7 @@ def main():
     if not lammps:
         print(f"run_peers: skipped, LAMMPS ({args.lammps}) is not installed")
         return 0
-    liggghts = None if args.no_liggghts else shutil.which(args.liggghts)
+    liggghts = None if args.no_liggghts or args.drift else shutil.which(args.liggghts)
     if not liggghts and not args.no_liggghts:
         print(f"run_peers: LIGGGHTS ({args.liggghts}) is not installed; LAMMPS only")
     if max(workers) > 1 and not shutil.which(args.mpirun):
@@ -490,6 +511,8 @@ def main():
     box, count, smallest, mean, density = read_packing(data)
     dt = 0.5 * 0.2 * rayleigh_time(smallest, density, YOUNGS_MODULUS, POISSON_RATIO)
     skin = 0.1 * mean
+    # A rebuild each time the grains have moved half the skin.
+    drift = None if args.drift is None else args.drift * 0.5 * skin / (args.steps * dt)
 
     wall_modulus, check = model_check(work, density, lammps, liggghts)
     print(f"\n{count} grains, {args.steps} steps of {dt:.4g} s, skin {skin:.4g} m, "
@@ -499,9 +522,15 @@ def main():
     for line in check:
         print("  " + line)
 
-    (folder / "scene.toml").write_text(mcdem_scene("packing.data", box, dt, skin, args.steps))
-    (folder / "lammps.in").write_text(lammps_input("packing.data", box, dt, skin, args.steps,
-                                                   wall_modulus))
+    runs_on = "packing.data"
+    if drift is not None:
+        print(f"no walls, every grain drifting at {drift:.4g} m/s along x")
+        runs_on = "drifting.data"
+        drifting_copy(data, folder / runs_on, drift)
+    (folder / "scene.toml").write_text(mcdem_scene(runs_on, box, dt, skin, args.steps,
+                                                   drift is None))
+    (folder / "lammps.in").write_text(lammps_input(runs_on, box, dt, skin, args.steps,
+                                                   wall_modulus, drift is None))
     (folder / "liggghts.in").write_text(liggghts_input("packing.data", box, dt, skin, args.steps))
 
     # On a shared machine a code's speed drifts by tens of percent within minutes: the codes run
