@@ -51,6 +51,32 @@ is of the contact forces and the integration alone. Both end in the same state: 
 in mcdem against 301 490 in LAMMPS, kinetic energies within 0.2 %, wall loads equal to five digits.
 """
 
+PEERS_DRIFT_LAST_RUN = """\
+### The neighbour stage on a run that rebuilds
+
+Last run: `bench/peers/run_peers.py --drift 20 --repeats 3`, with the code of commit 1c20fee,
+2026-12-24, on the same machine (load average 0.9–1.5), LAMMPS only: the packing above without
+its walls and every grain moving at 11.7 m/s along x (a Velocities section of the data file), so
+that both codes rebuild their lists 31 times in the 1000 steps of the same run. Freed of its walls
+the packing spreads: 14 337 contacts in mcdem against 14 152 in LAMMPS at the end (from 301 494),
+kinetic energies equal to four digits. mcdem's neighbour stage is `summary.toml`'s
+`stages.neighbour`, its displacement checks every step included; LAMMPS' is the Neigh row of its
+timing table.
+
+| code | workers | neighbour stage [s] | builds | ms per build | share of the loop |
+|---|---|---|---|---|---|
+| mcdem | 1 thread | 1.878 | 31 | 60.6 | 20.1 % |
+| LAMMPS | 1 rank | 1.131 | 31 | 36.5 | 6.0 % |
+| mcdem | 2 threads | 1.241 | 31 | 40.0 | 24.5 % |
+| LAMMPS | 2 ranks | 0.542 | 31 | 17.5 | 6.9 % |
+
+A rebuild costs mcdem 1.7 times LAMMPS' on one worker and 2.3 times on two; the loop as a whole
+is still 2.02 and 1.55 times as fast. Of mcdem's rebuild, by `perf` on the one-thread run: the
+Verlet rows about half, carrying the springs to the new list (`ContactState::release` and
+`rebuild`, the items and their offsets) about a third, the space-filling reorder, the grid and
+the page faults of the new arrays the rest.
+"""
+
 CHOICES = """\
 ## Choices in the contact batch
 
@@ -94,6 +120,13 @@ What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against
   few tens of kB came from the heap, which kept it resident once freed, and the peak at 10⁶
   grains rose to 474 bytes a grain. Giving the free heap back after each build instead
   (`malloc_trim`) cost more than the one pass saved.
+- A row of at most 32 partners goes into index order by each partner's rank among them, counted
+  in vector loops without branches, instead of a sort, whose comparisons mispredict on rows of
+  eight: 28.6–29.5 against 30.9–31.9 ms a build at 10⁵ grains (three alternating rounds). Longer
+  rows, a large grain's, are sorted: the counts grow as the square of the row.
+- The stencil's kept flags are 32-bit, as wide as the grain indices the compaction reads beside
+  them, not bytes: with the carried springs' test for set bits made word by word, the neighbour
+  stage of the drifting run below (`run_peers.py --drift 20`) 1.86 against 1.97 s.
 """
 
 NOT_TAKEN = """\
@@ -119,6 +152,16 @@ and dropped; none changed a result unless it says so.
 - A law-of-cosines form of the Boussinesq term: about a quarter fewer flops in the term, but close
   contact points lose precision and results change; considered, not built.
 - The contact blocks handed to the threads dynamically: no faster on two threads.
+- The neighbour rows' chunks of cells handed to the threads as they finish, for a packing that
+  fills its grid unevenly: no faster (the drifting run's neighbour stage on two threads,
+  1.19–1.29 against 1.24–1.31 s).
+- The kept candidates of a stencil compressed sixteen at a time in an AVX-512 register: no faster
+  than the scalar compaction (`neighbor_list_build`, 28.3–29.1 against 28.4–29.3 ms).
+- The twin entry's induced sum written beside each entry by the sums stage, so that the
+  multiple-contact items read it in order instead of through the mirror index: slower
+  (`step/multi_contact_lagged`, 10⁵ grains, 36.8–39.3 against 34.9–35.6 ms): the scattered
+  stores stall the sums stage more than the gathers cost the items. Prefetching the twins' sums
+  for a whole batch, or the next grain's partners in the sums stage, was no faster.
 - In a periodic cell, each list entry's image found at the rebuild (a one-byte code) and every
   item shifted by it, without rounding and without splitting a batch into runs: slower than
   rounding the items of the grains that reach through a face (`step/hertz_mindlin_periodic`,
@@ -543,8 +586,12 @@ def peers(build, quick, asked):
         output = run(arguments)
         text += [f"`bench/peers/run_peers.py {'--quick' if quick else '--repeats 3'}` "
                  "(bench/peers/README.md):", "", "```"] + output.strip().splitlines() + ["```", ""]
+        output = run(arguments + ["--drift", "20"])
+        text += ["### The neighbour stage on a run that rebuilds", "",
+                 f"`bench/peers/run_peers.py {'--quick' if quick else '--repeats 3'} --drift 20`:",
+                 "", "```"] + output.strip().splitlines() + ["```", ""]
     else:
-        text += [PEERS_LAST_RUN]
+        text += [PEERS_LAST_RUN, PEERS_DRIFT_LAST_RUN]
     return text
 
 
