@@ -58,7 +58,7 @@ Last run: `bench/peers/run_peers.py --drift 20 --repeats 3`, with the code of co
 2026-12-24, on the same machine (load average 0.9–1.5), LAMMPS only: the packing above without
 its walls and every grain moving at 11.7 m/s along x (a Velocities section of the data file), so
 that both codes rebuild their lists 31 times in the 1000 steps of the same run. Freed of its walls
-the packing spreads: 14 337 contacts in mcdem against 14 152 in LAMMPS at the end (from 301 494),
+the packing spreads: 14 337 contacts in mcdem against 14 152 in LAMMPS at the end (from about 3·10⁵),
 kinetic energies equal to four digits. mcdem's neighbour stage is `summary.toml`'s
 `stages.neighbour`, its displacement checks every step included; LAMMPS' is the Neigh row of its
 timing table.
@@ -71,10 +71,14 @@ timing table.
 | LAMMPS | 2 ranks | 0.542 | 31 | 17.5 | 6.9 % |
 
 A rebuild costs mcdem 1.7 times LAMMPS' on one worker and 2.3 times on two; the loop as a whole
-is still 2.02 and 1.55 times as fast. Of mcdem's rebuild, by `perf` on the one-thread run: the
-Verlet rows about half, carrying the springs to the new list (`ContactState::release` and
-`rebuild`, the items and their offsets) about a third, the space-filling reorder, the grid and
-the page faults of the new arrays the rest.
+is still 2.02 and 1.55 times as fast. Of mcdem's neighbour stage, by `perf` on the one-thread
+run: the Verlet rows and the carrying of the springs to the new list (`ContactState::release`
+and `rebuild`, the items and their offsets) about a third each, the page faults of the new
+arrays a tenth, the displacement checks and the space-filling reorder about a twentieth each.
+The same run without the reorder (the grains left in their order, a measurement only) took
+1.72 against 1.82–1.85 s. A quarter of LAMMPS' time, 9 ms a build, would take rows that test
+each pair once, as LAMMPS' half list does, and a carry that does not search the old rows for
+every new entry.
 """
 
 CHOICES = """\
