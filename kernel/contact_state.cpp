@@ -43,9 +43,8 @@ template <class T> void carry(AlignedVector<T>& values, const OldEntries& old_en
 }
 
 // Whether a value has a bit set: a pair whose carried values are all +0 is left out, and gets
-// exactly those zeros back (−0 is kept).
-// Word by word, without a branch: a byte loop that stops at the first set byte runs all 24
-// bytes of every zero spring, the most common value.
+// exactly those zeros back (−0 is kept). Word by word, without a branch: a byte loop that stops
+// at the first set byte runs all 24 bytes of every zero spring, the most common value.
 template <class T> bool has_bits(const T& value) {
   static_assert(sizeof(T) % sizeof(std::uint64_t) == 0, "whole words");
   std::uint64_t words[sizeof(T) / sizeof(std::uint64_t)];

@@ -91,8 +91,8 @@ struct StencilCopy {
     const double* __restrict cr = radius.data();
     std::uint32_t* __restrict in = kept.data();
     std::uint8_t* __restrict through_face = shifted.data();
-    // A local bound: a byte store may alias the member, which would then be reloaded every
-    // candidate and keep the loop from vectorising.
+    // A local bound: the flags' integer stores may alias the member, which would then be
+    // reloaded every candidate and keep the loop from vectorising.
     const std::uint32_t candidates = size;
     for (std::uint32_t k = 0; k < candidates; ++k) {
       const Vec3 d{cx[k] - xi.x, cy[k] - xi.y, cz[k] - xi.z};
