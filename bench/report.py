@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """Runs mcdem's benchmarks and writes their tables to docs/performance.md.
 
-    bench/report.py [--quick] [--build DIR] [--out FILE] [--peers]
+    bench/report.py [--quick] [--build DIR] [--out FILE] [--sizes] [--peers]
 
 Runs, in this order: the hydrogel reference case with both models (`build/mcdem run`), the stage
 benchmarks (`build/bench/mcdem_stages`), the multiple-contact model against the classical step
-(`build/bench/multi_contact_cost`), the machine's bounds (`build/bench/machine_bounds`) and, with
+(`build/bench/multi_contact_cost`), the machine's bounds (`build/bench/machine_bounds`), with
+--sizes the grain-step against the packing's size (bench/grain_step_by_size.py) and, with
 --peers and LAMMPS installed, the comparison with LAMMPS and LIGGGHTS (bench/peers/run_peers.py).
 Every table names its command, and the page names the commit, date and machine.
 
@@ -79,6 +80,25 @@ The same run without the reorder (the grains left in their order, a measurement 
 1.72 against 1.82–1.85 s. A quarter of LAMMPS' time, 9 ms a build, would take rows that test
 each pair once, as LAMMPS' half list does, and a carry that does not search the old rows for
 every new entry.
+"""
+
+# The grain-step against the packing's size packs 10⁶ grains (two minutes and more): run with
+# --sizes; otherwise the page carries the last run of the same command.
+SIZES_LAST_RUN = """\
+Last run: `bench/grain_step_by_size.py`, with the code of commit 5ea48f4, 2026-12-24, on the same
+machine (quiet): settled packings from `mcdem pack --seed 1`, at rest, the scene `mcdem pack`
+writes, `mcdem run --threads 1`, fastest of three.
+
+| grains | steps | particle-steps/s | contact forces [ns a grain-step] | integration [ns a grain-step] | rebuilds |
+|---|---|---|---|---|---|
+| 10000 | 4000 | 11.55 M | 73.4 | 10.2 | 0 |
+| 100000 | 400 | 10.01 M | 86.7 | 9.5 | 0 |
+| 1000000 | 100 | 8.10 M | 102.5 | 13.4 | 0 |
+
+Fastest over slowest: 1.43. The integration streams 392 bytes a grain, 10 ns at the streaming
+bound above: at 10⁶ grains it runs at 1.3 times that bound, from memory; at 10⁴ and 10⁵ its
+arrays come partly from the caches. The contact forces grow by 40 % from 10⁴ to 10⁶ grains: their
+loads of each partner's values, which the caches hold for the smaller packings, wait on memory.
 """
 
 CHOICES = """\
@@ -161,6 +181,9 @@ and dropped; none changed a result unless it says so.
   1.19–1.29 against 1.24–1.31 s).
 - The kept candidates of a stencil compressed sixteen at a time in an AVX-512 register: no faster
   than the scalar compaction (`neighbor_list_build`, 28.3–29.1 against 28.4–29.3 ms).
+- Two sources a pass in the Boussinesq sums, their chains through the square root and the
+  division interleaved (each target still takes its sources in order): slower
+  (`multi_contact_stage/lagged`, 1.54–1.55 against 1.48–1.49 ms at 10⁴ grains).
 - The twin entry's induced sum written beside each entry by the sums stage, so that the
   multiple-contact items read it in order instead of through the mirror index: slower
   (`step/multi_contact_lagged`, 10⁵ grains, 36.8–39.3 against 34.9–35.6 ms): the scattered
@@ -599,6 +622,21 @@ def peers(build, quick, asked):
     return text
 
 
+def grain_step_by_size(build, quick, asked):
+    text = ["## The grain-step against the packing's size", ""]
+    if asked:
+        arguments = [ROOT / "bench" / "grain_step_by_size.py", "--mcdem", build / "mcdem"]
+        arguments += ["--sizes", "10000,100000", "--repeats", "1"] if quick else []
+        output = run(arguments)
+        table = output[output.index("`mcdem run"):]
+        text += [f"`bench/grain_step_by_size.py{' --sizes 10000,100000 --repeats 1' if quick else ''}`"
+                 ": settled packings from `mcdem pack --seed 1`, at rest, the scene `mcdem pack` "
+                 "writes, " + table.strip(), ""]
+    else:
+        text += [SIZES_LAST_RUN]
+    return text
+
+
 def summary(headline):
     """The headline numbers of the tables below, for the README."""
     def ratios(mode):
@@ -627,6 +665,8 @@ def main():
                                       "with --quick)")
     parser.add_argument("--peers", action="store_true",
                         help="also run bench/peers/run_peers.py (needs LAMMPS)")
+    parser.add_argument("--sizes", action="store_true",
+                        help="also run bench/grain_step_by_size.py (packs 10^6 grains)")
     args = parser.parse_args()
     build = Path(args.build).resolve()
     out = Path(args.out) if args.out else (
@@ -653,6 +693,7 @@ def main():
         body += periodic_cost(build / "bench" / "mcdem_stages", args.quick)
         body += multi_contact_cost(build / "bench" / "multi_contact_cost", args.quick, headline)
         body += machine_bounds(build / "bench" / "machine_bounds", args.quick, headline)
+        body += grain_step_by_size(build, args.quick, args.sizes)
         body += peers(build, args.quick, args.peers)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(head + summary(headline) + body) + "\n" + CHOICES + "\n" + NOT_TAKEN)
