@@ -12,40 +12,18 @@ list rarely, so the table is of the step itself; the rebuilds column says how ma
     bench/grain_step_by_size.py --sizes 10000,100000 --repeats 5
 """
 import argparse
-import re
-import subprocess
 import sys
 import tomllib
 from pathlib import Path
+
+# The packings and scenes are made as the scaling study makes them (bench/scaling.py).
+from scaling import model_scene, packing, run
 
 ROOT = Path(__file__).resolve().parent.parent
 
 # Steps per size: about 4·10⁷ grain-steps a run, and no fewer than 100 steps.
 GRAIN_STEPS = 40_000_000
 FEWEST_STEPS = 100
-
-
-def run(command, cwd):
-    done = subprocess.run([str(c) for c in command], cwd=cwd, capture_output=True, text=True)
-    if done.returncode != 0:
-        sys.exit(f"grain_step_by_size: `{' '.join(map(str, command))}` failed "
-                 f"({done.returncode}):\n{done.stdout}\n{done.stderr}")
-    return done.stdout
-
-
-def packed_scene(mcdem, work, grains, steps):
-    """The scene of a settled packing of `grains`, made once, set to `steps` steps."""
-    data = work / f"packing-{grains}.data"
-    scene = work / f"packing-{grains}.toml"
-    if not data.exists():
-        print(f"packing {grains} grains with mcdem pack ...", flush=True)
-        run([mcdem, "pack", "--count", grains, "--seed", 1, "-o", data.name], work)
-    text, count = re.subn(r"(?m)^steps = \d+$", f"steps = {steps}", scene.read_text())
-    if count != 1:
-        sys.exit(f"grain_step_by_size: {scene} has no single `steps = N` line to set")
-    runs = work / f"run-{grains}.toml"
-    runs.write_text(text)
-    return runs
 
 
 def main():
@@ -64,11 +42,11 @@ def main():
     rows = []
     for grains in (int(s) for s in args.sizes.split(",")):
         steps = max(FEWEST_STEPS, GRAIN_STEPS // grains)
-        scene = packed_scene(mcdem, work, grains, steps)
+        scene = model_scene(packing(mcdem, grains, work, None), "classical", steps)
         fastest = None
         for _ in range(args.repeats):
             out = work / f"out-{grains}"
-            run([mcdem, "run", scene.name, "--threads", 1, "--overwrite", "--out", out.name], work)
+            run([mcdem, "run", scene, "--threads", 1, "--overwrite", "--out", out])
             summary = tomllib.loads((out / "summary.toml").read_text())
             if fastest is None or summary["run"]["seconds"] < fastest["run"]["seconds"]:
                 fastest = summary
