@@ -184,6 +184,9 @@ and dropped; none changed a result unless it says so.
 - Two sources a pass in the Boussinesq sums, their chains through the square root and the
   division interleaved (each target still takes its sources in order): slower
   (`multi_contact_stage/lagged`, 1.54–1.55 against 1.48–1.49 ms at 10⁴ grains).
+- The multiple-contact items' pass that sets δ_eff kept scalar instead of GCC's vector gathers:
+  the same (`multi_contact_cost 100000`, lagged, 35.1–35.3 against 35.3–35.6 ms a step); so was
+  stage one's row geometry kept scalar.
 - The twin entry's induced sum written beside each entry by the sums stage, so that the
   multiple-contact items read it in order instead of through the mirror index: slower
   (`step/multi_contact_lagged`, 10⁵ grains, 36.8–39.3 against 34.9–35.6 ms): the scattered
