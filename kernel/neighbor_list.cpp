@@ -70,9 +70,9 @@ struct StencilCopy {
       if (grain.size() < size) {
         for (auto* a : {&x, &y, &z, &radius})
           a->resize(2 * size);
-        kept.resize(2 * size);
+        for (auto* a : {&grain, &kept})
+          a->resize(2 * size);
         shifted.resize(2 * size);
-        grain.resize(2 * size);
       }
       // A few grains a run: a plain loop, not a library copy per array.
       for (std::uint32_t k = first, to = at; k < last; ++k, ++to) {
