@@ -135,8 +135,8 @@ def rayleigh_time(radius, density, e, nu):
 
 def drifting_copy(data, to, velocity):
     """The packing of `data` with every grain moving at `velocity` along x: a Velocities section,
-    which mcdem and LAMMPS read alike."""
-    text = Path(data).read_text()
+    which mcdem and LAMMPS read alike, in place of any the file had."""
+    text = Path(data).read_text().split("\nVelocities", 1)[0]
     atoms = text.split("Atoms", 1)[1].split("\n", 1)[1]
     ids = [line.split()[0] for line in atoms.splitlines() if line.split("#")[0].split()]
     rows = "".join(f"{i} {velocity!r} 0.0 0.0 0.0 0.0 0.0\n" for i in ids)
@@ -359,13 +359,14 @@ def run_mcdem(mcdem, folder, threads):
     rows = (folder / f"out-{threads}" / "probes.csv").read_text().splitlines()
     header, last = rows[0].split(","), rows[-1].split(",")
     value = dict(zip(header, map(float, last)))
-    walls = {a: abs(value[f"wall.{a}lo.f{a}"]) + abs(value[f"wall.{a}hi.f{a}"]) for a in "xyz"} \
-        if "wall.xlo.fx" in value else None
     summary = tomllib.loads((folder / f"out-{threads}" / "summary.toml").read_text())
     state = {"kinetic": value["kinetic_energy"], "contacts": value["contacts"],
              "neighbour": summary["stages"]["neighbour"]["seconds"],
              "builds": summary["run"]["rebuilds"]}
-    return seconds, {**state, "walls": walls} if walls else state
+    if "wall.xlo.fx" in value:  # a walled run
+        state["walls"] = {a: abs(value[f"wall.{a}lo.f{a}"]) + abs(value[f"wall.{a}hi.f{a}"])
+                          for a in "xyz"}
+    return seconds, state
 
 
 def lammps_input(data, box, dt, skin, steps, wall_modulus, walled=True):
@@ -414,11 +415,12 @@ def run_peer(executable, name, mpirun, folder, ranks):
 
 def run_lammps(lammps, mpirun, folder, ranks):
     row, seconds, neighbour = run_peer(lammps, "lammps", mpirun, folder, ranks)
-    state = {"kinetic": row["KinEng"] + row["rotation"], "pairs": row["pairs"] / 2, **neighbour}
-    if "cx" not in row:  # drifting, without walls
-        return seconds, {**state, "contacts": row["pairs"] / 2}
-    return seconds, {**state, "contacts": row["pairs"] / 2 + row["cx"] + row["cy"] + row["cz"],
-                     "walls": {a: row[f"f{a}"] for a in "xyz"}}
+    state = {"kinetic": row["KinEng"] + row["rotation"], "pairs": row["pairs"] / 2,
+             "contacts": row["pairs"] / 2, **neighbour}
+    if "cx" in row:  # a walled run: its wall contacts count too
+        state["contacts"] += row["cx"] + row["cy"] + row["cz"]
+        state["walls"] = {a: row[f"f{a}"] for a in "xyz"}
+    return seconds, state
 
 
 def liggghts_input(data, box, dt, skin, steps):
