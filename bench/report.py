@@ -85,19 +85,19 @@ every new entry.
 # The grain-step against the packing's size packs 10⁶ grains (two minutes and more): run with
 # --sizes; otherwise the page carries the last run of the same command.
 SIZES_LAST_RUN = """\
-Last run: `bench/grain_step_by_size.py`, with the code of commit 5ea48f4, 2026-12-24, on the same
-machine (quiet): settled packings from `mcdem pack --seed 1`, at rest, the scene `mcdem pack`
+Last run: `bench/grain_step_by_size.py`, with the code of commit 39c9231, 2026-12-24, on the same
+machine (load average 1.9 before it): settled packings from `mcdem pack --seed 1`, at rest, the scene `mcdem pack`
 writes, `mcdem run --threads 1`, fastest of three.
 
 | grains | steps | particle-steps/s | contact forces [ns a grain-step] | integration [ns a grain-step] | rebuilds |
 |---|---|---|---|---|---|
-| 10000 | 4000 | 11.55 M | 73.4 | 10.2 | 0 |
-| 100000 | 400 | 10.01 M | 86.7 | 9.5 | 0 |
-| 1000000 | 100 | 8.10 M | 102.5 | 13.4 | 0 |
+| 10000 | 4000 | 11.40 M | 74.3 | 10.4 | 0 |
+| 100000 | 400 | 9.77 M | 88.6 | 9.7 | 0 |
+| 1000000 | 100 | 8.04 M | 102.9 | 13.8 | 0 |
 
-Fastest over slowest: 1.43. The integration streams 392 bytes a grain, 10 ns at the streaming
-bound above: at 10⁶ grains it runs at 1.3 times that bound, from memory; at 10⁴ and 10⁵ its
-arrays come partly from the caches. The contact forces grow by 40 % from 10⁴ to 10⁶ grains: their
+Fastest over slowest: 1.42. The integration streams 392 bytes a grain, 10 ns at the streaming
+bound above: at 10⁶ grains it runs at 1.4 times that bound, from memory; at 10⁴ and 10⁵ its
+arrays come partly from the caches. The contact forces grow by 38 % from 10⁴ to 10⁶ grains: their
 loads of each partner's values, which the caches hold for the smaller packings, wait on memory.
 """
 
