@@ -227,6 +227,9 @@ template <class Model, bool one_material>
   const double* __restrict pair_normal_0 = columns.normal_parameters[0].data();
   const double* __restrict pair_normal_1 = columns.normal_parameters[1].data();
   static_assert(max_normal_parameters == 2, "the loop reads each normal parameter's column");
+  const PairConstants shared_pair{
+      pair_modulus[0],  pair_shear_modulus[0], pair_damping[0], pair_friction[0],
+      pair_rolling[0], {pair_normal_0[0], pair_normal_1[0]}};
 
   // ivdep, not omp simd: under omp simd GCC keeps the law's small structs in per-lane memory
   // and gives up; the entries are independent, which is all ivdep asserts.
@@ -304,16 +307,15 @@ template <class Model, bool one_material>
     if constexpr (Model::has_tangential) spring = {springs[k].x, springs[k].y, springs[k].z};
     double normal_state = 0.0;
     if constexpr (Model::keeps_normal_state) normal_state = normal_states[k];
-    std::size_t pair_index = 0;
+    PairConstants pair = shared_pair;
     if constexpr (!one_material) {
       const std::uint32_t material_a = i_is_a ? material[i] : material[j];
       const std::uint32_t material_b = i_is_a ? material[j] : material[i];
-      pair_index = material_a * material_count + material_b;
+      const std::size_t pair_index = material_a * material_count + material_b;
+      pair = {pair_modulus[pair_index], pair_shear_modulus[pair_index],
+              pair_damping[pair_index], pair_friction[pair_index],
+              pair_rolling[pair_index], {pair_normal_0[pair_index], pair_normal_1[pair_index]}};
     }
-    const PairConstants pair{
-        pair_modulus[pair_index], pair_shear_modulus[pair_index],
-        pair_damping[pair_index], pair_friction[pair_index],
-        pair_rolling[pair_index], {pair_normal_0[pair_index], pair_normal_1[pair_index]}};
     const ContactForce cf =
         Model::evaluate(g, motion_a, motion_b, r_star, m_star, pair, spring, normal_state, dt);
     if constexpr (Model::induced_overlap) kept_elastic[k] = touches ? cf.elastic_normal_force : 0.0;

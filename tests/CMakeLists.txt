@@ -51,3 +51,11 @@ add_test(NAME hostile_replay
                  --mcdem $<TARGET_FILE:mcdem> --corpus ${CMAKE_CURRENT_SOURCE_DIR}/hostile
                  ${replay_limits})
 set_tests_properties(hostile_replay PROPERTIES LABELS hostile TIMEOUT 1200)
+
+# The force stages' vector loops, every model's, still compiled to vector code
+# (tools/check_vector_loops.py); an unoptimised or instrumented build vectorises nothing.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT MCDEM_SANITIZE)
+  add_test(NAME vector_loops COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_vector_loops.py
+                                     $<TARGET_FILE:mcdem>)
+  set_tests_properties(vector_loops PROPERTIES LABELS vector_loops)
+endif()
