@@ -58,6 +58,14 @@ void* map_array(std::size_t bytes) {
   // Only advice: where the system gives no such pages the array works in small ones.
   madvise(array, length, MADV_HUGEPAGE);
 #endif
+#ifdef MADV_POPULATE_WRITE
+  // The tail's small pages faulted in by one call rather than one fault each: on a
+  // paravirtualised machine a fault is a few microseconds, and a 10⁵-grain rebuild's tails took
+  // about a thousand. Where the system lacks the call (Linux before 5.14) they fault as before.
+  const std::size_t huge_part = length / huge_page_bytes * huge_page_bytes;
+  if (length > huge_part)
+    madvise(static_cast<char*>(array) + huge_part, length - huge_part, MADV_POPULATE_WRITE);
+#endif
   return array;
 }
 

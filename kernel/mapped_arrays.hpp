@@ -9,6 +9,8 @@
 // 4 KiB pages several times slower than reused heap pages; a 2 MiB page takes one fault for 512
 // of them. Only the 2 MiB-aligned part of a mapping can use such pages, so the mapping starts on
 // a 2 MiB boundary; its tail is in ordinary pages, so nothing beyond the array is made resident.
+// The tail is made resident when it is mapped, in one call, and so lies on the socket of the
+// mapping thread: less than 2 MiB an array, against a fault per 4 KiB page otherwise.
 #include <cstddef>
 
 namespace mcdem {
