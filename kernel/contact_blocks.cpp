@@ -3,28 +3,29 @@
 #include "kernel/parallel.hpp"
 #include "kernel/prefix_sum.hpp"
 
-#include <algorithm>
-
 namespace mcdem {
 
-namespace {
-// Row i's entries evaluated by their partners: partners in [block_start(i), i), a run of the
-// sorted row.
-std::uint32_t entries_evaluated_by_partners(const NeighborList& list, std::size_t i) {
-  const auto first = list.partners.begin() + list.offsets[i];
-  const auto last = list.partners.begin() + list.offsets[i + 1];
-  const auto run_begin = std::lower_bound(first, last, static_cast<std::uint32_t>(block_start(i)));
-  const auto run_end = std::lower_bound(run_begin, last, static_cast<std::uint32_t>(i));
-  return static_cast<std::uint32_t>(run_end - run_begin);
+// Counted, not searched: a binary search's comparisons mispredict on rows of eight.
+PartnerRun run_evaluated_by_partners(const NeighborList& list, std::size_t i) {
+  const std::uint32_t row_begin = list.offsets[i], row_end = list.offsets[i + 1];
+  const std::uint32_t* partners = list.partners.data();
+  const auto first_in_block = static_cast<std::uint32_t>(block_start(i));
+  const auto grain = static_cast<std::uint32_t>(i);
+  std::uint32_t below_block = 0, below_grain = 0;
+  for (std::uint32_t s = row_begin; s < row_end; ++s) {
+    below_block += partners[s] < first_in_block;
+    below_grain += partners[s] < grain;
+  }
+  return {row_begin + below_block, row_begin + below_grain};
 }
-} // namespace
 
 AlignedVector<std::uint32_t> spring_offsets(const NeighborList& list) {
   const std::size_t n = list.size();
   AlignedVector<std::uint32_t> offsets(n + 1);
   offsets[0] = 0;
   parallel_for(n, [&](std::size_t i) {
-    offsets[i + 1] = list.offsets[i + 1] - list.offsets[i] - entries_evaluated_by_partners(list, i);
+    const PartnerRun skipped = run_evaluated_by_partners(list, i);
+    offsets[i + 1] = list.offsets[i + 1] - list.offsets[i] - (skipped.last - skipped.first);
   });
   inclusive_scan_in_parallel(offsets);
   return offsets;
@@ -36,7 +37,8 @@ std::size_t spring_slot(const NeighborList& list, const AlignedVector<std::uint3
   if (evaluated_by_partner(i, j)) return no_spring;
   const std::size_t position = s - list.offsets[i];
   if (j < block_start(i)) return offsets[i] + position;
-  return offsets[i] + position - entries_evaluated_by_partners(list, i);
+  const PartnerRun skipped = run_evaluated_by_partners(list, i);
+  return offsets[i] + position - (skipped.last - skipped.first);
 }
 
 ContactItems contact_items(const NeighborList& list, bool with_entries) {
@@ -52,13 +54,11 @@ ContactItems contact_items(const NeighborList& list, bool with_entries,
   if (with_entries) items.entry.resize(count);
   parallel_for(list.size(), [&](std::size_t i) {
     std::uint32_t k = items.offsets[i];
-    for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
-      const std::uint32_t j = list.partners[s];
-      if (evaluated_by_partner(i, j)) continue;
-      items.grain[k] = static_cast<std::uint32_t>(i), items.partner[k] = j;
+    for_each_slot_entry(list, i, [&](std::uint32_t s) {
+      items.grain[k] = static_cast<std::uint32_t>(i), items.partner[k] = list.partners[s];
       if (with_entries) items.entry[k] = s;
       ++k;
-    }
+    });
   });
   return items;
 }

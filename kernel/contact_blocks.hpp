@@ -27,6 +27,23 @@ inline bool evaluated_by_partner(std::size_t i, std::size_t j) {
   return j < i && j >= block_start(i);
 }
 
+// Row i's entries evaluated by their partners: those of partners in [block_start(i), i), the
+// entries [first, last) of the sorted row. The row's other entries are its grain's slots, in order.
+struct PartnerRun {
+  std::uint32_t first, last;
+};
+PartnerRun run_evaluated_by_partners(const NeighborList& list, std::size_t i);
+
+// Calls visit(s) for each entry s of row i that its grain evaluates, in row order: one per slot.
+template <class Visit>
+void for_each_slot_entry(const NeighborList& list, std::size_t i, Visit&& visit) {
+  const PartnerRun skipped = run_evaluated_by_partners(list, i);
+  for (std::uint32_t s = list.offsets[i]; s < skipped.first; ++s)
+    visit(s);
+  for (std::uint32_t s = skipped.last; s < list.offsets[i + 1]; ++s)
+    visit(s);
+}
+
 AlignedVector<std::uint32_t> spring_offsets(const NeighborList& list);
 
 inline constexpr std::size_t no_spring = std::numeric_limits<std::size_t>::max();

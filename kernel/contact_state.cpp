@@ -60,6 +60,31 @@ std::uint32_t carried_pair(const CarriedHistory& h, std::uint32_t a, std::uint32
   const std::uint32_t lower = std::min(a, b), upper = std::max(a, b);
   return find_entry(h.offsets, h.upper, lower, upper, true);
 }
+
+// The carried pairs of one new grain's old grain, looked up by the row's partners in turn. Its
+// pairs towards higher old grains are its own ascending run of the history, and the partners of
+// a new row, ascending, are mostly ascending in the old numbering too (the reorder moves few
+// grains): a place that moves forward through the run finds them, back to the run's start only
+// where the old numbering turns back. A pair of a lower old grain is in that grain's run.
+class CarriedRow {
+public:
+  CarriedRow(const CarriedHistory& h, std::uint32_t old_grain) : h_(h), grain_(old_grain) {
+    if (h.offsets.empty() || old_grain + 1 >= h.offsets.size()) return;
+    first_ = at_ = h.offsets[old_grain], last_ = h.offsets[old_grain + 1];
+  }
+  std::uint32_t find(std::uint32_t old_partner) {
+    if (old_partner < grain_) return carried_pair(h_, grain_, old_partner);
+    if (old_partner < previous_) at_ = first_;
+    previous_ = old_partner;
+    while (at_ < last_ && h_.upper[at_] < old_partner)
+      ++at_;
+    return at_ < last_ && h_.upper[at_] == old_partner ? at_ : no_entry;
+  }
+
+private:
+  const CarriedHistory& h_;
+  std::uint32_t grain_, first_ = 0, at_ = 0, last_ = 0, previous_ = 0;
+};
 } // namespace
 
 // A spring is ξ of its pair in canonical order (the lower index first,
@@ -81,27 +106,30 @@ CarriedHistory ContactState::release(NeighborList old_list, const ContactHistory
   for (auto* v : {&multi.overlap, &multi.induced_sum, &multi.wall_overlap, &multi.wall_induced_sum})
     free_storage(*v);
   // Calls visit(s, slot) for each entry s of old grain q's row towards a higher grain, with the
-  // slot of its spring and normal state (the lower grain evaluates the pair, so the slot
-  // exists), and counts the entries that carry something.
+  // slot of its spring and normal state, and counts the entries that carry something. Those
+  // entries end the sorted row, and their grain evaluates them (the lower grain of a pair inside
+  // a block does), so their slots end the grain's.
   const bool slots = springs || states;
-  const auto carried_entries = [&](std::size_t q, auto&& visit) {
-    std::size_t slot = slots ? items.offsets[q] : 0;
+  const auto carried_entries = [&, springs, states, mc, slots](std::size_t q, auto&& visit) {
+    const std::uint32_t* partners = old_list.partners.data();
+    const std::uint32_t row_end = old_list.offsets[q + 1];
+    const std::uint32_t first_upper = static_cast<std::uint32_t>(
+        std::upper_bound(partners + old_list.offsets[q], partners + row_end,
+                         static_cast<std::uint32_t>(q)) -
+        partners);
+    const std::size_t slot_end = slots ? items.offsets[q + 1] : row_end;
     std::uint32_t count = 0;
-    for (std::uint32_t s = old_list.offsets[q]; s < old_list.offsets[q + 1]; ++s) {
-      const std::uint32_t p = old_list.partners[s];
-      const bool evaluated = !evaluated_by_partner(q, p);
-      if (p > q) {
-        bool any = springs && has_bits(grain_springs[slot]);
-        any = any || (states && has_bits(grain_normal_states[slot]));
-        if (mc) {
-          const std::uint32_t twin = multi.mirror[s];
-          any = any || has_bits(multi.effective_overlap[s]) ||
-                has_bits(multi.effective_overlap[twin]) || has_bits(multi.elastic_force[s]) ||
-                has_bits(multi.elastic_force[twin]);
-        }
-        if (any) visit(s, slot), ++count;
+    for (std::uint32_t s = first_upper; s < row_end; ++s) {
+      const std::size_t slot = slot_end - (row_end - s);
+      bool any = springs && has_bits(grain_springs[slot]);
+      any = any || (states && has_bits(grain_normal_states[slot]));
+      if (mc) {
+        const std::uint32_t twin = multi.mirror[s];
+        any = any || has_bits(multi.effective_overlap[s]) ||
+              has_bits(multi.effective_overlap[twin]) || has_bits(multi.elastic_force[s]) ||
+              has_bits(multi.elastic_force[twin]);
       }
-      slot += evaluated;
+      if (any) visit(s, slot), ++count;
     }
     return count;
   };
@@ -171,13 +199,16 @@ void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
     resize_for_parallel_fill(grain_springs, new_offsets.back());
     // Every new slot gets its pair's spring, and −ξ when the reorder gives the other grain of the
     // pair the lower index (ξ_ba = −ξ_ab). Grain i's slots are written by grain i only.
+    const bool have_old = !h.springs.empty();
     parallel_for(n, [&](std::size_t i) {
       std::size_t slot = new_offsets[i];
+      const std::uint32_t old_i = new_to_old[i];
+      CarriedRow carried(h, old_i);
       for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
         const std::uint32_t j = new_list.partners[s];
         if (evaluated_by_partner(i, j)) continue;
-        const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[j];
-        const std::uint32_t c = h.springs.empty() ? no_entry : carried_pair(h, old_i, old_j);
+        const std::uint32_t old_j = new_to_old[j];
+        const std::uint32_t c = have_old ? carried.find(old_j) : no_entry;
         const bool swapped = (i < j) != (old_i < old_j);
         grain_springs[slot++] = c == no_entry ? Vec3{} : swapped ? -h.springs[c] : h.springs[c];
       }
@@ -190,13 +221,14 @@ void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
   if (kept.normal_states) {
     resize_for_parallel_fill(grain_normal_states, new_offsets.back());
     // Every new slot gets its pair's value, whichever grain the reorder made the lower.
+    const bool have_old = !h.normal_states.empty();
     parallel_for(n, [&](std::size_t i) {
       std::size_t slot = new_offsets[i];
+      CarriedRow carried(h, new_to_old[i]);
       for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
         const std::uint32_t j = new_list.partners[s];
         if (evaluated_by_partner(i, j)) continue;
-        const std::uint32_t c =
-            h.normal_states.empty() ? no_entry : carried_pair(h, new_to_old[i], new_to_old[j]);
+        const std::uint32_t c = have_old ? carried.find(new_to_old[j]) : no_entry;
         grain_normal_states[slot++] = c == no_entry ? 0.0 : h.normal_states[c];
       }
     });
@@ -211,9 +243,11 @@ void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
     resize_for_parallel_fill(multi.elastic_force, new_list.partners.size());
     const bool have_old = !h.lower_effective.empty();
     parallel_for(n, [&](std::size_t i) {
+      const std::uint32_t old_i = new_to_old[i];
+      CarriedRow carried(h, old_i);
       for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
-        const std::uint32_t old_i = new_to_old[i], old_j = new_to_old[new_list.partners[s]];
-        const std::uint32_t c = have_old ? carried_pair(h, old_i, old_j) : no_entry;
+        const std::uint32_t old_j = new_to_old[new_list.partners[s]];
+        const std::uint32_t c = have_old ? carried.find(old_j) : no_entry;
         const bool lower = old_i < old_j;
         multi.effective_overlap[s] = c == no_entry ? 0.0
                                      : lower       ? h.lower_effective[c]
