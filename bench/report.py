@@ -351,6 +351,7 @@ def stage_tables(stages, quick, headline):
     sizes = ["10000"] if quick else ["10000", "100000"]
     grains = "|".join(sizes)
     filter_classical = (f"(cell_grid_build|neighbor_list_build|space_filling_reorder|"
+                        f"contact_history_carry|"
                         f"contact_forces/hertz_mindlin|integration|step/hertz_mindlin|"
                         f"multi_contact_stage/lagged)/"
                         f"grains:({grains})/threads:1")
@@ -366,6 +367,7 @@ def stage_tables(stages, quick, headline):
     stages_shown = [("neighbour update: cell grid", "cell_grid_build"),
                     ("neighbour update: Verlet rows", "neighbor_list_build"),
                     ("neighbour update: space-filling reorder", "space_filling_reorder"),
+                    ("neighbour update: contact history carried", "contact_history_carry"),
                     ("contact forces", "contact_forces/hertz_mindlin"),
                     ("integration (two half kicks and a drift)", "integration"),
                     ("**whole step**", "step/hertz_mindlin")]
@@ -539,6 +541,10 @@ def stage_needs(entries, candidates, contacts, lanes):
          "9 flops a candidate"),
         ("space-filling reorder", "space_filling_reorder", 2 * 152 + 4, 0, (0, 0),
          "every per-grain array (152 bytes) read and written"),
+        ("contact history carried", "contact_history_carry", 36 * entries + 28 * contacts + 12,
+         0, (0, 0), "old and new rows read, the springs of each row's upper entries read, each "
+         "carried pair (its upper grain and spring) written and read, the new springs and items "
+         "written"),
         ("contact forces", "contact_forces/hertz_mindlin",
          11 * 8 + 6 * 8 + items * (8 + 2 * 24), 8 * items + 100 * contacts / 2,
          (contacts / 2, contacts / 2),
