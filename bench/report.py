@@ -117,6 +117,13 @@ runs against the other choice:
 - The multiple-contact partners are prefetched for the whole batch at once, not a distance
   ahead: the lagged step of `multi_contact_cost` at 10⁵ grains about 5 % faster, the same at
   10⁴. For the classical scalar passes this shape measured slower.
+- With one material the law's loop reads the pair constants once, before the loop, not at
+  index 0 in every item: read in the loop they kept GCC from vectorising it for the
+  multiple-contact model with rolling resistance (and Walton–Braun with friction and rolling),
+  9 of the 80 compiled loops, which then ran scalar at the same bits. Vectorised,
+  `contact_forces/multi_contact_lagged` at 10⁴ grains took 2.72–2.75 against 3.32–3.39 ms.
+  `tools/check_vector_loops.py` (the `vector_loops` test) fails when any compiled loop of the
+  force stages has fewer packed than scalar arithmetic instructions.
 
 ## Choices in the neighbour rows
 
@@ -151,6 +158,19 @@ What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against
 - The stencil's kept flags are 32-bit, as wide as the grain indices the compaction reads beside
   them, not bytes: with the carried springs' test for set bits made word by word, the neighbour
   stage of the drifting run below (`run_peers.py --drift 20`) 1.86 against 1.97 s.
+
+## Choices in the rebuild's memory and carry
+
+- A mapped array's tail, the part past its last whole 2 MiB page, is made resident in one call
+  (`madvise` with `MADV_POPULATE_WRITE`, `kernel/mapped_arrays.cpp`) instead of a fault per
+  4 KiB page: the drifting run took 47.6 thousand page faults, 18.6 thousand after; its neighbour
+  stage 1.74–1.76 against 1.85–1.91 s on one thread, and `memory_per_grain 1000000` six steps
+  with two rebuilds in 2.08–2.09 against 2.21–2.22 s, the peak unchanged.
+- A new row's carried pairs are found by a place that moves forward through its old grain's run
+  of the history, back to the run's start only where the old numbering turns back, not by a
+  binary search each; the release walks only a row's entries towards higher grains, whose slots
+  end the grain's; the run of a row's entries its partners evaluate is counted, not searched for
+  (`contact_history_carry`, 10⁵ grains: 21.0–21.6 against 23.2–24.0 ms).
 """
 
 NOT_TAKEN = """\
@@ -211,6 +231,17 @@ and dropped; none changed a result unless it says so.
   guard, the displacement since the last rebuild) in one pass instead of four: the same time on
   one and two threads (`mcdem run` of a 10⁵-grain packing, 300 steps: 3.00–3.01 against
   3.01–3.12 s, and 1.65–1.68 against 1.68–1.70 s).
+- The mappings a rebuild frees kept for its later maps of about the same length, instead of being
+  unmapped: 51 against 61 ms a build of the drifting run, but the old springs then stay resident
+  through the list build, and the peak at 10⁶ grains rose from 430 to 712 bytes a grain.
+- The reach test and the copy of the kept pairs' motion in one pass: slower
+  (`contact_forces/hertz_mindlin`, 0.78–0.80 against 0.755–0.757 ms at 10⁴ grains, 9.09–9.55
+  against 8.73–8.77 ms at 10⁵): every item then copies the motion, kept or not.
+- The multiple-contact stage's normal and δ_L copied in order by the touching compaction, so that
+  the law's loop does not gather them: within the noise (`contact_forces/multi_contact_lagged`,
+  2.64–2.66 against 2.68–2.71 ms at 10⁴ grains, 32.4–32.5 against 32.9–33.9 ms at 10⁵).
+- The rebuild's slot loops split into the row's two runs of evaluated entries instead of testing
+  each entry: slower (`contact_history_carry`, 22.2–22.6 against 21.0–21.2 ms at 10⁵ grains).
 """
 
 
