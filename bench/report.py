@@ -55,8 +55,8 @@ in mcdem against 301 490 in LAMMPS, kinetic energies within 0.2 %, wall loads eq
 PEERS_DRIFT_LAST_RUN = """\
 ### The neighbour stage on a run that rebuilds
 
-Last run: `bench/peers/run_peers.py --drift 20 --repeats 3`, with the code of commit 1c20fee,
-2026-12-24, on the same machine (load average 0.9–1.5), LAMMPS only: the packing above without
+Last run: `bench/peers/run_peers.py --drift 20 --repeats 3`, with the code of commit 951354f,
+2026-12-24, on the same machine (load average 1.0–1.3), LAMMPS only: the packing above without
 its walls and every grain moving at 11.7 m/s along x (a Velocities section of the data file), so
 that both codes rebuild their lists 31 times in the 1000 steps of the same run. Freed of its walls
 the packing spreads: 14 337 contacts in mcdem against 14 152 in LAMMPS at the end (from about 3·10⁵),
@@ -66,20 +66,20 @@ timing table.
 
 | code | workers | neighbour stage [s] | builds | ms per build | share of the loop |
 |---|---|---|---|---|---|
-| mcdem | 1 thread | 1.878 | 31 | 60.6 | 20.1 % |
-| LAMMPS | 1 rank | 1.131 | 31 | 36.5 | 6.0 % |
-| mcdem | 2 threads | 1.241 | 31 | 40.0 | 24.5 % |
-| LAMMPS | 2 ranks | 0.542 | 31 | 17.5 | 6.9 % |
+| mcdem | 1 thread | 1.695 | 31 | 54.7 | 19.2 % |
+| LAMMPS | 1 rank | 1.065 | 31 | 34.3 | 6.8 % |
+| mcdem | 2 threads | 1.134 | 31 | 36.6 | 23.0 % |
+| LAMMPS | 2 ranks | 0.537 | 31 | 17.3 | 6.9 % |
 
-A rebuild costs mcdem 1.7 times LAMMPS' on one worker and 2.3 times on two; the loop as a whole
-is still 2.02 and 1.55 times as fast. Of mcdem's neighbour stage, by `perf` on the one-thread
-run: the Verlet rows and the carrying of the springs to the new list (`ContactState::release`
-and `rebuild`, the items and their offsets) about a third each, the page faults of the new
-arrays a tenth, the displacement checks and the space-filling reorder about a twentieth each.
-The same run without the reorder (the grains left in their order, a measurement only) took
-1.72 against 1.82–1.85 s. A quarter of LAMMPS' time, 9 ms a build, would take rows that test
-each pair once, as LAMMPS' half list does, and a carry that does not search the old rows for
-every new entry.
+A rebuild costs mcdem 1.6 times LAMMPS' on one worker and 2.1 times on two; the loop as a whole
+is still 1.78 and 1.58 times as fast. Of mcdem's rebuild, timed phase by phase on the one-thread
+run (a measurement only): the cell grid and the Verlet rows 26 ms, the carrying of the springs
+to the new list 23 ms (`ContactState::release` 10 ms, `rebuild` with the items 13 ms), the
+space-filling reorder 4 ms; on two threads 17, 16 and 3 ms. A quarter of LAMMPS' time, 9 ms a
+build, would take rows that test each pair once, as LAMMPS' half list does, and a carry that
+writes less fresh memory: stores into newly mapped pages are about a third of its samples under
+`perf`, and it runs at 19 times its streaming bound (`contact_history_carry` in the stage
+tables).
 """
 
 # The grain-step against the packing's size packs 10⁶ grains (two minutes and more): run with
