@@ -122,8 +122,9 @@ runs against the other choice:
   multiple-contact model with rolling resistance (and Walton–Braun with friction and rolling),
   9 of the 80 compiled loops, which then ran scalar at the same bits. Vectorised,
   `contact_forces/multi_contact_lagged` at 10⁴ grains took 2.72–2.75 against 3.32–3.39 ms.
-  `tools/check_vector_loops.py` (the `vector_loops` test) fails when any compiled loop of the
-  force stages has fewer packed than scalar arithmetic instructions.
+  `tools/check_vector_loops.py` (the `vector_loops` test of an AVX-512 build) fails when any
+  compiled loop of the force stages has no more packed than scalar arithmetic instructions. For
+  AVX2 (`-march=x86-64-v3`) the same 9 loops still compile to scalar code.
 
 ## Choices in the neighbour rows
 

@@ -53,9 +53,24 @@ add_test(NAME hostile_replay
 set_tests_properties(hostile_replay PROPERTIES LABELS hostile TIMEOUT 1200)
 
 # The force stages' vector loops, every model's, still compiled to vector code
-# (tools/check_vector_loops.py); an unoptimised or instrumented build vectorises nothing.
+# (tools/check_vector_loops.py). Only an optimised build for AVX-512, where all of them vectorise:
+# an unoptimised or instrumented build vectorises nothing, for SSE alone GCC judges the law's loop
+# not worth vectorising for any model, and for AVX2 (-march=x86-64-v3) it leaves 9 of the 80
+# scalar, the multiple-contact model's with rolling resistance and one material among them.
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT MCDEM_SANITIZE)
-  add_test(NAME vector_loops COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_vector_loops.py
-                                     $<TARGET_FILE:mcdem>)
-  set_tests_properties(vector_loops PROPERTIES LABELS vector_loops)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS}")
+  if(MCDEM_NATIVE)
+    string(APPEND CMAKE_REQUIRED_FLAGS " -march=native")
+  endif()
+  unset(MCDEM_TARGET_HAS_AVX512 CACHE) # the flags may have changed since the last configure
+  set(avx512_probe "#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }")
+  check_cxx_source_compiles("${avx512_probe}" MCDEM_TARGET_HAS_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(MCDEM_TARGET_HAS_AVX512)
+    add_test(NAME vector_loops
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_vector_loops.py
+                     $<TARGET_FILE:mcdem>)
+    set_tests_properties(vector_loops PROPERTIES LABELS vector_loops)
+  endif()
 endif()

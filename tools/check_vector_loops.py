@@ -8,8 +8,10 @@ Each function whose name holds one of the patterns below is disassembled from th
 (`objdump`), and its packed floating-point arithmetic (mulpd, vaddps, vsqrtpd, ...) is counted
 against its scalar arithmetic (mulsd, vaddss, ...). A loop that vectorised has more packed than
 scalar instructions (160 against 40 at the least in the -march=native build for AVX-512); one
-that did not has none, or a few from straight-line code (23 against 152). Only the release build
-is checked: at -O1 nothing vectorises.
+that did not has none, or a few from straight-line code (23 against 152). tests/CMakeLists.txt
+runs it on the release build for AVX-512 only, where every one of these loops vectorises: at -O1
+nothing vectorises, for SSE alone GCC judges the law's loop not worth vectorising for any model,
+and for AVX2 (-march=x86-64-v3) it still leaves the 9 loops above scalar.
 
   check_vector_loops.py EXECUTABLE
 """
