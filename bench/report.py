@@ -124,7 +124,8 @@ runs against the other choice:
   `contact_forces/multi_contact_lagged` at 10⁴ grains took 2.72–2.75 against 3.32–3.39 ms.
   `tools/check_vector_loops.py` (the `vector_loops` test of an AVX-512 build) fails when any
   compiled loop of the force stages has no more packed than scalar arithmetic instructions. For
-  AVX2 (`-march=x86-64-v3`) the same 9 loops still compile to scalar code.
+  AVX2 (`-march=x86-64-v3`) the same models' loops for several materials, which gather the pair
+  constants, compile to scalar code.
 
 ## Choices in the neighbour rows
 

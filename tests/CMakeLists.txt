@@ -56,7 +56,8 @@ set_tests_properties(hostile_replay PROPERTIES LABELS hostile TIMEOUT 1200)
 # (tools/check_vector_loops.py). Only an optimised build for AVX-512, where all of them vectorise:
 # an unoptimised or instrumented build vectorises nothing, for SSE alone GCC judges the law's loop
 # not worth vectorising for any model, and for AVX2 (-march=x86-64-v3) it leaves 9 of the 80
-# scalar, the multiple-contact model's with rolling resistance and one material among them.
+# scalar: the multiple-contact model's with rolling resistance (and Walton-Braun's with friction
+# and rolling) for several materials, whose pair constants it would gather.
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT MCDEM_SANITIZE)
   include(CheckCXXSourceCompiles)
   set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS}")

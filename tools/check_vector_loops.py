@@ -11,7 +11,8 @@ scalar instructions (160 against 40 at the least in the -march=native build for 
 that did not has none, or a few from straight-line code (23 against 152). tests/CMakeLists.txt
 runs it on the release build for AVX-512 only, where every one of these loops vectorises: at -O1
 nothing vectorises, for SSE alone GCC judges the law's loop not worth vectorising for any model,
-and for AVX2 (-march=x86-64-v3) it still leaves the 9 loops above scalar.
+and for AVX2 (-march=x86-64-v3) it leaves the same models' loops for several materials scalar,
+whose pair constants it would gather.
 
   check_vector_loops.py EXECUTABLE
 """
