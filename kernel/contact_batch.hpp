@@ -227,9 +227,9 @@ template <class Model, bool one_material>
   const double* __restrict pair_normal_0 = columns.normal_parameters[0].data();
   const double* __restrict pair_normal_1 = columns.normal_parameters[1].data();
   static_assert(max_normal_parameters == 2, "the loop reads each normal parameter's column");
-  const PairConstants shared_pair{
-      pair_modulus[0],  pair_shear_modulus[0], pair_damping[0], pair_friction[0],
-      pair_rolling[0], {pair_normal_0[0], pair_normal_1[0]}};
+  const PairConstants shared_pair{pair_modulus[0], pair_shear_modulus[0],
+                                  pair_damping[0], pair_friction[0],
+                                  pair_rolling[0], {pair_normal_0[0], pair_normal_1[0]}};
 
   // ivdep, not omp simd: under omp simd GCC keeps the law's small structs in per-lane memory
   // and gives up; the entries are independent, which is all ivdep asserts.
