@@ -107,16 +107,12 @@ CarriedHistory ContactState::release(NeighborList old_list, const ContactHistory
     free_storage(*v);
   // Calls visit(s, slot) for each entry s of old grain q's row towards a higher grain, with the
   // slot of its spring and normal state, and counts the entries that carry something. Those
-  // entries end the sorted row, and their grain evaluates them (the lower grain of a pair inside
-  // a block does), so their slots end the grain's.
+  // entries end the sorted row, just after the run its partners evaluate, and their grain
+  // evaluates them (the lower grain of a pair inside a block does), so their slots end the grain's.
   const bool slots = springs || states;
   const auto carried_entries = [&, springs, states, mc, slots](std::size_t q, auto&& visit) {
-    const std::uint32_t* partners = old_list.partners.data();
     const std::uint32_t row_end = old_list.offsets[q + 1];
-    const std::uint32_t first_upper = static_cast<std::uint32_t>(
-        std::upper_bound(partners + old_list.offsets[q], partners + row_end,
-                         static_cast<std::uint32_t>(q)) -
-        partners);
+    const std::uint32_t first_upper = run_evaluated_by_partners(old_list, q).last;
     const std::size_t slot_end = slots ? items.offsets[q + 1] : row_end;
     std::uint32_t count = 0;
     for (std::uint32_t s = first_upper; s < row_end; ++s) {
