@@ -345,7 +345,7 @@ template <class Model, bool one_material>
   }
 }
 
-// The grains [first_grain, last_grain) of the block that starts at their block_start(): their
+// The grains [first_grain, last_grain) of one contact block (ContactBlocks::start()): their
 // items, and their springs when the model has them, are the spring slots from
 // state.items.offsets[first_grain] on.
 template <class Model>

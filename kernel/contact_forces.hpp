@@ -46,18 +46,17 @@ public:
             settings.domain.deforming() ? &settings.domain.gradient : nullptr,
             settings.multi_contact.coupling == Coupling::lagged};
     // Each block records its own contacts; joined in block order they are in grain order.
+    const ContactBlocks blocks(p.size());
     std::vector<ContactForceRecord> block_records;
-    if (record) block_records.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
+    if (record) block_records.resize(blocks.count());
     // Each block sums its contacts' virial, and the blocks are added in block order.
     std::vector<Virial> block_virials;
-    if (settings.virial)
-      block_virials.resize((p.size() + contact_block_grains - 1) / contact_block_grains);
+    if (settings.virial) block_virials.resize(blocks.count());
     const Tally tally = parallel_tally_ranges(
-        p.size(), contact_block_grains, [&](std::size_t first, std::size_t last, Tally& t) {
+        p.size(), blocks.grains(), [&](std::size_t first, std::size_t last, Tally& t) {
           static thread_local ContactBatch batch;
           static thread_local std::vector<GrainSums> block;
-          ContactForceRecord* block_record =
-              record ? &block_records[first / contact_block_grains] : nullptr;
+          ContactForceRecord* block_record = record ? &block_records[blocks.index(first)] : nullptr;
           block.assign(last - first, GrainSums{});
           batch.recording = block_record != nullptr;
           for (std::size_t run = first; run < last; run += batch_grains) {
@@ -65,16 +64,14 @@ public:
             evaluate_batch<Model>(run, run_end, p, materials, state, list, settings.domain,
                                   settings.dt, mc, batch);
             if (block_record) record_batch(batch, p, mc, *block_record);
-            if (settings.virial)
-              add_pair_virial(batch, p, mc, block_virials[first / contact_block_grains]);
+            if (settings.virial) add_pair_virial(batch, p, mc, block_virials[blocks.index(first)]);
             add_batch(batch, first, last, mc, block.data(), t);
           }
           for (std::size_t i = first; i < last; ++i)
             finish_grain(i, block[i - first], p, walls, materials, list, state, settings,
                          block_record, t);
           if (settings.virial)
-            add_wall_virial(first, last, p, walls, list, state,
-                            block_virials[first / contact_block_grains]);
+            add_wall_virial(first, last, p, walls, list, state, block_virials[blocks.index(first)]);
         });
     for (const Virial& v : block_virials)
       report.virial += v;

@@ -112,7 +112,7 @@ CarriedHistory ContactState::release(NeighborList old_list, const ContactHistory
   const bool slots = springs || states;
   const auto carried_entries = [&, springs, states, mc, slots](std::size_t q, auto&& visit) {
     const std::uint32_t row_end = old_list.offsets[q + 1];
-    const std::uint32_t first_upper = run_evaluated_by_partners(old_list, q).last;
+    const std::uint32_t first_upper = old_list.first_upper_entry(q);
     const std::size_t slot_end = slots ? items.offsets[q + 1] : row_end;
     std::uint32_t count = 0;
     for (std::uint32_t s = first_upper; s < row_end; ++s) {
@@ -191,6 +191,7 @@ void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
   });
 
   AlignedVector<std::uint32_t> new_offsets = spring_offsets(new_list);
+  const ContactBlocks blocks(n);
   if (kept.springs) {
     resize_for_parallel_fill(grain_springs, new_offsets.back());
     // Every new slot gets its pair's spring, and −ξ when the reorder gives the other grain of the
@@ -200,9 +201,10 @@ void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
       std::size_t slot = new_offsets[i];
       const std::uint32_t old_i = new_to_old[i];
       CarriedRow carried(h, old_i);
+      const ContactBlocks::Row row = blocks.row(i);
       for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
         const std::uint32_t j = new_list.partners[s];
-        if (evaluated_by_partner(i, j)) continue;
+        if (row.evaluated_by_partner(j)) continue;
         const std::uint32_t old_j = new_to_old[j];
         const std::uint32_t c = have_old ? carried.find(old_j) : no_entry;
         const bool swapped = (i < j) != (old_i < old_j);
@@ -221,9 +223,10 @@ void ContactState::rebuild(CarriedHistory history, const NeighborList& new_list,
     parallel_for(n, [&](std::size_t i) {
       std::size_t slot = new_offsets[i];
       CarriedRow carried(h, new_to_old[i]);
+      const ContactBlocks::Row row = blocks.row(i);
       for (std::uint32_t s = new_list.offsets[i]; s < new_list.offsets[i + 1]; ++s) {
         const std::uint32_t j = new_list.partners[s];
-        if (evaluated_by_partner(i, j)) continue;
+        if (row.evaluated_by_partner(j)) continue;
         const std::uint32_t c = have_old ? carried.find(new_to_old[j]) : no_entry;
         grain_normal_states[slot++] = c == no_entry ? 0.0 : h.normal_states[c];
       }

@@ -26,6 +26,16 @@ struct NeighborList {
 
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::size_t bytes() const;
+  // Row i's first entry towards a higher grain (a row is sorted): counted, not searched, since
+  // a binary search's comparisons mispredict on rows of eight.
+  std::uint32_t first_upper_entry(std::size_t i) const {
+    const std::uint32_t row_begin = offsets[i], row_end = offsets[i + 1];
+    const auto grain = static_cast<std::uint32_t>(i);
+    std::uint32_t below = 0;
+    for (std::uint32_t s = row_begin; s < row_end; ++s)
+      below += partners[s] < grain;
+    return row_begin + below;
+  }
 };
 
 // Pairs are kept while r_i + r_j − |x_j − x_i| > −margin, walls while r_i − h > −margin; in a

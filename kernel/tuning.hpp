@@ -8,12 +8,18 @@
 
 namespace mcdem::tuning {
 
-// Grains per contact block: a pair with both grains in one block is evaluated once, for both
-// (kernel/contact_blocks.hpp), and blocks are the unit handed to threads. Large enough that most
-// pairs fall inside a block (grains are in Morton order, so a block is a compact lump), small
+// Grains per contact block, aimed at: a pair with both grains in one block is evaluated once, for
+// both (kernel/contact_blocks.hpp), and blocks are the unit handed to threads. Large enough that
+// most pairs fall inside a block (grains are in Morton order, so a block is a compact lump), small
 // enough that a few dozen blocks share the cores of a 10⁵-grain run.
 // Benchmark: mcdem_stages --benchmark_filter='step/hertz_mindlin/grains:100000'
 inline constexpr std::size_t contact_block_grains = 2048;
+
+// The block count is a multiple of this (the blocks grow or shrink from the size aimed at to
+// make it so), so that 2, 4 or 8 threads of the static schedule get equal numbers of blocks.
+// With a fixed 2048 a 10⁵-grain run had 49 blocks, 25 for one thread and 24 for the other.
+// Benchmark: mcdem_stages --benchmark_filter='step/hertz_mindlin/grains:100000' on 1 and 2 threads
+inline constexpr std::size_t contact_block_multiple = 8;
 
 // Grains per batch of the force loop (kernel/contact_forces.hpp): their few thousand contact
 // items and the batch's arrays stay in the L2 cache between the passes over them.

@@ -4,6 +4,7 @@
 #include "io/files/hdf5_file.hpp"
 #include "io/files/input_error.hpp"
 #include "io/files/input_file.hpp"
+#include "kernel/contact_blocks.hpp"
 
 #include <fmt/format.h>
 
@@ -223,6 +224,8 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& simul
       hdf5::write_attribute<double>(root, fmt::format("walls.servo_since.{}", w),
                                     state.servo_since[w]);
     hdf5::write_attribute<double>(root, "dt", simulation.dt());
+    hdf5::write_attribute<std::uint64_t>(root, "contact_block_grains",
+                                         ContactBlocks(simulation.particles().size()).grains());
     hdf5::write_string_attribute(root, "effects", simulation.model().describe());
     hdf5::write_string_attribute(root, "wall_names", wall_names(simulation.walls()));
     for (const FingerprintEntry& entry : scene)
@@ -336,6 +339,14 @@ SimulationState read_checkpoint(const std::filesystem::path& file, const Simulat
     const ArrayReader read(file, root);
     for_each_array(state, read);
     if (normal_law(setup.model.normal).keeps_state) for_each_normal_state(state, read);
+    // The springs are laid out by contact blocks, whose size follows from the grain count by a
+    // rule of this build's: a checkpoint cut otherwise would be read into the wrong slots.
+    if (const auto written = hdf5::read_attribute<std::uint64_t>(root, "contact_block_grains"),
+        here = static_cast<std::uint64_t>(ContactBlocks(state.particles.size()).grains());
+        written != here)
+      refuse(file, fmt::format("contact_block_grains: the springs were laid out for blocks of {} "
+                               "grains, this mcdem cuts {} grains into blocks of {}",
+                               written, state.particles.size(), here));
     std::vector<Vec3> points, velocities, forces, torques;
     read("walls", "point", points), read("walls", "velocity", velocities);
     read("walls", "force", forces), read("walls", "torque", torques);

@@ -12,7 +12,7 @@
 namespace mcdem::io {
 
 inline constexpr const char* checkpoint_file_name = "checkpoint.h5";
-inline constexpr std::uint32_t checkpoint_format_version = 4;
+inline constexpr std::uint32_t checkpoint_format_version = 5;
 
 // `scene` is the fingerprint of the setup the run started from, `run` the run's identity.
 // Throws hdf5::Hdf5Error when the file cannot be written.

@@ -6,6 +6,7 @@
 #include "io/files/hdf5_file.hpp"
 #include "io/files/input_error.hpp"
 #include "io/scratch_folder.hpp"
+#include "kernel/contact_blocks.hpp"
 #include "tests/hdf5/packing.hpp"
 
 #include <fmt/format.h>
@@ -223,6 +224,18 @@ TEST(Checkpoint, OfAnotherVersionOrKindIsRefusedSayingSo) {
     hdf5::write_string_attribute(root, "format", "mcdem frames");
   });
   expect_refused_for(frames, setup, {frames.string() + ": not an mcdem checkpoint"});
+  // Written by a build that cuts the grains into other contact blocks: its springs sit in
+  // other slots, though their count may match.
+  const std::size_t grains = setup.particles.size();
+  const std::uint64_t here = ContactBlocks(grains).grains();
+  const auto other_cut = mark([&](hid_t root) {
+    hdf5::check(H5Adelete(root, "contact_block_grains"), "removing the block size");
+    hdf5::write_attribute<std::uint64_t>(root, "contact_block_grains", here + 1);
+  });
+  expect_refused_for(other_cut, setup,
+                     {fmt::format("contact_block_grains: the springs were laid out for blocks of "
+                                  "{} grains, this mcdem cuts {} grains into blocks of {}",
+                                  here + 1, grains, here)});
 }
 
 TEST(Checkpoint, ReplacesTheOldOneThroughATemporaryName) {

@@ -34,7 +34,8 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
   support::randomise_motion(setup.particles, 7);
   Simulation sim(std::move(setup));
   sim.run(3); // springs and last step's forces, so the sums are not zero
-  ASSERT_GT(sim.particles().size(), 2u * contact_block_grains);
+  const ContactBlocks blocks(sim.particles().size());
+  ASSERT_GT(blocks.count(), 2u);
 
   // One more evaluation on copies, from a state whose springs are known.
   Particles p = sim.particles();
@@ -78,7 +79,7 @@ TEST(MultiContactBlocks, EachGrainGetsThePairByPairSumOfItsContacts) {
       EXPECT_EQ(rows.elastic_force[s], cf.elastic_normal_force) << "pair " << a << "–" << b;
       oracle.add(a, b, g, cf);
       ++pairs;
-      inner += block_start(a) == block_start(b);
+      inner += blocks.index(a) == blocks.index(b);
     }
   }
   EXPECT_EQ(wrong_targets, 0u);

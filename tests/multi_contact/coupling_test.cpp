@@ -304,6 +304,7 @@ TEST(Coupling, BothEntriesOfEveryPairHoldTheSameBitsAcrossBlocks) {
   sim.run(5);
   const NeighborList& list = sim.neighbor_list();
   const MultiContactRows& rows = sim.contact_state().multi;
+  const ContactBlocks blocks(list.size());
   std::size_t mismatches = 0, loaded_inside = 0, loaded_across = 0;
   for (std::size_t i = 0; i < list.size(); ++i)
     for (std::uint32_t s = list.offsets[i]; s < list.offsets[i + 1]; ++s) {
@@ -313,7 +314,7 @@ TEST(Coupling, BothEntriesOfEveryPairHoldTheSameBitsAcrossBlocks) {
                     rows.elastic_force[s] != rows.elastic_force[twin] ||
                     !(rows.normal[s] == -rows.normal[twin]);
       if (rows.elastic_force[s] > 0.0)
-        ++(block_start(i) == block_start(j) ? loaded_inside : loaded_across);
+        ++(blocks.index(i) == blocks.index(j) ? loaded_inside : loaded_across);
     }
   EXPECT_EQ(mismatches, 0u);
   EXPECT_GT(loaded_inside, 1000u);
