@@ -16,7 +16,7 @@
 using namespace mcdem;
 
 namespace {
-// More grains than two blocks of the classical loop (2048, kernel/contact_forces.hpp), so pairs
+// More grains than two blocks of the classical loop (2048, kernel/contact_blocks.hpp), so pairs
 // inside and across blocks both occur. Under AddressSanitizer (CI builds it unoptimised) a step
 // costs ~40 times more; the shorter run still starts dense and still rebuilds and reorders.
 // A multiple-contact step costs several classical ones, so that run is shorter; it still
@@ -40,13 +40,12 @@ struct Outcome {
 };
 
 Outcome run_dense_packing(int threads, ModelChoice effects, double rolling_friction,
-                          const MultiContactSettings& multi_contact) {
+                          const MultiContactSettings& multi_contact, std::size_t grains) {
   test_threads::ScopedThreadCount scoped(threads);
   support::PackingScene scene;
   scene.model = effects;
   scene.skin_in_radii = 0.2; // the dense packing expands: still a rebuild every few steps
-  SimulationSetup setup =
-      support::packing_setup(support::PackingOptions::dense(grain_count, 7), scene);
+  SimulationSetup setup = support::packing_setup(support::PackingOptions::dense(grains, 7), scene);
   const model::NormalLaw law = normal_law(effects.normal);
   setup.materials = MaterialTable({scene.material}, {{0, 0, 0.5, 0.5, rolling_friction}},
                                   law.constants(effects.normal_parameters));
@@ -76,14 +75,16 @@ void expect_same_bits(const Outcome& reference, const Outcome& other) {
 }
 
 void check_invariance(ModelChoice effects, double rolling_friction,
-                      const MultiContactSettings& multi_contact = {}) {
-  const Outcome one = run_dense_packing(1, effects, rolling_friction, multi_contact);
+                      const MultiContactSettings& multi_contact = {},
+                      std::size_t grains = grain_count) {
+  const Outcome one = run_dense_packing(1, effects, rolling_friction, multi_contact, grains);
   // The run must exercise what the test claims: many contacts, several rebuilds with reorders.
   EXPECT_GT(one.contacts, 2 * one.particles.size());
   EXPECT_GE(one.rebuilds, 3u);
   for (int threads : {2, 3, 4}) {
     SCOPED_TRACE(threads);
-    expect_same_bits(one, run_dense_packing(threads, effects, rolling_friction, multi_contact));
+    expect_same_bits(one,
+                     run_dense_packing(threads, effects, rolling_friction, multi_contact, grains));
   }
 }
 } // namespace
@@ -94,6 +95,12 @@ TEST(ThreadInvariance, DensePackingWithFrictionIsBitIdenticalAt1234Threads) {
 
 TEST(ThreadInvariance, DensePackingWithRollingResistanceIsBitIdenticalAt1234Threads) {
   check_invariance(support::model_with(true, true, true, false), 0.05);
+}
+
+// From 8192 grains on the blocks are sized from the grain count to make their number a multiple
+// of eight: 10⁴ grains give eight blocks of 1250, which 3 threads split 3, 3 and 2.
+TEST(ThreadInvariance, TenThousandGrainsInBlocksSizedByTheirCountAreBitIdenticalAt1234Threads) {
+  check_invariance(support::model_with(true, true, false, false), 0.0, {}, 10'000);
 }
 
 // The linear normal law goes through the same loop with a stiffness of its own: 2.5e3 N/m is about
