@@ -127,6 +127,22 @@ runs against the other choice:
   AVX2 (`-march=x86-64-v3`) the same models' loops for several materials, which gather the pair
   constants, compile to scalar code.
 
+## Choices in the contact blocks
+
+- From 8192 grains on, the blocks' count is a multiple of eight (`tuning::contact_block_multiple`)
+  and their size follows from it, about 2048 grains (`ContactBlocks`,
+  `kernel/contact_blocks.hpp`); below, blocks of 2048. The schedule is static, so a count that
+  two, four or eight threads divide evenly shares the pairs out evenly: 10⁴ grains had five
+  blocks, three for one thread and two for the other. `step/hertz_mindlin` at 10⁴ grains on two
+  threads 0.540–0.551 against 0.612–0.626 ms, one thread the same; at 10⁵ grains, where 49
+  blocks of 2048 split 25 and 24, the same (5.10–5.26 against 5.12–5.27 ms). The cut still
+  follows from the grain count alone, so every thread count gives the same bits, but it moves
+  a run's bits from before (below 10⁻¹³ relative in a 10⁵-grain run's probes), and a checkpoint
+  records the block size its springs are laid out by.
+- A row's loops find its block once, not per entry: tested per entry through the cut, the
+  division made the contact history's carry slower (22.5–23.1 against 21.2–21.8 ms at 10⁵
+  grains). Once a row the carry measures 21.5–22.2 against 20.6–21.5 ms with blocks of 2048.
+
 ## Choices in the neighbour rows
 
 What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against the other choice
@@ -198,6 +214,14 @@ and dropped; none changed a result unless it says so.
 - A law-of-cosines form of the Boussinesq term: about a quarter fewer flops in the term, but close
   contact points lose precision and results change; considered, not built.
 - The contact blocks handed to the threads dynamically: no faster on two threads.
+- A grain's contact block found by libdivide's multiply and shift instead of a 32-bit division
+  once a row: no faster (`contact_history_carry`, 10⁵ grains).
+- Waiting threads spinning 1000 turns before they sleep (`GOMP_SPINCOUNT=1000`) instead of
+  sleeping at once: at 10⁴ grains the sleeping threads' wake-ups bound a two-thread step (its
+  integration stage is no faster on two threads than on one), and alone the spin made a
+  settled 10⁴-grain packing's 2000 steps 0.928 against 1.094 s; but beside a two-thread job they
+  took 2.408 against 1.900 s, 0.385 of the run alone against 0.576 (`bench/fair_share.py`,
+  fastest of three).
 - The neighbour rows' chunks of cells handed to the threads as they finish, for a packing that
   fills its grid unevenly: no faster (the drifting run's neighbour stage on two threads,
   1.19–1.29 against 1.24–1.31 s).
@@ -430,17 +454,20 @@ def stage_tables(stages, quick, headline):
 
     # Two threads: the same benchmark at 1 and 2 threads, interleaved so drift hits both alike.
     size = sizes[-1]
-    filter_threads = f"step/hertz_mindlin/grains:{size}/"
+    filter_threads = f"step/hertz_mindlin/grains:({'|'.join(sizes)})/"
     env = dict(os.environ, OMP_WAIT_POLICY="passive")
     arguments_note = "" if quick else " --benchmark_enable_random_interleaving=true"
     threads = google_benchmark(stages, filter_threads, quick, repetitions=6, env=env) if quick \
         else google_benchmark_interleaved(stages, filter_threads, env)
     load = load_before
-    one = threads[f"step/hertz_mindlin/grains:{size}/threads:1"]["ms"]
-    two = threads[f"step/hertz_mindlin/grains:{size}/threads:2"]["ms"]
+    def thread_times(grains):
+        return (threads[f"step/hertz_mindlin/grains:{grains}/threads:1"]["ms"],
+                threads[f"step/hertz_mindlin/grains:{grains}/threads:2"]["ms"])
+    one, two = thread_times(size)
     interleaved = "medians of six, the thread counts interleaved"
-    headline["threads"] = (f"speed-up {one / two:.2f} at {int(size):,} grains"
-                           .replace(",", " "))
+    headline["threads"] = "speed-up " + ", ".join(
+        f"{t[0] / t[1]:.2f} at {int(grains):,} grains".replace(",", " ")
+        for grains in reversed(sizes) for t in [thread_times(grains)])
     text += ["## Two threads", "",
              f"`OMP_WAIT_POLICY=passive build/bench/mcdem_stages "
              f"--benchmark_filter='{filter_threads}'{arguments_note}` "
@@ -448,7 +475,8 @@ def stage_tables(stages, quick, headline):
              f"{load:.2f} before it, this script's own runs included: two threads need "
              "the second core free of other jobs).",
              "", "| grains | 1 thread [ms] | 2 threads [ms] | speed-up |", "|---|---|---|---|",
-             f"| {int(size):,} | {one:.3g} | {two:.3g} | {one / two:.2f} |".replace(",", " "), "",
+             *[f"| {int(grains):,} | {t[0]:.3g} | {t[1]:.3g} | {t[0] / t[1]:.2f} |"
+               .replace(",", " ") for grains in sizes for t in [thread_times(grains)]], "",
              "More threads, the time of `mcdem run` by stage, runs beside other jobs and the "
              "thread binding: [scaling.md](scaling.md) (`bench/scaling.py`, "
              "`bench/fair_share.py`).", ""]
