@@ -258,7 +258,8 @@ and dropped; none changed a result unless it says so.
   one and two threads (`mcdem run` of a 10⁵-grain packing, 300 steps: 3.00–3.01 against
   3.01–3.12 s, and 1.65–1.68 against 1.68–1.70 s). At 10⁴ grains on two threads, where each
   loop's wake-up of the sleeping threads counts, the kick and the drift alone in one pass:
-  1.05–1.08 against 1.08–1.10 s for 2000 steps of a settled packing, 2–3 %.
+  1.05–1.08 against 1.08–1.10 s for 2000 steps of a settled packing, 2–3 %; with the two checks
+  in one pass as well, 1.04–1.05 against 1.08–1.10 s, 4 %, and the same at 10⁵ grains.
 - The mappings a rebuild frees kept for its later maps of about the same length, instead of being
   unmapped: 51 against 61 ms a build of the drifting run, but the old springs then stay resident
   through the list build, and the peak at 10⁶ grains rose from 430 to 712 bytes a grain.
