@@ -76,6 +76,26 @@ INSTANTIATE_TEST_SUITE_P(Effects, Restart,
                          ::testing::Values(hdf5_testing::classical(), hdf5_testing::with_rolling(),
                                            hdf5_testing::multi_contact()));
 
+// From 8192 grains on the contact blocks, by which the springs are laid out, are sized from the
+// grain count (10⁴ grains: eight blocks of 1250): a restart lays them out the same way.
+TEST(Checkpoint, RestartsARunWhoseBlocksAreSizedByItsGrainCountBitForBit) {
+  io::testing::ScratchFolder folder;
+  const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::with_rolling(), 10'000);
+  ASSERT_NE(ContactBlocks(setup.particles.size()).grains(), 2048u);
+  Simulation uninterrupted{SimulationSetup(setup)};
+  uninterrupted.run(40);
+  Simulation first{SimulationSetup(setup)};
+  first.run(20);
+  const auto file = folder.path() / checkpoint_file_name;
+  write_checkpoint(file, first, scene_fingerprint(setup), new_run_identity("scene.toml"));
+  const std::uint64_t rebuilds_before = first.rebuild_count();
+  Simulation continued(SimulationSetup(setup), read_checkpoint(file, setup));
+  expect_same_state(first, continued);
+  continued.run(20);
+  ASSERT_GT(continued.rebuild_count(), rebuilds_before) << "no rebuild after the restart";
+  expect_same_state(uninterrupted, continued);
+}
+
 // What read_checkpoint refused the file for, or "accepted".
 std::string refusal(const std::filesystem::path& file, const SimulationSetup& setup) {
   try {
