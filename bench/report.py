@@ -32,8 +32,8 @@ CASE = ROOT / "cases" / "hydrogel-compression"
 # The comparison with LAMMPS and LIGGGHTS needs both codes installed; where they are not, the page
 # carries the last run of the same command, with the commit and date it was run at.
 PEERS_LAST_RUN = """\
-Last run: `bench/peers/run_peers.py --repeats 3`, with the code of commit 60dee9e, 2026-12-24, on 2
-cores of an AMD EPYC (AVX-512, 24 GiB), quiet (load average below 1.5), LAMMPS (29 Sep 2021) from
+Last run: `bench/peers/run_peers.py --repeats 3`, with the code of commit 01ad55d, 2026-12-24, on 2
+cores of an AMD EPYC (AVX-512, 24 GiB), quiet (load average 1.1–1.6), LAMMPS (29 Sep 2021) from
 Debian 12 (LIGGGHTS was not installed for this run; its last figures, commit feb7a16 on
 2026-12-17 on a shared machine: mcdem 2.17 and 2.42 times as fast at one worker); 10⁵
 glass beads from `mcdem pack`, 1000 steps, the same Hertz–Mindlin model with Tsuji damping and
@@ -42,10 +42,10 @@ interleaved, median of three rounds (the rounds of each code within 1 %).
 
 | code | workers | loop time [s] | particle-steps/s | mcdem is faster by |
 |---|---|---|---|---|
-| mcdem | 1 thread | 9.89 | 10.1 M | – |
-| LAMMPS | 1 rank | 20.35 | 4.9 M | **2.06** |
-| mcdem | 2 threads | 5.26 | 19.0 M | – |
-| LAMMPS | 2 ranks | 10.11 | 9.9 M | 1.92 |
+| mcdem | 1 thread | 10.10 | 9.9 M | – |
+| LAMMPS | 1 rank | 20.78 | 4.8 M | **2.06** |
+| mcdem | 2 threads | 5.36 | 18.7 M | – |
+| LAMMPS | 2 ranks | 10.94 | 9.1 M | 2.04 |
 
 Neither code rebuilt its neighbour list in the 1000 steps of this settled packing, so the ratio
 is of the contact forces and the integration alone. Both end in the same state: 301 494 contacts
@@ -725,8 +725,8 @@ def summary(headline):
             f"lagged {ratios('multi-contact, lagged')}; "
             f"iterated to 1e-4 {ratios('multi-contact, iterated 1e-4')}; "
             f"lagged with mixed-precision sums {ratios('multi-contact, lagged, mixed')} |",
-            "| against LAMMPS, 10⁵ grains | mcdem 2.06 times as fast on one core, 1.92 on two "
-            "(commit 60dee9e, below) |",
+            "| against LAMMPS, 10⁵ grains | mcdem 2.06 times as fast on one core, 2.04 on two "
+            "(commit 01ad55d, below) |",
             ""]
 
 
