@@ -49,27 +49,33 @@ void expect_same_state(const Simulation& a, const Simulation& b) {
   }
 }
 
-class Restart : public ::testing::TestWithParam<ModelChoice> {};
-
-} // namespace
-
-TEST_P(Restart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
+// `before` steps, a checkpoint and a restart from it, then `after` steps with a rebuild among
+// them: the same state as `before + after` steps without the restart.
+void expect_restart_continues_bit_for_bit(const SimulationSetup& setup, std::uint64_t before,
+                                          std::uint64_t after) {
   io::testing::ScratchFolder folder;
-  const SimulationSetup setup = hdf5_testing::dense_setup(GetParam());
   Simulation uninterrupted{SimulationSetup(setup)};
-  uninterrupted.run(150);
+  uninterrupted.run(before + after);
 
   Simulation first{SimulationSetup(setup)};
-  first.run(70);
+  first.run(before);
   const auto file = folder.path() / checkpoint_file_name;
   write_checkpoint(file, first, scene_fingerprint(setup), new_run_identity("scene.toml"));
   const std::uint64_t rebuilds_before = first.rebuild_count();
   Simulation continued(SimulationSetup(setup), read_checkpoint(file, setup));
   expect_same_state(first, continued);
-  continued.run(80);
+  continued.run(after);
   ASSERT_GT(continued.rebuild_count(), rebuilds_before) << "no rebuild after the restart";
   expect_same_state(uninterrupted, continued);
   EXPECT_EQ(continued.last_report().multi.sweeps, uninterrupted.last_report().multi.sweeps);
+}
+
+class Restart : public ::testing::TestWithParam<ModelChoice> {};
+
+} // namespace
+
+TEST_P(Restart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
+  expect_restart_continues_bit_for_bit(hdf5_testing::dense_setup(GetParam()), 70, 80);
 }
 
 INSTANTIATE_TEST_SUITE_P(Effects, Restart,
@@ -79,21 +85,9 @@ INSTANTIATE_TEST_SUITE_P(Effects, Restart,
 // From 8192 grains on the contact blocks, by which the springs are laid out, are sized from the
 // grain count (10⁴ grains: eight blocks of 1250): a restart lays them out the same way.
 TEST(Checkpoint, RestartsARunWhoseBlocksAreSizedByItsGrainCountBitForBit) {
-  io::testing::ScratchFolder folder;
   const SimulationSetup setup = hdf5_testing::dense_setup(hdf5_testing::with_rolling(), 10'000);
   ASSERT_NE(ContactBlocks(setup.particles.size()).grains(), 2048u);
-  Simulation uninterrupted{SimulationSetup(setup)};
-  uninterrupted.run(40);
-  Simulation first{SimulationSetup(setup)};
-  first.run(20);
-  const auto file = folder.path() / checkpoint_file_name;
-  write_checkpoint(file, first, scene_fingerprint(setup), new_run_identity("scene.toml"));
-  const std::uint64_t rebuilds_before = first.rebuild_count();
-  Simulation continued(SimulationSetup(setup), read_checkpoint(file, setup));
-  expect_same_state(first, continued);
-  continued.run(20);
-  ASSERT_GT(continued.rebuild_count(), rebuilds_before) << "no rebuild after the restart";
-  expect_same_state(uninterrupted, continued);
+  expect_restart_continues_bit_for_bit(setup, 20, 20);
 }
 
 // What read_checkpoint refused the file for, or "accepted".
