@@ -27,7 +27,9 @@ struct NeighborList {
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::size_t bytes() const;
   // Row i's first entry towards a higher grain (a row is sorted): counted, not searched, since
-  // a binary search's comparisons mispredict on rows of eight.
+  // a binary search's comparisons mispredict on rows of eight. run_evaluated_by_partners counts
+  // the same beside the run's start, but needs the row's block: the contact history's release,
+  // which needs only this, measured 2–3 % slower through it (contact_history_carry, 10⁵ grains).
   std::uint32_t first_upper_entry(std::size_t i) const {
     const std::uint32_t row_begin = offsets[i], row_end = offsets[i + 1];
     const auto grain = static_cast<std::uint32_t>(i);
