@@ -402,12 +402,11 @@ bool Simulation::needs_rebuild() const {
     if (norm(walls_[w].point - wall_points_at_rebuild_[w]) > limit) return true;
   const Particles& p = particles_;
   if (!cell_deforms_) {
-    const double largest = parallel_max(p.size(), [&](std::size_t i) {
-      const double dx = p.x[i] - x_at_rebuild_[i], dy = p.y[i] - y_at_rebuild_[i],
-                   dz = p.z[i] - z_at_rebuild_[i];
-      return dx * dx + dy * dy + dz * dz;
-    });
-    return largest > limit * limit;
+    return parallel_count(p.size(), [&](std::size_t i) {
+             const double dx = p.x[i] - x_at_rebuild_[i], dy = p.y[i] - y_at_rebuild_[i],
+                          dz = p.z[i] - z_at_rebuild_[i];
+             return dx * dx + dy * dy + dz * dz > limit * limit;
+           }) > 0;
   }
   // A pair's separation has changed by at most both grains' moves beyond the affine flow plus
   // the flow's stretch of a separation within reach: that sum may use up the skin.
@@ -416,11 +415,10 @@ bool Simulation::needs_rebuild() const {
   const double reach = 2.0 * largest_radius_ + skin_ + force_settings_.multi_contact.gap;
   limit -= 0.5 * since.distortion() * reach;
   if (!(limit > 0.0)) return true;
-  const double largest = parallel_max(p.size(), [&](std::size_t i) {
-    const Vec3 carried = since.apply({x_at_rebuild_[i], y_at_rebuild_[i], z_at_rebuild_[i]});
-    return squared_norm(p.position(i) - carried);
-  });
-  return largest > limit * limit;
+  return parallel_count(p.size(), [&](std::size_t i) {
+           const Vec3 carried = since.apply({x_at_rebuild_[i], y_at_rebuild_[i], z_at_rebuild_[i]});
+           return squared_norm(p.position(i) - carried) > limit * limit;
+         }) > 0;
 }
 
 void Simulation::check_stability() const {
@@ -428,24 +426,24 @@ void Simulation::check_stability() const {
   const Particles& p = particles_;
   const double dt = force_settings_.dt;
   // A grain that crosses half its radius in one step has outrun every contact that should have
-  // stopped it; non-finite values score infinity.
-  const double worst = parallel_max(p.size(), [&](std::size_t i) {
-    const double travel = dt * norm(p.velocity(i)) / p.radius[i];
-    const bool finite =
-        std::isfinite(p.x[i] + p.y[i] + p.z[i] + travel + p.wx[i] + p.wy[i] + p.wz[i]);
-    return finite ? travel : HUGE_VAL;
-  });
-  if (worst <= 0.5) return;
+  // stopped it; a non-finite value fails the test too. The test has no branch, so that its loop
+  // over every grain vectorises.
+  const auto travel = [&](std::size_t i) { return dt * norm(p.velocity(i)) / p.radius[i]; };
+  const auto finite = [&](std::size_t i, double travelled) {
+    return std::isfinite(p.x[i] + p.y[i] + p.z[i] + travelled + p.wx[i] + p.wy[i] + p.wz[i]);
+  };
+  const auto unstable = [&](std::size_t i) {
+    const double travelled = travel(i);
+    return !finite(i, travelled) | !(travelled <= 0.5);
+  };
+  if (parallel_count(p.size(), unstable) == 0) return;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double travel = dt * norm(p.velocity(i)) / p.radius[i];
-    const bool finite =
-        std::isfinite(p.x[i] + p.y[i] + p.z[i] + travel + p.wx[i] + p.wy[i] + p.wz[i]);
-    if (finite && travel <= 0.5) continue;
+    if (!unstable(i)) continue;
     throw BlowUp(step_, time_, p.tag[i], neighbours_by_overlap(p, list_, i),
-                 finite ? "moved " + short_number(travel) +
-                              " radii in one step, more than the 0.5 "
-                              "that is stable"
-                        : "has a non-finite position, velocity or spin");
+                 finite(i, travel(i)) ? "moved " + short_number(travel(i)) +
+                                            " radii in one step, more than the 0.5 "
+                                            "that is stable"
+                                      : "has a non-finite position, velocity or spin");
   }
 }
 

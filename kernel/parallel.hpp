@@ -119,6 +119,16 @@ template <class Body> void parallel_for(std::size_t count, Body&& body) {
   failure.rethrow();
 }
 
+// Ranges of this many indices give each thread one range of [0, count): for a stage whose ranges
+// each keep a running state (a prefix sum, a histogram). Below minimum_parallel_count there is one
+// range. Where the cuts fall follows the thread count, so such a stage must give the same result
+// for any cut (integer counts, a stable order).
+inline std::size_t range_per_thread(std::size_t count) {
+  const std::size_t ranges =
+      count >= minimum_parallel_count() ? static_cast<std::size_t>(thread_count()) : 1;
+  return count == 0 ? 1 : (count + ranges - 1) / ranges;
+}
+
 // The largest value of f(index): max is exact and order-free, so the reduction is deterministic.
 template <class Value> double parallel_max(std::size_t count, Value&& value) {
   const auto n = static_cast<long long>(count);
@@ -140,6 +150,37 @@ template <class Value> double parallel_max(std::size_t count, Value&& value) {
   }
   failure.rethrow();
   return largest;
+}
+
+// How many indices satisfy `holds`, each thread counting one range in a plain loop: an integer
+// sum vectorises where parallel_max's floating-point maximum stays scalar (GCC may not reorder
+// it without -ffinite-math-only), which for a test on every grain each step is the difference.
+template <class Predicate> std::uint64_t parallel_count(std::size_t count, Predicate&& holds) {
+  const std::size_t range = range_per_thread(count);
+  const auto ranges = static_cast<long long>((count + range - 1) / range);
+  std::uint64_t total = 0;
+  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
+  LoopFailure failure;
+  {
+    LoopTimer timer;
+#pragma omp parallel if (parallel)
+    {
+#pragma omp for schedule(static) reduction(+ : total) nowait
+      for (long long r = 0; r < ranges; ++r) {
+        const std::size_t first = static_cast<std::size_t>(r) * range;
+        const std::size_t last = first + range < count ? first + range : count;
+        failure.guard([&] {
+          std::uint64_t in_range = 0;
+          for (std::size_t index = first; index < last; ++index)
+            in_range += holds(index) ? 1 : 0;
+          total += in_range;
+        });
+      }
+      timer.thread_finished();
+    }
+  }
+  failure.rethrow();
+  return total;
 }
 
 // Σ f(index) summed in fixed blocks and then over the blocks in order: the same bits for any
@@ -230,16 +271,6 @@ Tally parallel_tally_ranges(std::size_t count, std::size_t range, Body&& body) {
 template <class Body> Tally parallel_tally(std::size_t count, Body&& body) {
   return parallel_tally_ranges(count, 1,
                                [&](std::size_t first, std::size_t, Tally& t) { body(first, t); });
-}
-
-// Ranges of this many indices give each thread one range of [0, count): for a stage whose ranges
-// each keep a running state (a prefix sum, a histogram). Below minimum_parallel_count there is one
-// range. Where the cuts fall follows the thread count, so such a stage must give the same result
-// for any cut (integer counts, a stable order).
-inline std::size_t range_per_thread(std::size_t count) {
-  const std::size_t ranges =
-      count >= minimum_parallel_count() ? static_cast<std::size_t>(thread_count()) : 1;
-  return count == 0 ? 1 : (count + ranges - 1) / ranges;
 }
 
 // body(first, last) for [0, count) cut into ranges of `range` indices, in parallel.

@@ -9,6 +9,7 @@ mcdem_add_test_suite(kernel_tests
   neutral_effects_test.cpp
   mapped_arrays_test.cpp
   packing_test.cpp
+  parallel_count_test.cpp
   parallel_rebuild_test.cpp
   periodic_cell_test.cpp
   reorder_test.cpp

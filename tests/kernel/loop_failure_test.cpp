@@ -56,6 +56,12 @@ TEST(LoopFailure, EveryKindOfLoopPassesItsExceptionOn) {
                                          throw std::bad_alloc();
                                      }),
                  std::bad_alloc);
+    EXPECT_THROW(parallel_count(count,
+                                [](std::size_t i) {
+                                  if (i == failing) throw std::bad_alloc();
+                                  return true;
+                                }),
+                 std::bad_alloc);
     // A loop that does not throw after one that did gives its full result.
     EXPECT_EQ(parallel_max(count, [](std::size_t i) { return static_cast<double>(i); }),
               static_cast<double>(count - 1));
