@@ -52,6 +52,7 @@ public:
     // Each block sums its contacts' virial, and the blocks are added in block order.
     std::vector<Virial> block_virials;
     if (settings.virial) block_virials.resize(blocks.count());
+    WallLoads wall_loads(walls.empty() ? 0 : blocks.count(), walls.size());
     const Tally tally = parallel_tally_ranges(
         p.size(), blocks.grains(), [&](std::size_t first, std::size_t last, Tally& t) {
           static thread_local ContactBatch batch;
@@ -69,7 +70,7 @@ public:
           }
           for (std::size_t i = first; i < last; ++i)
             finish_grain(i, block[i - first], p, walls, materials, list, state, settings,
-                         block_record, t);
+                         block_record, wall_loads, blocks.index(first), t);
           if (settings.virial)
             add_wall_virial(first, last, p, walls, list, state, block_virials[blocks.index(first)]);
         });
@@ -81,10 +82,7 @@ public:
       report.multi.residual = tally.maxima[residual];
       report.multi.largest_induced = tally.maxima[induced];
     }
-    if (!walls.empty()) {
-      const StageScope stage(Stage::walls);
-      total_wall_loads(p, walls, list, state);
-    }
+    wall_loads.total(walls);
     return report;
   }
 
@@ -249,11 +247,13 @@ private:
     return unused;
   }
 
-  // The grain's wall contacts, then its totals: written only by this grain.
+  // The grain's wall contacts, then its totals: written only by this grain, and its loads on the
+  // walls, to its block's row.
   static void finish_grain(std::size_t i, const GrainSums& sums, Particles& p,
                            const std::vector<Wall>& walls, const MaterialTable& materials,
                            const NeighborList& list, ContactState& state,
-                           const ForceSettings& settings, ContactForceRecord* record, Tally& t) {
+                           const ForceSettings& settings, ContactForceRecord* record,
+                           WallLoads& wall_loads, std::size_t block_index, Tally& t) {
     Vec3 unused_spring;
     double unused_normal_state = 0.0;
     const Vec3 xi = p.position(i);
@@ -301,6 +301,7 @@ private:
       torque += cross(g.lever_a * g.normal, cf.tangential_on_a);
       if constexpr (Model::has_rolling) torque += cf.rolling_torque_on_a;
       state.wall_forces[w] = cf.force_on_a;
+      wall_loads.add(block_index, list.walls[w], wall, xi, ri, cf.force_on_a);
       if (record) {
         const Vec3 normal_force = -cf.normal_force * g.normal;
         record->wall_contacts.push_back({static_cast<std::uint32_t>(i), list.walls[w],

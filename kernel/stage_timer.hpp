@@ -21,7 +21,7 @@ enum class Stage : std::uint8_t {
   contact_forces, // the contact loop, grain–grain and grain–wall
   multi_contact,  // the multiple-contact model's induced-overlap sums
   integration,    // velocity Verlet's kicks and drift, and the stability check
-  walls,          // moving the walls and totalling the loads on them
+  walls,          // moving the walls (the contact loop totals their loads)
   output,         // probes, frames and checkpoints
   other           // everything else: the energy check, the progress line, the driver
 };
