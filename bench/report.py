@@ -32,20 +32,20 @@ CASE = ROOT / "cases" / "hydrogel-compression"
 # The comparison with LAMMPS and LIGGGHTS needs both codes installed; where they are not, the page
 # carries the last run of the same command, with the commit and date it was run at.
 PEERS_LAST_RUN = """\
-Last run: `bench/peers/run_peers.py --repeats 3`, with the code of commit 01ad55d, 2026-12-24, on 2
-cores of an AMD EPYC (AVX-512, 24 GiB), quiet (load average 1.1–1.6), LAMMPS (29 Sep 2021) from
+Last run: `bench/peers/run_peers.py --repeats 3`, with the code of commit 1acd24b, 2026-12-24, on 2
+cores of an AMD EPYC (AVX-512, 24 GiB), quiet (load average 0.4–1.4), LAMMPS (29 Sep 2021) from
 Debian 12 (LIGGGHTS was not installed for this run; its last figures, commit feb7a16 on
 2026-12-17 on a shared machine: mcdem 2.17 and 2.42 times as fast at one worker); 10⁵
 glass beads from `mcdem pack`, 1000 steps, the same Hertz–Mindlin model with Tsuji damping and
 tangential history in both codes, the same dt and skin; each code's own loop time, the codes
-interleaved, median of three rounds (the rounds of each code within 1 %).
+interleaved, median of three rounds (the rounds of each code within 2 %).
 
 | code | workers | loop time [s] | particle-steps/s | mcdem is faster by |
 |---|---|---|---|---|
-| mcdem | 1 thread | 10.10 | 9.9 M | – |
-| LAMMPS | 1 rank | 20.78 | 4.8 M | **2.06** |
-| mcdem | 2 threads | 5.36 | 18.7 M | – |
-| LAMMPS | 2 ranks | 10.94 | 9.1 M | 2.04 |
+| mcdem | 1 thread | 9.37 | 10.7 M | – |
+| LAMMPS | 1 rank | 20.64 | 4.8 M | **2.20** |
+| mcdem | 2 threads | 5.03 | 19.9 M | – |
+| LAMMPS | 2 ranks | 10.80 | 9.3 M | 2.15 |
 
 Neither code rebuilt its neighbour list in the 1000 steps of this settled packing, so the ratio
 is of the contact forces and the integration alone. Both end in the same state: 301 494 contacts
@@ -85,20 +85,22 @@ tables).
 # The grain-step against the packing's size packs 10⁶ grains (two minutes and more): run with
 # --sizes; otherwise the page carries the last run of the same command.
 SIZES_LAST_RUN = """\
-Last run: `bench/grain_step_by_size.py`, with the code of commit 39c9231, 2026-12-24, on the same
-machine (load average 1.9 before it): settled packings from `mcdem pack --seed 1`, at rest, the scene `mcdem pack`
+Last run: `bench/grain_step_by_size.py`, with the code of commit 1acd24b, 2026-12-24, on the same
+machine (load average 1.1 before it): settled packings from `mcdem pack --seed 1`, at rest, the scene `mcdem pack`
 writes, `mcdem run --threads 1`, fastest of three.
 
 | grains | steps | particle-steps/s | contact forces [ns a grain-step] | integration [ns a grain-step] | rebuilds |
 |---|---|---|---|---|---|
-| 10000 | 4000 | 11.40 M | 74.3 | 10.4 | 0 |
-| 100000 | 400 | 9.77 M | 88.6 | 9.7 | 0 |
-| 1000000 | 100 | 8.04 M | 102.9 | 13.8 | 0 |
+| 10000 | 4000 | 12.12 M | 76.4 | 5.1 | 0 |
+| 100000 | 400 | 10.45 M | 89.9 | 4.2 | 0 |
+| 1000000 | 100 | 8.02 M | 108.0 | 10.3 | 0 |
 
-Fastest over slowest: 1.42. The integration streams 392 bytes a grain, 10 ns at the streaming
-bound above: at 10⁶ grains it runs at 1.4 times that bound, from memory; at 10⁴ and 10⁵ its
-arrays come partly from the caches. The contact forces grow by 38 % from 10⁴ to 10⁶ grains: their
-loads of each partner's values, which the caches hold for the smaller packings, wait on memory.
+Fastest over slowest: 1.51. The integration stage (the kicks, the drift and the stability check)
+streams 472 bytes a grain, 10.9 ns at the streaming bound above: at 10⁶ grains it runs at that
+bound, from memory; at 10⁴ and 10⁵ its arrays come partly from the caches. The contact forces
+(totalling the loads on the walls included) grow by 41 % from 10⁴ to 10⁶ grains: their loads of
+each partner's values, which the caches hold for the smaller packings, wait on memory. That
+latency, not arithmetic, is what bounds the ratio.
 """
 
 CHOICES = """\
@@ -189,6 +191,24 @@ What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against
   binary search each; the release walks only a row's entries towards higher grains, whose slots
   end the grain's; the run of a row's entries its partners evaluate is counted, not searched for
   (`contact_history_carry`, 10⁵ grains: 21.0–21.6 against 23.2–24.0 ms).
+
+## Choices in the step's passes over the grains
+
+- The kicks and the drift take the grains' arrays through restrict parameters
+  (`integrator/velocity_verlet.cpp`), and the step's two checks of every grain (the stability
+  guard, the displacement since the last rebuild) count the grains that fail
+  (`parallel_count`, `kernel/parallel.hpp`) instead of taking a floating-point maximum. All four
+  loops were scalar: through the `Particles` arrays GCC cannot rule out that a force array is a
+  velocity array, and it does not vectorise a maximum of doubles without `-ffinite-math-only`.
+  `step/hertz_mindlin`, same bits: 0.813–0.848 against 0.869–0.887 ms at 10⁴ grains and
+  9.41–10.2 against 10.1–10.9 ms at 10⁵ on one thread, 4.80–5.04 against 5.13–5.47 ms at 10⁵ on
+  two.
+- The contact loop totals the loads on the walls as it evaluates each grain's wall contacts, each
+  block in a row of its own (`WallLoads`, `kernel/wall_loads.hpp`), instead of a pass and a
+  parallel loop after it: `step/hertz_mindlin` at 10⁴ grains on two threads 0.456–0.467 against
+  0.503–0.514 ms, 1–2 % at 10⁵ grains and on one thread. The loads are summed by contact block
+  instead of by blocks of 4096 grains, which moves them in the last bits (at most 2.6·10⁻¹⁴
+  relative in a settled 10⁴-grain packing's probes).
 """
 
 NOT_TAKEN = """\
@@ -259,7 +279,13 @@ and dropped; none changed a result unless it says so.
   3.01–3.12 s, and 1.65–1.68 against 1.68–1.70 s). At 10⁴ grains on two threads, where each
   loop's wake-up of the sleeping threads counts, the kick and the drift alone in one pass:
   1.05–1.08 against 1.08–1.10 s for 2000 steps of a settled packing, 2–3 %; with the two checks
-  in one pass as well, 1.04–1.05 against 1.08–1.10 s, 4 %, and the same at 10⁵ grains.
+  in one pass as well, 1.04–1.05 against 1.08–1.10 s, 4 %, and the same at 10⁵ grains. Measured
+  again once the loops were vectorised, the kick and the drift in one pass: 1–2 %
+  (`step/hertz_mindlin` at 10⁴ grains, 0.807–0.825 against 0.822–0.839 ms on one thread,
+  0.421–0.464 against 0.424–0.469 ms on two; the same at 10⁵).
+- The contact loop's partner sums made without a branch, a pair whose partner leaves the block
+  adding to a spare slot: slower (`step/hertz_mindlin`, 0.823–0.845 against 0.818–0.829 ms at
+  10⁴ grains, 9.47–9.66 against 9.37–9.93 ms at 10⁵).
 - The mappings a rebuild frees kept for its later maps of about the same length, instead of being
   unmapped: 51 against 61 ms a build of the drifting run, but the old springs then stay resident
   through the list build, and the peak at 10⁶ grains rose from 430 to 712 bytes a grain.
@@ -725,8 +751,8 @@ def summary(headline):
             f"lagged {ratios('multi-contact, lagged')}; "
             f"iterated to 1e-4 {ratios('multi-contact, iterated 1e-4')}; "
             f"lagged with mixed-precision sums {ratios('multi-contact, lagged, mixed')} |",
-            "| against LAMMPS, 10⁵ grains | mcdem 2.06 times as fast on one core, 2.04 on two "
-            "(commit 01ad55d, below) |",
+            "| against LAMMPS, 10⁵ grains | mcdem 2.20 times as fast on one core, 2.15 on two "
+            "(commit 1acd24b, below) |",
             ""]
 
 
