@@ -58,11 +58,10 @@ compact_within_reach(const Domain& domain, std::size_t first, std::size_t last, 
 }
 
 // The kept pairs' motion, in canonical order. Kept scalar (GCC would gather): see KeptPairs.
-template <bool affine>
 [[gnu::optimize("no-tree-vectorize")]] void
 copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
                  const std::uint32_t* __restrict partner, const Particles& p, bool with_velocity,
-                 bool with_spin, const VelocityGradient* flow, KeptPairs& pairs) {
+                 bool with_spin, KeptPairs& pairs) {
   if (!with_velocity && !with_spin) return;
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
@@ -90,18 +89,25 @@ copy_kept_motion(std::size_t kept, const std::uint32_t* __restrict grain,
     const std::uint32_t a = i < j ? i : j, b = i < j ? j : i;
     if (with_velocity) {
       dvx[k] = vx[a] - vx[b], dvy[k] = vy[a] - vy[b], dvz[k] = vz[a] - vz[b];
-      if constexpr (affine) {
-        // In a deforming cell the velocities are relative to the affine flow, whose share of
-        // v_a − v_b is −G (x_b − x_a).
-        const Vec3 flow_share = *flow * Vec3{pairs.sx[k], pairs.sy[k], pairs.sz[k]};
-        dvx[k] -= flow_share.x, dvy[k] -= flow_share.y, dvz[k] -= flow_share.z;
-      }
       inverse_mass_a[k] = inverse_mass[a], inverse_mass_b[k] = inverse_mass[b];
     }
     if (with_spin) {
       wax[k] = wx[a], way[k] = wy[a], waz[k] = wz[a];
       wbx[k] = wx[b], wby[k] = wy[b], wbz[k] = wz[b];
     }
+  }
+}
+
+// In a deforming cell the velocities are relative to the affine flow, whose share of v_a − v_b is
+// −G (x_b − x_a). A pass of its own over the kept pairs, which vectorises: in the scalar copy of
+// their motion its arithmetic took a fifth of the copy's time.
+void subtract_flow_share(std::size_t kept, const VelocityGradient& flow,
+                         const double* __restrict sx, const double* __restrict sy,
+                         const double* __restrict sz, double* __restrict dvx,
+                         double* __restrict dvy, double* __restrict dvz) {
+  for (std::size_t k = 0; k < kept; ++k) {
+    const Vec3 flow_share = flow * Vec3{sx[k], sy[k], sz[k]};
+    dvx[k] -= flow_share.x, dvy[k] -= flow_share.y, dvz[k] -= flow_share.z;
   }
 }
 
@@ -212,10 +218,11 @@ void ContactBatch::keep_within_reach(const Particles& p, const Domain& domain,
   move_kept_springs(taken.size, kept.size, kept.slot.data(), springs, kept.spring.data());
   move_kept_springs(taken.size, kept.size, kept.slot.data(), normal_states,
                     kept.normal_state.data());
-  (domain.deforming() ? copy_kept_motion<true>
-                      : copy_kept_motion<false>)(kept.size, kept.grain.data(), kept.partner.data(),
-                                                 p, with_velocity, with_spin, &domain.gradient,
-                                                 pairs);
+  copy_kept_motion(kept.size, kept.grain.data(), kept.partner.data(), p, with_velocity, with_spin,
+                   pairs);
+  if (with_velocity && domain.deforming())
+    subtract_flow_share(kept.size, domain.gradient, pairs.sx.data(), pairs.sy.data(),
+                        pairs.sz.data(), pairs.dvx.data(), pairs.dvy.data(), pairs.dvz.data());
 }
 
 void ContactBatch::keep_touching(const Particles& p, const MultiContactRows& rows, bool lagged,
