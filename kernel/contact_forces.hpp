@@ -159,9 +159,11 @@ private:
   }
 
   // Σ (x_b − x_a) ⊗ F_a over the batch's touching pairs, each once (at its lower grain), with the
-  // separation the law saw.
+  // separation the law saw. Summed in a local copy, which stays in registers: added to `out` in
+  // memory, each pair waited on the last one's stores. The order of the additions is the same.
   static void add_pair_virial(const ContactBatch& batch, const Particles& p,
                               const MultiContactPass& mc, Virial& out) {
+    Virial sum = out;
     for (std::size_t k = 0; k < batch.kept.size; ++k) {
       const std::uint32_t i = batch.kept.grain[k], j = batch.kept.partner[k];
       if (!batch.forces.touching[k] || j < i) continue;
@@ -173,8 +175,9 @@ private:
         const KeptPairs& pairs = batch.kept.pairs;
         separation = {pairs.sx[k], pairs.sy[k], pairs.sz[k]};
       }
-      out.add(separation, {batch.forces.fx[k], batch.forces.fy[k], batch.forces.fz[k]});
+      sum.add(separation, {batch.forces.fx[k], batch.forces.fy[k], batch.forces.fz[k]});
     }
+    out = sum;
   }
 
   // Σ (x_c − x_i) ⊗ F_i over the block's grain–wall contacts.
