@@ -209,6 +209,13 @@ What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against
   0.503–0.514 ms, 1–2 % at 10⁵ grains and on one thread. The loads are summed by contact block
   instead of by blocks of 4096 grains, which moves them in the last bits (at most 2.6·10⁻¹⁴
   relative in a settled 10⁴-grain packing's probes).
+- In a deforming cell the kept pairs' share of the affine flow is subtracted from their relative
+  velocities in a vector pass of its own (`kernel/contact_batch.cpp`), not in the scalar copy of
+  their motion, and the pairs' virial is summed per batch in a local copy, which stays in
+  registers, not in the block's in memory, where each pair waited on the stores of the one
+  before. A periodic 10⁴-grain packing in the triaxial case's shear stage (`mcdem run`, 2000
+  steps, one thread), same bits: 2.39–2.42 s, then 2.24–2.28 s with the first, 2.10–2.12 s with
+  both.
 """
 
 NOT_TAKEN = """\
@@ -286,6 +293,10 @@ and dropped; none changed a result unless it says so.
 - The contact loop's partner sums made without a branch, a pair whose partner leaves the block
   adding to a spare slot: slower (`step/hertz_mindlin`, 0.823–0.845 against 0.818–0.829 ms at
   10⁴ grains, 9.47–9.66 against 9.37–9.93 ms at 10⁵).
+- A batch's partners summed first and then each row in registers (a new row loading its grain's
+  sums, an item of the same row a spare, so that no load waits on the last item's stores; the
+  same bits): faster at 10⁴ grains (0.799–0.815 against 0.821–0.835 ms), slower at 10⁵
+  (9.96–10.1 against 9.31–9.47 ms on one thread, 5.05–5.08 against 4.75–4.89 on two).
 - The mappings a rebuild frees kept for its later maps of about the same length, instead of being
   unmapped: 51 against 61 ms a build of the drifting run, but the old springs then stay resident
   through the list build, and the peak at 10⁶ grains rose from 430 to 712 bytes a grain.
