@@ -120,9 +120,10 @@ template <class Body> void parallel_for(std::size_t count, Body&& body) {
 }
 
 // Ranges of this many indices give each thread one range of [0, count): for a stage whose ranges
-// each keep a running state (a prefix sum, a histogram). Below minimum_parallel_count there is one
-// range. Where the cuts fall follows the thread count, so such a stage must give the same result
-// for any cut (integer counts, a stable order).
+// each keep a running state (a prefix sum, a histogram, a count), or whose loop over a range
+// vectorises. Below minimum_parallel_count there is one range. Where the cuts fall follows the
+// thread count, so such a stage must give the same result for any cut (integer counts, a stable
+// order, each index on its own).
 inline std::size_t range_per_thread(std::size_t count) {
   const std::size_t ranges =
       count >= minimum_parallel_count() ? static_cast<std::size_t>(thread_count()) : 1;
