@@ -96,8 +96,9 @@ writes, `mcdem run --threads 1`, fastest of three.
 | 1000000 | 100 | 8.02 M | 108.0 | 10.3 | 0 |
 
 Fastest over slowest: 1.51. The integration stage (the kicks, the drift and the stability check)
-streams 472 bytes a grain, 10.9 ns at the streaming bound above: at 10⁶ grains it runs at that
-bound, from memory; at 10⁴ and 10⁵ its arrays come partly from the caches. The contact forces
+streams 472 bytes a grain, 11–12 ns at the streaming rates this machine has measured (43.4 and
+38.8 GB/s, the table above): at 10⁶ grains it runs at that bound (10.3 ns), from memory; at 10⁴
+and 10⁵ its arrays come partly from the caches. The contact forces
 (totalling the loads on the walls included) grow by 41 % from 10⁴ to 10⁶ grains: their loads of
 each partner's values, which the caches hold for the smaller packings, wait on memory. That
 latency, not arithmetic, is what bounds the ratio.
