@@ -52,7 +52,7 @@ public:
     // Each block sums its contacts' virial, and the blocks are added in block order.
     std::vector<Virial> block_virials;
     if (settings.virial) block_virials.resize(blocks.count());
-    WallLoads wall_loads(walls.empty() ? 0 : blocks.count(), walls.size());
+    WallLoads wall_loads(blocks.count(), walls.size());
     const Tally tally = parallel_tally_ranges(
         p.size(), blocks.grains(), [&](std::size_t first, std::size_t last, Tally& t) {
           static thread_local ContactBatch batch;

@@ -153,37 +153,6 @@ template <class Value> double parallel_max(std::size_t count, Value&& value) {
   return largest;
 }
 
-// How many indices satisfy `holds`, each thread counting one range in a plain loop: an integer
-// sum vectorises where parallel_max's floating-point maximum stays scalar (GCC may not reorder
-// it without -ffinite-math-only), which for a test on every grain each step is the difference.
-template <class Predicate> std::uint64_t parallel_count(std::size_t count, Predicate&& holds) {
-  const std::size_t range = range_per_thread(count);
-  const auto ranges = static_cast<long long>((count + range - 1) / range);
-  std::uint64_t total = 0;
-  [[maybe_unused]] const bool parallel = count >= minimum_parallel_count();
-  LoopFailure failure;
-  {
-    LoopTimer timer;
-#pragma omp parallel if (parallel)
-    {
-#pragma omp for schedule(static) reduction(+ : total) nowait
-      for (long long r = 0; r < ranges; ++r) {
-        const std::size_t first = static_cast<std::size_t>(r) * range;
-        const std::size_t last = first + range < count ? first + range : count;
-        failure.guard([&] {
-          std::uint64_t in_range = 0;
-          for (std::size_t index = first; index < last; ++index)
-            in_range += holds(index) ? 1 : 0;
-          total += in_range;
-        });
-      }
-      timer.thread_finished();
-    }
-  }
-  failure.rethrow();
-  return total;
-}
-
 // Σ f(index) summed in fixed blocks and then over the blocks in order: the same bits for any
 // thread count, unlike an OpenMP reduction whose grouping follows the threads. `Values` sums an
 // array of K terms per index in one pass.
@@ -266,6 +235,20 @@ Tally parallel_tally_ranges(std::size_t count, std::size_t range, Body&& body) {
   for (const auto& slot : slots)
     total.merge(slot.tally);
   return total;
+}
+
+// How many indices satisfy `holds`, each thread counting one range in a plain loop: an integer
+// sum vectorises where parallel_max's floating-point maximum stays scalar (GCC may not reorder
+// it without -ffinite-math-only), which for a test on every grain each step is the difference.
+template <class Predicate> std::uint64_t parallel_count(std::size_t count, Predicate&& holds) {
+  return parallel_tally_ranges(count, range_per_thread(count),
+                               [&](std::size_t first, std::size_t last, Tally& t) {
+                                 std::uint64_t in_range = 0;
+                                 for (std::size_t index = first; index < last; ++index)
+                                   in_range += holds(index) ? 1 : 0;
+                                 t.counts[0] += in_range;
+                               })
+      .counts[0];
 }
 
 // body(index, tally) for every index of [0, count): ranges of one index.

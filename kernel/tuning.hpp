@@ -16,9 +16,11 @@ namespace mcdem::tuning {
 inline constexpr std::size_t contact_block_grains = 2048;
 
 // The block count is a multiple of this (the blocks grow or shrink from the size aimed at to
-// make it so), so that 2, 4 or 8 threads of the static schedule get equal numbers of blocks.
-// With a fixed 2048 a 10⁵-grain run had 49 blocks, 25 for one thread and 24 for the other.
-// Benchmark: mcdem_stages --benchmark_filter='step/hertz_mindlin/grains:100000' on 1 and 2 threads
+// make it so), so that 2, 4 or 8 threads of the static schedule get equal numbers of blocks:
+// blocks of exactly 2048 would cut 10⁴ grains into five, three for one thread and two for the
+// other, and 10⁵ grains into 49.
+// Benchmark: mcdem_stages --benchmark_filter='step/hertz_mindlin/grains:(10000|100000)' on 1 and
+// 2 threads
 inline constexpr std::size_t contact_block_multiple = 8;
 
 // Grains per batch of the force loop (kernel/contact_forces.hpp): their few thousand contact
