@@ -214,9 +214,10 @@ What `kernel/neighbor_list.cpp` rests on, each timed in alternating runs against
   velocities in a vector pass of its own (`kernel/contact_batch.cpp`), not in the scalar copy of
   their motion, and the pairs' virial is summed per batch in a local copy, which stays in
   registers, not in the block's in memory, where each pair waited on the stores of the one
-  before. A periodic 10⁴-grain packing in the triaxial case's shear stage (`mcdem run`, 2000
-  steps, one thread), same bits: 2.39–2.42 s, then 2.24–2.28 s with the first, 2.10–2.12 s with
-  both.
+  before. A periodic 10⁴-grain packing (`mcdem pack --count 10000 --periodic --pressure 1000
+  --youngs-modulus 1e7 --poisson-ratio 0.3`) in the scene of `cases/triaxial/run_case.py` with its
+  consolidation cut to 10⁻⁹ s, so the shear stage, and `steps = 2000` (`mcdem run --threads 1`),
+  same bits: 2.39–2.42 s, then 2.24–2.28 s with the first, 2.10–2.12 s with both.
 """
 
 NOT_TAKEN = """\
